@@ -1,0 +1,52 @@
+# Pyrograph: the two commands of the quick start are `make run` and `make test`.
+# Both install missing Debian packages, configure and build first.
+
+PRESET ?= default
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+PRESET_FILE ?= presets/campfire.json
+
+.PHONY: all deps configure build test test-asan run bench soak fuzz clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then cmake --preset $(PRESET); fi
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	ctest --preset $(PRESET)
+
+# ASan + UBSan build of core and nodes, and their tests.
+test-asan: deps
+	@if [ ! -f build-asan/build.ninja ]; then cmake --preset asan; fi
+	cmake --build build-asan -j $(JOBS)
+	ctest --preset asan
+
+# Opens the editor on the default preset; without a display, bakes it headlessly instead.
+run: build
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then \
+	  $(BUILD_DIR)/app/editor/pyrograph $(PRESET_FILE); \
+	else \
+	  echo "make run: no display (DISPLAY and WAYLAND_DISPLAY are unset), so baking $(PRESET_FILE) headlessly to bake/ instead."; \
+	  $(BUILD_DIR)/app/cli/pyrograph-cli bake $(PRESET_FILE) --frames 1-48 --out bake; \
+	fi
+
+bench: deps
+	@if [ ! -f build-release/build.ninja ]; then cmake --preset release; fi
+	cmake --build build-release -j $(JOBS)
+	bash scripts/bench.sh
+
+soak: build
+	bash scripts/soak.sh
+
+fuzz: deps
+	bash scripts/fuzz.sh
+
+clean:
+	rm -rf build build-asan build-tsan build-release build-fuzz

@@ -1,0 +1,166 @@
+// The plain description a Simulation is built from: parameters plus the list of stages.
+// No Qt, no JSON: a game fills this struct (or loads it from a runtime export through nodes/).
+// Units are SI unless noted; temperatures are absolute (K).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pyrograph/core/vec3.h"
+
+namespace pyro {
+
+// ---- Velocity from vorticity -------------------------------------------------------------
+
+enum class VelocityMethod {
+    Direct,    // O(N^2) Biot-Savart summation: the reference
+    Treecode,  // Barnes-Hut over an octree with opening angle theta (default)
+    Poisson,   // multigrid solve of  lap(psi) = -omega, u = curl(psi); boundary from the treecode
+};
+
+enum class KernelKind {
+    Gaussian,            // Gaussian-regularised Biot-Savart kernel
+    WinckelmansLeonard,  // high-order algebraic kernel
+    TopHat,              // the seed's kernel: solid-body inside the core, singular outside
+};
+
+// The processes of a step, in the order the default pipeline runs them.
+enum class StageId : int {
+    Emit,
+    Velocity,        // vorticity -> velocity grid -> particle velocities
+    Stretch,         // vortex stretching and tilting
+    Diffuse,         // viscous diffusion of vorticity (PSE)
+    Buoyancy,        // baroclinic generation of vorticity
+    Combust,         // fuel -> flame, heat release
+    FlameToSmoke,    // flame -> smoke
+    Heat,            // heat diffusion (PSE) and radiative cooling
+    Bodies,          // rigid spheres: momentum, buoyancy, heat exchange
+    Advect,          // move vortons and tracers
+    TracerTransfer,  // vortons -> grid -> tracers (density, T, fuel, flame, smoke), fused
+    Kill,            // age, caps, escape radius
+    Count
+};
+inline constexpr int kStageCount = int(StageId::Count);
+const char* stageName(StageId id);            // "emit", "velocity", ...
+std::vector<StageId> defaultStages();         // all of them, in order
+
+struct SolverSettings {
+    VelocityMethod velocityMethod = VelocityMethod::Treecode;
+    KernelKind kernel = KernelKind::Gaussian;
+    float theta = 0.5f;           // treecode opening angle (dimensionless, 0 = exact)
+    int gridResolution = 32;      // velocity grid points along the longest axis of the domain
+    float viscosity = 0.0f;       // kinematic viscosity nu, m^2/s
+    float timeStep = 1.0f / 60.0f;  // s per frame
+    int substeps = 1;             // minimum substeps per frame
+    int maxSubsteps = 8;          // CFL limit may raise substeps up to this
+    float cfl = 0.5f;             // max fraction of a grid cell a particle may move per substep
+    std::uint32_t maxVortons = 4096;
+    std::uint32_t maxTracers = 262144;
+    std::uint64_t seed = 1;       // random seed for emitters and noise
+    float escapeRadius = 100.0f;  // m; particles farther than this from the origin are removed
+};
+
+struct FluidSettings {
+    float ambientTemperature = 300.0f;  // K
+    float ambientDensity = 1.2f;        // kg/m^3 at ambient temperature
+    Vec3 gravity{0.0f, -9.81f, 0.0f};   // m/s^2
+    float specificHeat = 1005.0f;       // c_p, J/(kg K)
+    float thermalDiffusivity = 0.0f;    // kappa, m^2/s
+    float radiativeCooling = 0.0f;      // k in dT/dt = -k (T^4 - T_amb^4), 1/(s K^3)
+    float buoyancyScale = 1.0f;         // artist gain on baroclinic generation (1 = physical)
+};
+
+struct CombustionSettings {
+    bool enabled = false;
+    float rateFactor = 10.0f;             // A, 1/s
+    float activationTemperature = 600.0f; // Ta, K
+    float heatRelease = 5.0e5f;           // G, J/kg of fuel burned; dT = G dY / c_p
+    bool oxygenLimited = false;
+    float oxygenPerFuel = 3.5f;           // kg O2 consumed per kg fuel burned
+    float ambientOxygen = 0.23f;          // mass fraction of O2 in fresh air
+};
+
+struct FlameToSmokeSettings {
+    bool enabled = false;
+    float smokeTemperature = 1000.0f;  // T_smoke, K: below it flame turns to smoke quickly
+    float rateFactor = 2.0f;           // B, 1/s
+};
+
+enum class EmitterShape { Sphere, Box, Disc };
+
+struct EmitterDesc {
+    EmitterShape shape = EmitterShape::Sphere;
+    Vec3 center;                 // m
+    Vec3 halfExtents{0.1f, 0.1f, 0.1f};  // box half sizes; x = radius for sphere and disc, m
+    Vec3 normal{0, 1, 0};        // disc axis
+    float vortonRate = 100.0f;   // vortons per second
+    float tracerRate = 5000.0f;  // tracers per second
+    Vec3 velocity{0, 1, 0};      // initial velocity, m/s
+    float vorticity = 0.0f;      // magnitude of random initial vorticity, 1/s
+    float temperature = 300.0f;  // K
+    float fuel = 0.0f;           // mass fractions of emitted fluid
+    float flame = 0.0f;
+    float smoke = 0.0f;
+    float jitter = 0.1f;         // random velocity, as a fraction of |velocity|
+    float vortonRadius = 0.05f;  // kernel core radius of emitted vortons, m
+    float startTime = 0.0f;      // s
+    float duration = -1.0f;      // s; < 0 emits forever
+};
+
+enum class InitialShapeKind { VortexRing, VortexTube, Noise, HotBall, HeavyBall };
+
+struct InitialShapeDesc {
+    InitialShapeKind kind = InitialShapeKind::VortexRing;
+    Vec3 center;             // m
+    Vec3 axis{0, 1, 0};      // ring / tube axis
+    float radius = 0.5f;     // ring radius, tube length/2, ball or noise radius, m
+    float thickness = 0.1f;  // ring/tube core radius, m
+    float strength = 1.0f;   // circulation (m^2/s) for ring and tube; vorticity (1/s) for noise
+    float temperature = 300.0f;  // K (hot ball > ambient, heavy ball < ambient)
+    float fuel = 0.0f;       // mass fraction
+    std::uint32_t vortons = 512;
+    std::uint32_t tracers = 8192;
+};
+
+struct SphereBodyDesc {
+    Vec3 center;                   // m
+    Vec3 velocity;                 // initial, m/s
+    float radius = 0.25f;          // m
+    float density = 1.2f;          // kg/m^3
+    float temperature = 300.0f;    // K
+    float heatCapacity = 1000.0f;  // J/(kg K)
+    float heatTransfer = 50.0f;    // h, W/(m^2 K): body-fluid heat exchange coefficient
+    bool free = false;             // free bodies move under fluid, buoyancy and gravity forces
+    bool thermalExpansion = true;  // a free body's density follows its temperature (a balloon)
+};
+
+struct WindDesc {
+    Vec3 velocity;              // m/s, added to the whole field
+    float gust = 0.0f;          // m/s, amplitude of slow variation
+    float gustFrequency = 0.5f; // Hz
+};
+
+struct LifetimeSettings {
+    float vortonMaxAge = 0.0f;  // s; 0 = never killed by age
+    float tracerMaxAge = 0.0f;  // s; 0 = never killed by age
+};
+
+struct SimulationDesc {
+    std::string name;
+    SolverSettings solver;
+    FluidSettings fluid;
+    CombustionSettings combustion;
+    FlameToSmokeSettings flameToSmoke;
+    LifetimeSettings lifetime;
+    std::vector<EmitterDesc> emitters;
+    std::vector<InitialShapeDesc> initialShapes;
+    std::vector<SphereBodyDesc> bodies;
+    std::vector<WindDesc> winds;
+    std::vector<StageId> stages = defaultStages();  // which processes run, in this order
+};
+
+// Throws InvalidDescriptionError naming the first field that is not finite or out of range.
+void validateDescription(const SimulationDesc& desc);
+
+}  // namespace pyro

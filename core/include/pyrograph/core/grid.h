@@ -1,0 +1,110 @@
+// A uniform grid of values at points (not cells), with trilinear sampling.
+// Used for velocity, its gradient and the fused scalar transfer.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "pyrograph/core/vec3.h"
+
+namespace pyro {
+
+struct GridShape {
+    Vec3 origin;               // position of point (0,0,0), metres
+    Vec3 spacing{1, 1, 1};     // distance between neighbouring points, metres
+    int nx = 0, ny = 0, nz = 0;  // number of points per axis
+
+    std::size_t pointCount() const { return std::size_t(nx) * std::size_t(ny) * std::size_t(nz); }
+    std::size_t index(int i, int j, int k) const {
+        return (std::size_t(k) * std::size_t(ny) + std::size_t(j)) * std::size_t(nx) + std::size_t(i);
+    }
+    Vec3 position(int i, int j, int k) const {
+        return {origin.x + spacing.x * float(i), origin.y + spacing.y * float(j), origin.z + spacing.z * float(k)};
+    }
+    Box bounds() const {
+        Box b;
+        b.min = origin;
+        b.max = position(nx - 1, ny - 1, nz - 1);
+        return b;
+    }
+    float cellVolume() const { return spacing.x * spacing.y * spacing.z; }
+
+    // Shape spanning `box` with at most `maxPointsPerAxis` points along the longest axis and
+    // cubic cells. The box is padded by half a cell so boundary particles sample inside.
+    static GridShape spanning(const Box& box, int maxPointsPerAxis) {
+        GridShape s;
+        maxPointsPerAxis = std::max(maxPointsPerAxis, 2);
+        Vec3 ext = box.empty() ? Vec3{1, 1, 1} : box.extent();
+        float longest = std::max({ext.x, ext.y, ext.z, 1e-6f});
+        float h = longest / float(maxPointsPerAxis - 2);
+        Vec3 lo = (box.empty() ? Vec3{} : box.min) - Vec3{h, h, h} * 0.5f;
+        s.origin = lo;
+        s.spacing = {h, h, h};
+        s.nx = std::clamp(int(std::ceil(ext.x / h)) + 2, 2, maxPointsPerAxis);
+        s.ny = std::clamp(int(std::ceil(ext.y / h)) + 2, 2, maxPointsPerAxis);
+        s.nz = std::clamp(int(std::ceil(ext.z / h)) + 2, 2, maxPointsPerAxis);
+        return s;
+    }
+
+    // Cell containing p (clamped to the grid) and the fractional position inside it, in [0,1].
+    void locate(Vec3 p, int& i, int& j, int& k, Vec3& t) const {
+        auto axis = [](float v, float o, float h, int n, int& c, float& f) {
+            float u = (v - o) / h;
+            if (!(u >= 0.0f)) u = 0.0f;  // also catches NaN
+            float maxU = float(n - 1);
+            if (u > maxU) u = maxU;
+            c = std::min(int(u), n - 2);
+            f = u - float(c);
+        };
+        axis(p.x, origin.x, spacing.x, nx, i, t.x);
+        axis(p.y, origin.y, spacing.y, ny, j, t.y);
+        axis(p.z, origin.z, spacing.z, nz, k, t.z);
+    }
+};
+
+template <class T>
+class UniformGrid {
+public:
+    UniformGrid() = default;
+    explicit UniformGrid(const GridShape& s, T fill = T{}) { reset(s, fill); }
+
+    void reset(const GridShape& s, T fill = T{}) {
+        shape_ = s;
+        data_.assign(s.pointCount(), fill);
+    }
+    const GridShape& shape() const { return shape_; }
+    bool empty() const { return data_.empty(); }
+    std::size_t size() const { return data_.size(); }
+    T& at(int i, int j, int k) { return data_[shape_.index(i, j, k)]; }
+    const T& at(int i, int j, int k) const { return data_[shape_.index(i, j, k)]; }
+    T* data() { return data_.data(); }
+    const T* data() const { return data_.data(); }
+    std::vector<T>& values() { return data_; }
+    const std::vector<T>& values() const { return data_; }
+
+    // Trilinear interpolation; positions outside the grid are clamped to its boundary.
+    T sample(Vec3 p) const {
+        int i, j, k;
+        Vec3 t;
+        shape_.locate(p, i, j, k, t);
+        const std::size_t sx = 1, sy = std::size_t(shape_.nx), sz = std::size_t(shape_.nx) * std::size_t(shape_.ny);
+        const std::size_t b = shape_.index(i, j, k);
+        const T* d = data_.data();
+        T c00 = d[b] * (1 - t.x) + d[b + sx] * t.x;
+        T c10 = d[b + sy] * (1 - t.x) + d[b + sy + sx] * t.x;
+        T c01 = d[b + sz] * (1 - t.x) + d[b + sz + sx] * t.x;
+        T c11 = d[b + sz + sy] * (1 - t.x) + d[b + sz + sy + sx] * t.x;
+        T c0 = c00 * (1 - t.y) + c10 * t.y;
+        T c1 = c01 * (1 - t.y) + c11 * t.y;
+        return c0 * (1 - t.z) + c1 * t.z;
+    }
+
+private:
+    GridShape shape_;
+    std::vector<T> data_;
+};
+
+}  // namespace pyro

@@ -1,0 +1,75 @@
+// The one shared parallel-loop helper of core, and a deterministic reduction.
+//
+// Determinism rule: chunk boundaries depend only on the element count and the grain,
+// never on the number of threads, and reductions combine per-chunk partial results in
+// chunk order. So a stage run on 1 or N threads produces bitwise identical results.
+#pragma once
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+namespace pyro {
+
+// Default number of elements per chunk for per-particle loops.
+inline constexpr std::size_t kDefaultGrain = 2048;
+
+// Calls body(begin, end) for disjoint chunks covering [0, count), in parallel.
+// The chunking is fixed (simple_partitioner halves ranges down to <= grain).
+template <class Body>
+void parallelFor(std::size_t count, Body&& body, std::size_t grain = kDefaultGrain) {
+    if (count == 0) return;
+    if (grain == 0) grain = 1;
+    if (count <= grain) {
+        body(std::size_t{0}, count);
+        return;
+    }
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, count, grain),
+        [&body](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
+        tbb::simple_partitioner());
+}
+
+// Deterministic reduction: chunk c covers [c*grain, min((c+1)*grain, count)); each chunk's
+// partial result is computed by chunkFn(begin, end) in parallel, then partials are combined
+// left to right with combine(acc, partial). Result is independent of the thread count.
+template <class T, class ChunkFn, class Combine>
+T parallelReduce(std::size_t count, T identity, ChunkFn&& chunkFn, Combine&& combine,
+                 std::size_t grain = kDefaultGrain) {
+    if (count == 0) return identity;
+    if (grain == 0) grain = 1;
+    const std::size_t chunks = (count + grain - 1) / grain;
+    std::vector<T> partial(chunks, identity);
+    parallelFor(
+        chunks,
+        [&](std::size_t c0, std::size_t c1) {
+            for (std::size_t c = c0; c < c1; ++c) {
+                const std::size_t b = c * grain;
+                const std::size_t e = b + grain < count ? b + grain : count;
+                partial[c] = chunkFn(b, e);
+            }
+        },
+        1);
+    T acc = std::move(identity);
+    for (auto& p : partial) acc = combine(std::move(acc), p);
+    return acc;
+}
+
+// Limits the number of worker threads for its lifetime (0 = leave TBB's default).
+class ThreadLimit {
+public:
+    explicit ThreadLimit(int threads);
+    ~ThreadLimit();
+    ThreadLimit(const ThreadLimit&) = delete;
+    ThreadLimit& operator=(const ThreadLimit&) = delete;
+    static int available();  // threads TBB would use now
+
+private:
+    void* control_ = nullptr;  // tbb::global_control, kept out of this header
+};
+
+}  // namespace pyro

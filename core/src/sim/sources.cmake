@@ -1,0 +1,1 @@
+set(PYRO_CORE_SIM_SOURCES)

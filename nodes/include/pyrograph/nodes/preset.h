@@ -1,0 +1,46 @@
+// JSON presets: a versioned, stable-id format with migration. See docs/preset-format.md.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "pyrograph/nodes/graph.h"
+
+namespace pyro::nodes {
+
+inline constexpr const char* kPresetFormat = "pyrograph-preset";
+inline constexpr int kPresetVersion = 2;
+
+// A preset could not be read. Names the file, the JSON pointer and the problem.
+class PresetError : public std::runtime_error {
+public:
+    PresetError(std::string file, std::string jsonPath, std::string problem);
+    const std::string& file() const { return file_; }
+    const std::string& jsonPath() const { return path_; }  // JSON pointer, e.g. "/nodes/3/params/rate"
+    const std::string& problem() const { return problem_; }
+
+private:
+    std::string file_, path_, problem_;
+};
+
+// Parse a preset document (any supported version; older ones are migrated).
+// `file` is only used in error messages. Throws PresetError.
+Graph graphFromJson(const nlohmann::ordered_json& doc, const std::string& file = "<memory>");
+Graph graphFromString(const std::string& text, const std::string& file = "<memory>");
+nlohmann::ordered_json graphToJson(const Graph& graph);
+std::string graphToString(const Graph& graph);  // canonical text; save->load->save identical
+
+// Migrates a document of an older version to kPresetVersion in place. Throws PresetError.
+void migratePreset(nlohmann::ordered_json& doc, const std::string& file = "<memory>");
+
+// Files. loadPresetFile throws PresetError (missing file, directory, too large, bad JSON...).
+Graph loadPresetFile(const std::filesystem::path& path);
+// Atomic: writes a temporary file next to `path`, flushes it, then renames over `path`.
+// Throws std::runtime_error naming the file on failure; the old file stays intact.
+void savePresetFile(const Graph& graph, const std::filesystem::path& path);
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+
+}  // namespace pyro::nodes

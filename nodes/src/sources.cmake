@@ -1,0 +1,1 @@
+set(PYRO_NODES_SOURCES)

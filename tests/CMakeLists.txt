@@ -1,0 +1,26 @@
+# Every test is a Qt Test executable run by ctest.
+#   pyrograph_add_test(NAME name SOURCES a.cpp ... LIBS lib ... [LABELS l ...] [ENV K=V ...])
+function(pyrograph_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Qt6::Test)
+  target_compile_definitions(${T_NAME} PRIVATE
+    PYROGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PYROGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${T_NAME} PROPERTIES AUTOMOC ON)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  set(env "QT_QPA_PLATFORM=offscreen" ${T_ENV})
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}")
+  if(T_LABELS)
+    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(nodes)
+if(PYROGRAPH_BUILD_BAKE)
+  add_subdirectory(cli)
+endif()
+if(PYROGRAPH_BUILD_APP)
+  add_subdirectory(app)
+endif()
