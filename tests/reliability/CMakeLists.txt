@@ -1,0 +1,1 @@
+# reliability tests (bad-input corpus, atomic save under kill)
