@@ -63,7 +63,35 @@ struct Mat3 {
                 m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
                 m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
     }
+    // Element-wise sum, difference and scaling (what UniformGrid<Mat3>::sample needs).
+    Mat3 operator+(const Mat3& b) const {
+        Mat3 r;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) r.m[i][j] = m[i][j] + b.m[i][j];
+        return r;
+    }
+    Mat3 operator-(const Mat3& b) const {
+        Mat3 r;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) r.m[i][j] = m[i][j] - b.m[i][j];
+        return r;
+    }
+    Mat3 operator*(float s) const {
+        Mat3 r;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) r.m[i][j] = m[i][j] * s;
+        return r;
+    }
+    Mat3& operator+=(const Mat3& b) { *this = *this + b; return *this; }
+    bool operator==(const Mat3& b) const {
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                if (m[i][j] != b.m[i][j]) return false;
+        return true;
+    }
 };
+
+inline Mat3 operator*(float s, const Mat3& a) { return a * s; }
 
 // Axis-aligned box, metres.
 struct Box {

@@ -1,0 +1,122 @@
+// Internal declarations shared by the velocity solvers (not part of the public API).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pyrograph/core/velocity.h"
+#include "velocity/kernels.h"
+
+namespace pyro::velocity_detail {
+
+// Vortons as flat float arrays, the layout every inner loop reads. Strength alpha = omega * V.
+struct PackedVortons {
+    std::vector<float> px, py, pz;  // position, m
+    std::vector<float> ax, ay, az;  // strength alpha, m^3/s
+    std::vector<float> invSigma2;   // 1 / sigma^2, 1/m^2
+    std::vector<float> coef;        // 1 / (4 pi sigma^3), 1/m^3
+    std::vector<float> sigma;       // m
+    std::size_t size() const { return px.size(); }
+    void clear();
+    void resize(std::size_t n);
+    // Copies the finite vortons of `src` (those with finite position, vorticity, radius and
+    // volume) in order; `order`, when given, lists source indices in the order to store them.
+    // Throws pyro::Error if the spans of `src` differ in length.
+    void assign(const VortonSource& src, std::span<const std::uint32_t> order = {});
+    Box bounds() const;
+    float maxSigma() const;
+};
+
+// Indices of the finite vortons of src, in order. Throws pyro::Error on span-size mismatch.
+std::vector<std::uint32_t> finiteVortons(const VortonSource& src);
+
+// Velocity at x from vortons [begin, end) by direct summation with kernel Kern (m/s).
+template <class Kern>
+inline Vec3 directVelocity(const PackedVortons& v, std::size_t begin, std::size_t end, Vec3 x) {
+    float ux = 0.0f, uy = 0.0f, uz = 0.0f;
+    const float* px = v.px.data();
+    const float* py = v.py.data();
+    const float* pz = v.pz.data();
+    const float* ax = v.ax.data();
+    const float* ay = v.ay.data();
+    const float* az = v.az.data();
+    const float* is2 = v.invSigma2.data();
+    const float* cf = v.coef.data();
+    for (std::size_t j = begin; j < end; ++j) {
+        const float rx = x.x - px[j], ry = x.y - py[j], rz = x.z - pz[j];
+        const float r2 = rx * rx + ry * ry + rz * rz;
+        const float s = Kern::q(r2 * is2[j]) * cf[j];
+        ux += s * (ay[j] * rz - az[j] * ry);
+        uy += s * (az[j] * rx - ax[j] * rz);
+        uz += s * (ax[j] * ry - ay[j] * rx);
+    }
+    return {ux, uy, uz};
+}
+
+// Vector potential psi at x from vortons [begin, end) (m^2/s): psi = sum alpha g(rho)/(4 pi sigma).
+template <class Kern>
+inline Vec3 directPotential(const PackedVortons& v, std::size_t begin, std::size_t end, Vec3 x) {
+    float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+    for (std::size_t j = begin; j < end; ++j) {
+        const float rx = x.x - v.px[j], ry = x.y - v.py[j], rz = x.z - v.pz[j];
+        const float r2 = rx * rx + ry * ry + rz * rz;
+        const float invS = 1.0f / v.sigma[j];
+        const float s = Kern::g(r2 * v.invSigma2[j]) * kInv4Pi * invS;
+        sx += s * v.ax[j];
+        sy += s * v.ay[j];
+        sz += s * v.az[j];
+    }
+    return {sx, sy, sz};
+}
+
+// Barnes-Hut octree over vortons sorted by Morton code. Nodes are stored in depth-first
+// pre-order with a skip index, so a traversal is a forward scan without a stack; each node's
+// vortons are one contiguous range of the sorted arrays.
+class Treecode {
+public:
+    struct Node {
+        float cx, cy, cz;   // expansion centre: |alpha|-weighted centroid, m
+        float accept2;      // far-field expansion used when |x - c|^2 > accept2, m^2
+        float ax, ay, az;   // total strength A = sum alpha, m^3/s
+        float invSigma2;    // monopole core: 1/sigma_eff^2
+        float coef;         // 1/(4 pi sigma_eff^3)
+        float invSigma;     // 1/sigma_eff
+        float m[9];         // first moment M_jk = sum (x_i - c)_j alpha_k, m^4/s
+        float vx, vy, vz;   // axial vector of M: v_m = eps_mnk M_nk
+        std::uint32_t begin, end;  // vorton range
+        std::uint32_t next;        // index of the next node after this subtree
+        std::uint32_t leaf;        // 1 for a leaf
+    };
+
+    // Sorts a copy of the vortons and builds the tree (in parallel, deterministically).
+    // theta <= 0 makes every evaluation exact (direct).
+    void build(const VortonSource& src, KernelKind kernel, float theta, int leafSize = 16);
+    Vec3 velocity(Vec3 x) const;
+    Vec3 potential(Vec3 x) const;
+    void velocities(std::span<const Vec3> points, std::span<Vec3> out) const;
+    const PackedVortons& vortons() const { return sorted_; }
+    const std::vector<Node>& nodes() const { return nodes_; }
+    KernelKind kernel() const { return kernel_; }
+    bool empty() const { return sorted_.size() == 0; }
+
+private:
+    template <class Kern> Vec3 velocityT(Vec3 x) const;
+    template <class Kern> Vec3 potentialT(Vec3 x) const;
+
+    KernelKind kernel_ = KernelKind::Gaussian;
+    PackedVortons sorted_;
+    std::vector<Node> nodes_;
+};
+
+// Validates settings, throwing InvalidDescriptionError("velocity.<field>", ...) if bad.
+void validate(const VelocitySettings& s);
+
+// Fills `out` over `shape` by evaluating solver.velocityAt at every point (parallel).
+void fillGridByPoints(const VelocitySolver& solver, const GridShape& shape, UniformGrid<Vec3>& out);
+
+std::unique_ptr<VelocitySolver> makeDirectSolver(const VelocitySettings& s);
+std::unique_ptr<VelocitySolver> makeTreecodeSolver(const VelocitySettings& s);
+std::unique_ptr<VelocitySolver> makePoissonSolver(const VelocitySettings& s);
+
+}  // namespace pyro::velocity_detail
