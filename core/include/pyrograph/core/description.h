@@ -25,6 +25,12 @@ enum class KernelKind {
     TopHat,              // the seed's kernel: solid-body inside the core, singular outside
 };
 
+// How particles are moved through the velocity field.
+enum class AdvectionScheme {
+    Euler,     // x += dt u(x)
+    Midpoint,  // x += dt u(x + dt/2 u(x)) (second order; the default)
+};
+
 // The processes of a step, in the order the default pipeline runs them.
 enum class StageId : int {
     Emit,
@@ -59,6 +65,7 @@ struct SolverSettings {
     std::uint32_t maxTracers = 262144;
     std::uint64_t seed = 1;       // random seed for emitters and noise
     float escapeRadius = 100.0f;  // m; particles farther than this from the origin are removed
+    AdvectionScheme advection = AdvectionScheme::Midpoint;
 };
 
 struct FluidSettings {

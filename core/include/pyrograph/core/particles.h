@@ -77,6 +77,10 @@ struct BodyState {
     float temperature = 300.0f;  // K
     float heatCapacity = 1000.0f; // J/(kg K)
     bool free = false;
+    float heatTransfer = 50.0f;          // h, W/(m^2 K)
+    bool thermalExpansion = true;        // density = referenceDensity * referenceTemperature / T
+    float referenceDensity = 1.2f;       // kg/m^3 at referenceTemperature
+    float referenceTemperature = 300.0f; // K
     float mass() const { return density * 4.18879020f * radius * radius * radius; }
 };
 

@@ -1,0 +1,79 @@
+// Particle strength exchange (Degond & Mas-Gallic) over the vortons, for any per-vorton
+// quantity f (vorticity or temperature):
+//   df_p/dt = D / eps^2 * sum_q V_q (f_q - f_p) eta_eps(x_p - x_q),
+//   eta_eps(r) = C / eps^3 exp(-|r|^2 / eps^2),  eps = eps_pq = (h_p + h_q) / 2,  h = V^(1/3),
+// with C normalising the truncated kernel's second moment to 2, so the operator is D lap f at
+// any particle spacing. The pair terms are antisymmetric, so sum_p V_p f_p is conserved.
+// Explicit steps are split so that dt D * 4 / eps_min^2 <= 1/2 (stability, no overshoot).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pyrograph/core/parallel.h"
+#include "sim/state.h"
+
+namespace pyro::sim {
+
+inline constexpr int kMaxPseIterations = 64;
+
+template <class T>
+void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float diffusivity, float dt,
+                const char* what) {
+    Vortons& v = s.vortons;
+    const std::size_t n = v.size();
+    if (n < 2 || !(diffusivity > 0.0f) || !(dt > 0.0f)) return;
+    s.ensureCells();
+    const float hMin = parallelReduce(
+        n, 1e30f,
+        [&](std::size_t b, std::size_t e) {
+            float m = 1e30f;
+            for (std::size_t i = b; i < e; ++i) m = std::min(m, s.spacing[i]);
+            return m;
+        },
+        [](float a, float b) { return std::min(a, b); });
+    const double rate = 4.0 * double(diffusivity) / (double(hMin) * double(hMin));
+    int iters = int(std::ceil(rate * dt / 0.5));
+    iters = std::max(iters, 1);
+    float D = diffusivity;
+    if (iters > kMaxPseIterations) {
+        iters = kMaxPseIterations;
+        D = float(0.5 * kMaxPseIterations / (4.0 * dt) * double(hMin) * double(hMin));
+        s.warn(std::string(what) + ": diffusion limited to " + std::to_string(D) + " m^2/s for stability");
+    }
+    const float h = dt / float(iters);
+    const float C = pseNormalisation();
+    const float cut2 = kPseCutoff * kPseCutoff;
+    delta.resize(n);
+    for (int it = 0; it < iters; ++it) {
+        parallelFor(
+            n,
+            [&](std::size_t b, std::size_t e) {
+                for (std::size_t p = b; p < e; ++p) {
+                    const Vec3 xp = v.position[p];
+                    const float hp = s.spacing[p];
+                    const T fp = field[p];
+                    T acc{};
+                    s.cells.forEachCandidate(xp, [&](std::uint32_t q) {
+                        if (q == p) return;
+                        const Vec3 d = v.position[q] - xp;
+                        const float r2 = lengthSquared(d);
+                        const float eps = 0.5f * (hp + s.spacing[q]);
+                        const float e2 = eps * eps;
+                        if (r2 >= cut2 * e2) return;
+                        const float w = v.volume[q] * C * std::exp(-r2 / e2) / (e2 * e2 * eps);
+                        acc += (field[q] - fp) * w;
+                    });
+                    delta[p] = acc * (D * h);
+                }
+            },
+            256);
+        parallelFor(n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t p = b; p < e; ++p) field[p] += delta[p];
+        });
+    }
+}
+
+}  // namespace pyro::sim

@@ -1,0 +1,268 @@
+// Simulation: owns the state, runs the stage pipeline per substep, keeps diagnostics.
+#include "pyrograph/core/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "pyrograph/core/errors.h"
+#include "pyrograph/core/parallel.h"
+#include "sim/state.h"
+
+namespace pyro {
+namespace sim {
+
+void State::warn(const std::string& w) {
+    if (std::find(diag.warnings.begin(), diag.warnings.end(), w) == diag.warnings.end()) diag.warnings.push_back(w);
+}
+
+void State::ensureCells() {
+    if (cellsValid) return;
+    const std::size_t n = vortons.size();
+    spacing.resize(n);
+    float hMax = parallelReduce(
+        n, 0.0f,
+        [&](std::size_t b, std::size_t e) {
+            float m = 0.0f;
+            for (std::size_t i = b; i < e; ++i) {
+                spacing[i] = std::cbrt(std::max(vortons.volume[i], 1e-30f));
+                m = std::max(m, spacing[i]);
+            }
+            return m;
+        },
+        [](float a, float b) { return std::max(a, b); });
+    // PSE and SPH pairs use eps_pq = (h_p + h_q)/2 <= hMax and reach kPseCutoff * eps_pq.
+    cells.build(vortons.position, kPseCutoff * hMax);
+    cellsValid = true;
+}
+
+Vec3 State::windAt(double t) const {
+    Vec3 w;
+    for (const WindDesc& wd : desc.winds) {
+        w += wd.velocity;
+        if (wd.gust > 0.0f) {
+            const Vec3 dir = lengthSquared(wd.velocity) > 0.0f ? normalized(wd.velocity) : Vec3{1, 0, 0};
+            const double ph = 2.0 * 3.14159265358979323846 * double(wd.gustFrequency) * t;
+            // Two incommensurate sines: a slow, non-repeating variation of the wind speed.
+            const float g = wd.gust * float(0.7 * std::sin(ph) + 0.3 * std::sin(2.618 * ph + 1.0));
+            w += dir * g;
+        }
+    }
+    return w;
+}
+
+VelocitySettings velocitySettingsOf(const SolverSettings& s) {
+    VelocitySettings v;
+    v.method = s.velocityMethod;
+    v.kernel = s.kernel;
+    v.theta = s.theta;
+    v.gridResolution = s.gridResolution;
+    return v;
+}
+
+Box simulationDomain(const State& s) {
+    auto boxOf = [](const std::vector<Vec3>& pts) {
+        return parallelReduce(
+            pts.size(), Box{},
+            [&](std::size_t b, std::size_t e) {
+                Box bx;
+                for (std::size_t i = b; i < e; ++i)
+                    if (isFinite(pts[i])) bx.include(pts[i]);
+                return bx;
+            },
+            [](Box a, const Box& b) { a.include(b); return a; });
+    };
+    Box box = boxOf(s.vortons.position);
+    box.include(boxOf(s.tracers.position));
+    for (const BodyState& b : s.bodies) {
+        Box bb;
+        bb.include(b.position);
+        bb.inflate(b.radius);
+        box.include(bb);
+    }
+    return box;
+}
+
+GridShape domainGridShape(const State& s) {
+    return GridShape::spanning(simulationDomain(s), s.desc.solver.gridResolution);
+}
+
+using StageFn = void (*)(State&, float);
+constexpr StageFn kStages[kStageCount] = {
+    emitStage,    velocityStage,     stretchStage, diffuseStage, buoyancyStage,       combustStage,
+    flameToSmokeStage, heatStage,    bodiesStage,  advectStage,  tracerTransferStage, killStage,
+};
+
+BodyState bodyFromDesc(const SphereBodyDesc& d) {
+    BodyState b;
+    b.position = d.center;
+    b.velocity = d.velocity;
+    b.radius = d.radius;
+    b.density = d.density;
+    b.temperature = d.temperature;
+    b.heatCapacity = d.heatCapacity;
+    b.free = d.free;
+    b.heatTransfer = d.heatTransfer;
+    b.thermalExpansion = d.thermalExpansion;
+    b.referenceDensity = d.density;
+    b.referenceTemperature = d.temperature;
+    return b;
+}
+
+}  // namespace sim
+
+struct Simulation::Impl {
+    sim::State s;
+
+    void restart() {
+        s.vortons.clear();
+        s.tracers.clear();
+        s.bodies.clear();
+        for (const SphereBodyDesc& b : s.desc.bodies) s.bodies.push_back(sim::bodyFromDesc(b));
+        s.emitters.assign(s.desc.emitters.size(), sim::EmitterState{});
+        s.diag = Diagnostics{};
+        s.time = 0.0;
+        s.frame = 0;
+        s.emitted = 0;
+        s.maxSpeed = 0.0f;
+        s.gridSpacing = 0.0f;
+        s.velocityGrid = UniformGrid<Vec3>{};
+        s.gradientGrid = UniformGrid<Mat3>{};
+        s.fluidGrid = UniformGrid<FluidSample>{};
+        s.gradientValid = false;
+        s.solverSettings = sim::velocitySettingsOf(s.desc.solver);
+        s.solver = makeVelocitySolver(s.solverSettings);
+        s.positionsChanged();
+        sim::applyInitialShapes(s);
+        sim::computeDiagnostics(s);
+    }
+
+    // Particles edited through mutableVortons()/mutableTracers() may have fields of unequal
+    // length; give every field the length of `position` (new entries get safe defaults).
+    void repairSizes() {
+        auto fix = [](auto& p, float defaultT, float defaultV) {
+            const std::size_t n = p.position.size();
+            bool ok = true;
+            p.forEachField([&](auto& f) { ok = ok && f.size() == n; });
+            if (ok) return;
+            p.forEachField([&](auto& f) { f.resize(n); });
+            for (auto& t : p.temperature)
+                if (!(t >= sim::kMinTemperature)) t = defaultT;
+            (void)defaultV;
+        };
+        fix(s.vortons, s.desc.fluid.ambientTemperature, 0.0f);
+        fix(s.tracers, s.desc.fluid.ambientTemperature, 0.0f);
+        for (auto& V : s.vortons.volume)
+            if (!(V > 0.0f)) V = 1e-6f;
+        for (auto& r : s.vortons.radius)
+            if (!(r > 0.0f)) r = 0.01f;
+        s.positionsChanged();
+    }
+
+    void advance(float dt) {
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
+        s.diag.warnings.clear();
+        s.diag.stageMs.fill(0.0);
+        if (!(dt > 0.0f) || !std::isfinite(dt)) {
+            s.warn("advance: ignored a non-positive or non-finite time step");
+            return;
+        }
+        repairSizes();
+        const SolverSettings& so = s.desc.solver;
+        int n = so.substeps;
+        if (s.maxSpeed > 0.0f && s.gridSpacing > 0.0f) {
+            const double need = std::ceil(double(s.maxSpeed) * dt / (double(so.cfl) * s.gridSpacing));
+            if (need > n) n = need > double(so.maxSubsteps) ? so.maxSubsteps + 1 : int(need);
+            if (n > so.maxSubsteps) {
+                n = so.maxSubsteps;
+                s.warn("CFL: " + std::to_string(int(need)) + " substeps needed, clamped to maxSubsteps = " +
+                       std::to_string(so.maxSubsteps));
+            }
+        }
+        const float h = dt / float(n);
+        for (int sub = 0; sub < n; ++sub) {
+            for (StageId id : s.desc.stages) {
+                const auto a = Clock::now();
+                sim::kStages[int(id)](s, h);
+                s.diag.stageMs[std::size_t(id)] += std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+            }
+            s.time += h;
+        }
+        ++s.frame;
+        s.diag.substeps = n;
+        sim::computeDiagnostics(s);
+        s.diag.stepMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+};
+
+Simulation::Simulation(const SimulationDesc& desc) : impl_(std::make_unique<Impl>()) {
+    validateDescription(desc);
+    impl_->s.desc = desc;
+    impl_->restart();
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::step() { impl_->advance(impl_->s.desc.solver.timeStep); }
+void Simulation::advance(float dt) { impl_->advance(dt); }
+
+void Simulation::updateDescription(const SimulationDesc& desc) {
+    validateDescription(desc);
+    sim::State& s = impl_->s;
+    const SimulationDesc old = s.desc;
+    s.desc = desc;
+    const VelocitySettings vs = sim::velocitySettingsOf(desc.solver);
+    if (vs.method != s.solverSettings.method || vs.kernel != s.solverSettings.kernel ||
+        vs.theta != s.solverSettings.theta || vs.gridResolution != s.solverSettings.gridResolution) {
+        s.solverSettings = vs;
+        s.solver = makeVelocitySolver(vs);
+    }
+    s.emitters.resize(desc.emitters.size());
+    // Bodies: keep the moving state of bodies whose description kept its place; take the rest
+    // (new bodies, moved or fixed ones) from the description.
+    std::vector<BodyState> bodies;
+    for (std::size_t i = 0; i < desc.bodies.size(); ++i) {
+        const SphereBodyDesc& d = desc.bodies[i];
+        BodyState b = sim::bodyFromDesc(d);
+        if (i < s.bodies.size() && i < old.bodies.size()) {
+            const SphereBodyDesc& o = old.bodies[i];
+            const bool placeKept = o.center == d.center && o.velocity == d.velocity && o.free == d.free &&
+                                   o.temperature == d.temperature;
+            if (placeKept && d.free) {
+                b.position = s.bodies[i].position;
+                b.velocity = s.bodies[i].velocity;
+                b.angularVelocity = s.bodies[i].angularVelocity;
+            }
+            if (placeKept) {
+                b.temperature = s.bodies[i].temperature;
+                if (b.thermalExpansion)
+                    b.density = b.referenceDensity * b.referenceTemperature / std::max(b.temperature, sim::kMinTemperature);
+            }
+        }
+        bodies.push_back(b);
+    }
+    s.bodies = std::move(bodies);
+    s.positionsChanged();
+}
+
+void Simulation::reset() { impl_->restart(); }
+
+const SimulationDesc& Simulation::description() const { return impl_->s.desc; }
+const Vortons& Simulation::vortons() const { return impl_->s.vortons; }
+const Tracers& Simulation::tracers() const { return impl_->s.tracers; }
+const std::vector<BodyState>& Simulation::bodies() const { return impl_->s.bodies; }
+const Diagnostics& Simulation::diagnostics() const { return impl_->s.diag; }
+const UniformGrid<Vec3>& Simulation::velocityGrid() const { return impl_->s.velocityGrid; }
+const UniformGrid<FluidSample>& Simulation::fluidGrid() const { return impl_->s.fluidGrid; }
+
+Vortons& Simulation::mutableVortons() {
+    impl_->s.positionsChanged();
+    return impl_->s.vortons;
+}
+Tracers& Simulation::mutableTracers() { return impl_->s.tracers; }
+std::vector<BodyState>& Simulation::mutableBodies() { return impl_->s.bodies; }
+
+}  // namespace pyro

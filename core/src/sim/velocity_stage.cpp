@@ -1,0 +1,41 @@
+// Velocity stage: vorticity -> velocity on a grid spanning every particle and body ->
+// velocity at each vorton (plus wind). Tracers sample the same grid when they are advected.
+#include <algorithm>
+#include <cmath>
+
+#include "pyrograph/core/parallel.h"
+#include "sim/state.h"
+
+namespace pyro::sim {
+
+void velocityStage(State& s, float /*dt*/) {
+    const GridShape shape = domainGridShape(s);
+    Vortons& v = s.vortons;
+    if (v.size() > 0 && s.solver) {
+        VortonSource src{v.position, v.vorticity, v.radius, v.volume};
+        s.solver->update(src);
+        s.solver->fillGrid(shape, s.velocityGrid);
+    } else {
+        s.velocityGrid.reset(shape, Vec3{});
+    }
+    s.gradientValid = false;
+    s.gridSpacing = shape.spacing.x;
+    const Vec3 wind = s.windAt(s.time);
+    const std::vector<Vec3>& g = s.velocityGrid.values();
+    float gridMax = parallelReduce(
+        g.size(), 0.0f,
+        [&](std::size_t b, std::size_t e) {
+            float m = 0.0f;
+            for (std::size_t i = b; i < e; ++i) m = std::max(m, lengthSquared(g[i] + wind));
+            return m;
+        },
+        [](float a, float b) { return std::max(a, b); }, 4096);
+    s.maxSpeed = std::isfinite(gridMax) ? std::sqrt(gridMax) : 0.0f;
+    if (!std::isfinite(gridMax)) s.warn("velocity: non-finite velocity on the grid");
+    const UniformGrid<Vec3>& grid = s.velocityGrid;
+    parallelFor(v.size(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) v.velocity[i] = grid.sample(v.position[i]) + wind;
+    });
+}
+
+}  // namespace pyro::sim
