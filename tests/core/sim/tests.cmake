@@ -1,1 +1,11 @@
-# tests
+# Simulation tests (owned by the sim work). Each executable states laws the solver obeys.
+set(_sim ${CMAKE_CURRENT_LIST_DIR})
+pyrograph_add_test(NAME sim_pse_diffuses_at_the_parameter_rate SOURCES ${_sim}/test_pse.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_stretching_conserves_total_vorticity SOURCES ${_sim}/test_stretch.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_combustion_follows_its_rate_laws SOURCES ${_sim}/test_combustion.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_hot_fluid_and_heated_bodies_rise SOURCES ${_sim}/test_buoyancy.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_emitters_and_caps_keep_their_counts SOURCES ${_sim}/test_particle_ops.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_results_at_1_and_2_threads_are_bitwise_identical SOURCES ${_sim}/test_threads.cpp
+                   LIBS pyrograph::core LABELS threads)
+pyrograph_add_test(NAME sim_invalid_descriptions_are_refused_naming_the_field SOURCES ${_sim}/test_validation.cpp
+                   LIBS pyrograph::core)

@@ -1,0 +1,45 @@
+// Helpers shared by the simulation tests.
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+#include "pyrograph/core/simulation.h"
+
+namespace simtest {
+
+// Smaller problems in sanitizer / debug builds unless PYROGRAPH_SLOW_TESTS is set.
+inline bool reducedSize() {
+    if (std::getenv("PYROGRAPH_SLOW_TESTS")) return false;
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+    return true;
+#else
+    return false;
+#endif
+}
+
+// A description that runs only the given stages.
+inline pyro::SimulationDesc onlyStages(std::vector<pyro::StageId> stages) {
+    pyro::SimulationDesc d;
+    d.stages = std::move(stages);
+    return d;
+}
+
+// Appends one vorton with the given state.
+inline void addVorton(pyro::Vortons& v, pyro::Vec3 x, float volume, float radius, float temperature,
+                      pyro::Vec3 omega = {}, float fuel = 0, float flame = 0, float smoke = 0, float oxygen = 0) {
+    v.position.push_back(x);
+    v.vorticity.push_back(omega);
+    v.velocity.push_back({});
+    v.radius.push_back(radius);
+    v.volume.push_back(volume);
+    v.temperature.push_back(temperature);
+    v.fuel.push_back(fuel);
+    v.flame.push_back(flame);
+    v.smoke.push_back(smoke);
+    v.oxygen.push_back(oxygen);
+    v.age.push_back(0);
+}
+
+}  // namespace simtest

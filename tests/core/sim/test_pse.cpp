@@ -1,0 +1,117 @@
+// Particle strength exchange diffuses at the rate the parameter says, at any resolution.
+//
+// Law: for dT/dt = kappa lap T, the heat-weighted variance of the temperature excess grows by
+// exactly 2 kappa t along each axis, and total heat is conserved. PSE with the Degond-Mas-Gallic
+// normalisation reproduces this on a lattice to the quadrature error of the kernel's second
+// moment (~1e-3 at eps = h), so 2% is a strict tolerance; without the normalisation the
+// effective diffusivity is off by a resolution-dependent factor.
+#include <QtTest>
+
+#include <cmath>
+
+#include "sim_test_util.h"
+
+using namespace pyro;
+
+namespace {
+
+struct Moments {
+    double heat = 0;
+    double var[3] = {0, 0, 0};
+};
+
+Moments moments(const Vortons& v, float ambient) {
+    Moments m;
+    double mean[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const double q = double(v.volume[i]) * (double(v.temperature[i]) - ambient);
+        m.heat += q;
+        for (int a = 0; a < 3; ++a) mean[a] += q * v.position[i][a];
+    }
+    for (int a = 0; a < 3; ++a) mean[a] /= m.heat;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const double q = double(v.volume[i]) * (double(v.temperature[i]) - ambient);
+        for (int a = 0; a < 3; ++a) {
+            const double d = v.position[i][a] - mean[a];
+            m.var[a] += q * d * d;
+        }
+    }
+    for (int a = 0; a < 3; ++a) m.var[a] /= m.heat;
+    return m;
+}
+
+struct Run {
+    Moments before, after;
+    double time = 0;
+};
+
+// A Gaussian hot spot of width s0 on a cubic lattice of spacing h, diffused until its variance
+// has doubled (2 kappa t = s0^2).
+Run diffuseHotSpot(float h, float s0, float kappa, float halfWidth) {
+    SimulationDesc d = simtest::onlyStages({StageId::Heat});
+    d.fluid.thermalDiffusivity = kappa;
+    d.fluid.ambientTemperature = 300.0f;
+    d.solver.maxVortons = 1000000;
+    Simulation sim(d);
+    Vortons& v = sim.mutableVortons();
+    const int m = int(std::ceil(halfWidth / h));
+    for (int k = -m; k <= m; ++k)
+        for (int j = -m; j <= m; ++j)
+            for (int i = -m; i <= m; ++i) {
+                const Vec3 x{h * i, h * j, h * k};
+                const float T = 300.0f + 50.0f * std::exp(-lengthSquared(x) / (2 * s0 * s0));
+                simtest::addVorton(v, x, h * h * h, h, T);
+            }
+    Run r;
+    r.before = moments(sim.vortons(), 300.0f);
+    const double total = double(s0) * s0 / (2.0 * kappa);
+    const int steps = 20;
+    for (int s = 0; s < steps; ++s) sim.advance(float(total / steps));
+    r.time = sim.diagnostics().time;
+    r.after = moments(sim.vortons(), 300.0f);
+    return r;
+}
+
+}  // namespace
+
+class PseDiffusion : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void heatDiffusionGrowsTheVarianceBy2KappaTPerAxis() {
+        const float h = 0.05f, s0 = 2 * h, kappa = 0.01f;
+        const Run r = diffuseHotSpot(h, s0, kappa, simtest::reducedSize() ? 5.0f * s0 : 6.0f * s0);
+        const double expected = 2.0 * kappa * r.time;
+        for (int a = 0; a < 3; ++a) {
+            const double grown = r.after.var[a] - r.before.var[a];
+            qInfo("axis %d: variance grew %.6g m^2, 2 kappa t = %.6g m^2", a, grown, expected);
+            QVERIFY2(std::fabs(grown - expected) <= 0.02 * expected, "variance growth differs from 2 kappa t by > 2%");
+        }
+    }
+
+    void heatDiffusionConservesTotalHeat() {
+        const float h = 0.05f, s0 = 2 * h;
+        const Run r = diffuseHotSpot(h, s0, 0.01f, 5.0f * s0);
+        const double rel = std::fabs(r.after.heat - r.before.heat) / r.before.heat;
+        qInfo("relative change of total heat: %.3g", rel);
+        // Float temperatures round each update at ~1e-7 T; the pair exchange itself is antisymmetric.
+        QVERIFY(rel <= 1e-4);
+    }
+
+    void effectiveDiffusivityDoesNotDependOnResolution() {
+        const float s0 = 0.1f, kappa = 0.01f;
+        const float width = simtest::reducedSize() ? 4.5f * s0 : 5.5f * s0;
+        double D[2];
+        const float spacings[2] = {s0 / 2.0f, s0 / 3.0f};
+        for (int i = 0; i < 2; ++i) {
+            const Run r = diffuseHotSpot(spacings[i], s0, kappa, width);
+            D[i] = (r.after.var[0] + r.after.var[1] + r.after.var[2] - r.before.var[0] - r.before.var[1] -
+                    r.before.var[2]) / (6.0 * r.time);
+            qInfo("h = %.4f m: effective diffusivity %.6g m^2/s (kappa = %.6g)", spacings[i], D[i], kappa);
+            QVERIFY(std::fabs(D[i] - kappa) <= 0.02 * kappa);
+        }
+        QVERIFY(std::fabs(D[0] - D[1]) <= 0.02 * kappa);
+    }
+};
+
+QTEST_APPLESS_MAIN(PseDiffusion)
+#include "test_pse.moc"
