@@ -1,0 +1,444 @@
+// bench: steady-state step timings per stage, velocity-solver comparison and a STREAM-style
+// triad for the machine's memory bandwidth.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include "cli.h"
+#include "pyrograph/core/parallel.h"
+#include "pyrograph/core/simulation.h"
+#include "pyrograph/core/velocity.h"
+
+namespace pyro::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::ordered_json;
+
+double msSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Counter-based random numbers (SplitMix64 of seed and index): the same for any order.
+std::uint64_t mix(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+float uniform01(std::uint64_t seed, std::uint64_t i, std::uint64_t stream) {
+    return float(mix(seed ^ mix(i * 8 + stream)) >> 40) * (1.0f / 16777216.0f);
+}
+Vec3 unitVector(std::uint64_t seed, std::uint64_t i) {
+    const float z = 2.0f * uniform01(seed, i, 0) - 1.0f;
+    const float a = 6.2831853f * uniform01(seed, i, 1);
+    const float s = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    return {s * std::cos(a), s * std::sin(a), z};
+}
+
+template <class Particles>
+std::size_t bytesPerParticle(const Particles& p) {
+    std::size_t b = 0;
+    p.forEachField([&b](const auto& field) { b += sizeof(typename std::decay_t<decltype(field)>::value_type); });
+    return b;
+}
+
+// Appends copies of existing particles (all fields) until there are `target`.
+template <class Particles>
+void replicate(Particles& p, std::size_t target) {
+    const std::size_t n = p.size();
+    if (n == 0 || target <= n) return;
+    p.forEachField([&](auto& field) {
+        field.resize(target);
+        for (std::size_t i = n; i < target; ++i) field[i] = field[i % n];
+    });
+}
+
+// ---- STREAM triad -----------------------------------------------------------------------
+
+struct Bandwidth {
+    double gbPerS = 0;     // best of the repeats, 10^9 bytes/s
+    double bestMs = 0;
+    std::size_t elements = 0;
+    int repeats = 0;
+};
+
+Bandwidth measureTriad(std::size_t megabytesPerArray, int repeats) {
+    const std::size_t n = std::max<std::size_t>(1, megabytesPerArray * 1024 * 1024 / sizeof(double));
+    std::vector<double> a(n), b(n), c(n);
+    const std::size_t grain = std::max<std::size_t>(4096, n / 256);
+    auto forBlocks = [&](auto&& body) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                          [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
+                          tbb::static_partitioner());
+    };
+    forBlocks([&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+            a[i] = 0.0;
+            b[i] = 1.0 + double(i % 7);
+            c[i] = 2.0 - double(i % 5);
+        }
+    });
+    const double s = 3.0;
+    Bandwidth bw;
+    bw.elements = n;
+    bw.repeats = repeats;
+    bw.bestMs = 1e300;
+    for (int r = 0; r < repeats; ++r) {
+        const auto t0 = Clock::now();
+        forBlocks([&](std::size_t i0, std::size_t i1) {
+            double* __restrict pa = a.data();
+            const double* __restrict pb = b.data();
+            const double* __restrict pc = c.data();
+            for (std::size_t i = i0; i < i1; ++i) pa[i] = pb[i] + s * pc[i];
+        });
+        bw.bestMs = std::min(bw.bestMs, msSince(t0));
+    }
+    // Keep the result observable so the loop cannot be dropped.
+    volatile double sink = a[n / 2];
+    (void)sink;
+    // STREAM counts 3 words per element for the triad (two reads, one write).
+    bw.gbPerS = 3.0 * double(sizeof(double)) * double(n) / (bw.bestMs * 1e-3) / 1e9;
+    return bw;
+}
+
+json bandwidthJson(const Bandwidth& bw) {
+    json j;
+    j["triad_gb_per_s"] = bw.gbPerS;
+    j["best_ms"] = bw.bestMs;
+    j["array_mib"] = double(bw.elements * sizeof(double)) / (1024.0 * 1024.0);
+    j["repeats"] = bw.repeats;
+    return j;
+}
+
+// ---- velocity solvers -------------------------------------------------------------------
+
+struct SyntheticVortons {
+    std::vector<Vec3> position, vorticity;
+    std::vector<float> radius, volume;
+    VortonSource source() const { return {position, vorticity, radius, volume}; }
+};
+
+// N vortons uniformly in a ball of radius 1 m, random vorticity direction and magnitude
+// (0..10 1/s), each representing 1/N of the ball's volume, core radius twice their spacing.
+SyntheticVortons makeBall(std::size_t n, std::uint64_t seed) {
+    SyntheticVortons v;
+    v.position.reserve(n);
+    const float vol = 4.18879020f / float(n);
+    const float sigma = 2.0f * std::cbrt(vol);
+    for (std::uint64_t i = 0; v.position.size() < n; ++i) {
+        Vec3 p{2 * uniform01(seed, i, 2) - 1, 2 * uniform01(seed, i, 3) - 1, 2 * uniform01(seed, i, 4) - 1};
+        if (lengthSquared(p) > 1.0f) continue;
+        v.position.push_back(p);
+        v.vorticity.push_back(unitVector(seed, i) * (10.0f * uniform01(seed, i, 5)));
+        v.radius.push_back(sigma);
+        v.volume.push_back(vol);
+    }
+    return v;
+}
+
+const char* methodName(VelocityMethod m) {
+    switch (m) {
+    case VelocityMethod::Direct: return "direct";
+    case VelocityMethod::Treecode: return "treecode";
+    case VelocityMethod::Poisson: return "poisson";
+    }
+    return "?";
+}
+
+KernelKind parseKernel(const std::string& s) {
+    if (s == "gaussian") return KernelKind::Gaussian;
+    if (s == "winckelmans-leonard" || s == "wl") return KernelKind::WinckelmansLeonard;
+    if (s == "tophat" || s == "top-hat") return KernelKind::TopHat;
+    throw UsageError("--kernel: expected gaussian, winckelmans-leonard or tophat, got '" + s + "'");
+}
+
+json benchVelocity(std::size_t n, int repeats, const VelocitySettings& base, bool print) {
+    const SyntheticVortons v = makeBall(n, 12345);
+    const VortonSource src = v.source();
+    std::vector<Vec3> reference(n), out(n);
+    json j;
+    j["vortons"] = n;
+    j["threads"] = ThreadLimit::available();
+    j["theta"] = base.theta;
+    j["grid_resolution"] = base.gridResolution;
+    j["methods"] = json::object();
+    double directMs = 0;
+    if (print)
+        std::printf("velocity at %zu vortons (ball of radius 1 m), %d threads, best of %d\n", n,
+                    ThreadLimit::available(), repeats);
+    for (VelocityMethod m : {VelocityMethod::Direct, VelocityMethod::Treecode, VelocityMethod::Poisson}) {
+        VelocitySettings s = base;
+        s.method = m;
+        auto solver = makeVelocitySolver(s);
+        std::vector<Vec3>& dst = m == VelocityMethod::Direct ? reference : out;
+        double best = 1e300, bestUpdate = 0;
+        for (int r = 0; r < repeats; ++r) {
+            const auto t0 = Clock::now();
+            solver->update(src);
+            const double tu = msSince(t0);
+            solver->velocityAt(src.position, dst);
+            const double t = msSince(t0);
+            if (t < best) {
+                best = t;
+                bestUpdate = tu;
+            }
+            if (gInterrupted) throw Failure("interrupted");
+        }
+        double err2 = 0, ref2 = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3 d = dst[i] - reference[i];
+            err2 += double(lengthSquared(d));
+            ref2 += double(lengthSquared(reference[i]));
+        }
+        const double rel = ref2 > 0 ? std::sqrt(err2 / ref2) : 0.0;
+        if (m == VelocityMethod::Direct) directMs = best;
+        json mj;
+        mj["ms"] = best;
+        mj["update_ms"] = bestUpdate;
+        mj["rel_l2_error"] = rel;
+        mj["speedup_vs_direct"] = best > 0 ? directMs / best : 0.0;
+        j["methods"][methodName(m)] = mj;
+        if (print)
+            std::printf("  %-9s %10.2f ms  (build %8.2f ms)  rel L2 error %.2e  speed-up %6.1fx\n", methodName(m),
+                        best, bestUpdate, rel, best > 0 ? directMs / best : 0.0);
+    }
+    return j;
+}
+
+}  // namespace
+
+int runBench(int argc, char** argv) {
+    static const CommandSpec spec{
+        "bench",
+        "FILE [--frames N] [--threads T] [--vortons V] [--tracers M] [--json]\n"
+        "       pyrograph-cli bench --velocity [--vortons V] [--threads T] [--json]\n"
+        "       pyrograph-cli bench --bandwidth [--mb MB] [--threads T] [--json]",
+        "Time N steady-state steps of a scene filled to V vortons and M tracers and print\n"
+        "milliseconds per step and per stage; or compare the velocity solvers; or measure memory\n"
+        "bandwidth with a STREAM-style triad.",
+        "Filling: the caps are raised to V and M and emitter rates scaled so the caps would fill in\n"
+        "about a second of simulated time; the scene runs until both counts are reached (at most\n"
+        "--max-fill frames or until they stop growing), then any shortfall is placed directly by\n"
+        "copying existing particles (vorton volumes scaled to keep total circulation).\n"
+        "Then --warmup frames run untimed and N frames are timed.\n"
+        "--json prints {\"ms_per_step\":..,\"vortons\":..,\"tracers\":..,\"threads\":..,\"stages\":{..},..}.\n"
+        "With FILE, --bandwidth also measures the triad in the same run and reports the tracer\n"
+        "passes (advect + tracer_transfer) against the bound of reading and writing every tracer\n"
+        "field once per step.\n"
+        "--velocity times direct summation, the treecode and the Poisson solver on V vortons\n"
+        "(default 16384) in a ball, with the relative L2 error of each against direct summation.",
+        {{"--frames", "N", "timed steps (default 100)"},
+         {"--threads", "T", "worker threads (default: all cores)"},
+         {"--vortons", "V", "vorton count (scene: raise the cap to V and fill)"},
+         {"--tracers", "M", "tracer count (raise the cap to M and fill)"},
+         {"--warmup", "W", "untimed steps after filling (default 10)"},
+         {"--max-fill", "F", "frames allowed for filling (default 400)"},
+         {"--json", "", "print JSON instead of a table"},
+         {"--velocity", "", "velocity-solver benchmark"},
+         {"--theta", "X", "treecode opening angle for --velocity (default 0.5)"},
+         {"--kernel", "K", "gaussian | winckelmans-leonard | tophat (default gaussian)"},
+         {"--grid", "R", "Poisson grid resolution for --velocity (default 32)"},
+         {"--repeat", "R", "repeats for --velocity (default 3) / --bandwidth (default 10)"},
+         {"--bandwidth", "", "STREAM-style triad bandwidth"},
+         {"--mb", "MB", "MiB per triad array (default 128)"}},
+        0,
+        1};
+    Args args(spec, argc, argv, 2);
+    if (args.help()) {
+        std::cout << spec.helpText();
+        return kExitOk;
+    }
+    const std::string cmd = argv[1];
+    const bool velocity = args.has("--velocity") || cmd == "bench-velocity";
+    const bool bandwidth = args.has("--bandwidth") || cmd == "bench-bandwidth";
+    const bool asJson = args.has("--json");
+    const bool sceneMode = !args.positional().empty();
+    if (!sceneMode && !velocity && !bandwidth) throw UsageError("needs FILE, --velocity or --bandwidth");
+    if (sceneMode && velocity) throw UsageError("--velocity uses synthetic vortons: give no FILE");
+    const int threads = int(args.integer("--threads", 1, 1024).value_or(0));
+    ThreadLimit limit(threads);
+    const int usedThreads = ThreadLimit::available();
+
+    std::optional<Bandwidth> bw;
+    if (bandwidth) {
+        const auto mb = std::size_t(args.integer("--mb", 1, 65536).value_or(128));
+        const int reps = int(args.integer("--repeat", 1, 1000).value_or(10));
+        bw = measureTriad(mb, reps);
+    }
+
+    if (!sceneMode) {
+        json j;
+        if (velocity) {
+            VelocitySettings vs;
+            vs.theta = float(args.number("--theta", 0.0, 2.0).value_or(0.5));
+            vs.gridResolution = int(args.integer("--grid", 4, 512).value_or(32));
+            if (auto k = args.value("--kernel")) vs.kernel = parseKernel(*k);
+            const auto n = std::size_t(args.integer("--vortons", 1, 10000000).value_or(16384));
+            const int reps = int(args.integer("--repeat", 1, 1000).value_or(3));
+            j["velocity"] = benchVelocity(n, reps, vs, !asJson);
+        }
+        if (bw) {
+            j["bandwidth"] = bandwidthJson(*bw);
+            j["bandwidth"]["threads"] = usedThreads;
+            if (!asJson)
+                std::printf("triad bandwidth: %.2f GB/s (%d threads, 3 arrays of %.0f MiB, best of %d: %.2f ms)\n",
+                            bw->gbPerS, usedThreads, double(bw->elements * sizeof(double)) / 1048576.0, bw->repeats,
+                            bw->bestMs);
+        }
+        if (asJson) std::cout << j.dump(1) << "\n";
+        return kExitOk;
+    }
+
+    // ---- scene benchmark ----
+    const int frames = int(args.integer("--frames", 1, 10000000).value_or(100));
+    const int warmup = int(args.integer("--warmup", 0, 10000000).value_or(10));
+    const int maxFill = int(args.integer("--max-fill", 0, 10000000).value_or(400));
+    const auto vArg = args.integer("--vortons", 1, 100000000);
+    const auto tArg = args.integer("--tracers", 0, 1000000000);
+
+    LoadedScene s = loadScene(args.positional()[0]);
+    SimulationDesc desc = s.scene.simulation;
+    if (vArg) desc.solver.maxVortons = std::uint32_t(*vArg);
+    if (tArg) desc.solver.maxTracers = std::uint32_t(*tArg);
+    const std::size_t targetV = desc.solver.maxVortons;
+    const std::size_t targetT = desc.solver.maxTracers;
+    // Scale emission so the caps fill in about one simulated second.
+    double sumV = 0, sumT = 0;
+    for (const auto& e : desc.emitters) {
+        sumV += e.vortonRate;
+        sumT += e.tracerRate;
+    }
+    const double fillSeconds = 1.0;
+    const double kV = sumV > 0 ? std::max(1.0, double(targetV) / (sumV * fillSeconds)) : 1.0;
+    const double kT = sumT > 0 ? std::max(1.0, double(targetT) / (sumT * fillSeconds)) : 1.0;
+    for (auto& e : desc.emitters) {
+        e.vortonRate = float(e.vortonRate * kV);
+        e.tracerRate = float(e.tracerRate * kT);
+    }
+
+    Simulation sim(desc);
+    ProgressBar bar("bench " + desc.name, double(maxFill + warmup + frames), !asJson && stderrIsTerminal());
+    int fillFrames = 0, lastGrowth = 0;
+    std::size_t prevV = sim.vortons().size(), prevT = sim.tracers().size();
+    auto reached = [&]() {
+        return sim.vortons().size() * 1000 >= targetV * 995 && sim.tracers().size() * 1000 >= targetT * 995;
+    };
+    while (fillFrames < maxFill && !reached()) {
+        sim.step();
+        ++fillFrames;
+        const std::size_t nv = sim.vortons().size(), nt = sim.tracers().size();
+        if (nv > prevV || nt > prevT) lastGrowth = fillFrames;
+        prevV = std::max(prevV, nv);
+        prevT = std::max(prevT, nt);
+        if (fillFrames - lastGrowth > 60) break;  // counts have stopped growing (lifetimes, bursts)
+        bar.update(double(fillFrames), "filling: " + std::to_string(nv) + " vortons, " + std::to_string(nt) + " tracers");
+        if (gInterrupted) return kExitInterrupted;
+    }
+    // Place any shortfall directly.
+    std::size_t placedV = 0, placedT = 0;
+    {
+        Vortons& v = sim.mutableVortons();
+        const std::size_t n = v.size();
+        if (n > 0 && n < targetV) {
+            replicate(v, targetV);
+            placedV = targetV - n;
+            const float keep = float(double(n) / double(targetV));  // total strength is conserved
+            for (std::size_t i = 0; i < targetV; ++i) {
+                v.volume[i] *= keep;
+                if (i >= n) v.position[i] += unitVector(7, i) * (0.5f * v.radius[i]);
+            }
+        }
+        Tracers& t = sim.mutableTracers();
+        const std::size_t m = t.size();
+        if (m > 0 && m < targetT) {
+            replicate(t, targetT);
+            placedT = targetT - m;
+            for (std::size_t i = m; i < targetT; ++i)
+                t.position[i] += unitVector(11, i) * (0.5f * std::max(t.radius[i], 0.01f));
+        }
+    }
+    for (int w = 0; w < warmup; ++w) {
+        sim.step();
+        bar.update(double(maxFill + w + 1), "warm-up");
+        if (gInterrupted) return kExitInterrupted;
+    }
+    std::array<double, kStageCount> stageSum{};
+    double totalMs = 0, vSum = 0, tSum = 0, subSum = 0;
+    for (int f = 0; f < frames; ++f) {
+        const auto t0 = Clock::now();
+        sim.step();
+        totalMs += msSince(t0);
+        const Diagnostics& d = sim.diagnostics();
+        for (int k = 0; k < kStageCount; ++k) stageSum[std::size_t(k)] += d.stageMs[std::size_t(k)];
+        vSum += double(d.vortons);
+        tSum += double(d.tracers);
+        subSum += d.substeps;
+        bar.update(double(maxFill + warmup + f + 1), "timing");
+        if (gInterrupted) return kExitInterrupted;
+    }
+    bar.finish();
+    const double nF = double(frames);
+    const double msPerStep = totalMs / nF;
+    const std::size_t bpv = bytesPerParticle(sim.vortons()), bpt = bytesPerParticle(sim.tracers());
+    const double tracerPassMs = (stageSum[std::size_t(StageId::Advect)] + stageSum[std::size_t(StageId::TracerTransfer)]) / nF;
+
+    json j;
+    j["scene"] = desc.name;
+    j["ms_per_step"] = msPerStep;
+    j["vortons"] = vSum / nF;
+    j["tracers"] = tSum / nF;
+    j["threads"] = usedThreads;
+    j["frames"] = frames;
+    j["substeps"] = subSum / nF;
+    j["stages"] = json::object();
+    for (StageId id : defaultStages()) j["stages"][stageName(id)] = stageSum[std::size_t(id)] / nF;
+    j["fill"] = {{"frames", fillFrames}, {"placed_vortons", placedV}, {"placed_tracers", placedT}};
+    j["bytes_per_vorton"] = bpv;
+    j["bytes_per_tracer"] = bpt;
+    j["tracer_pass_ms"] = tracerPassMs;
+    j["peak_rss_mb"] = double(peakRssBytes()) / 1048576.0;
+    double boundMs = 0;
+    if (bw) {
+        // Bound: every tracer field read and written once per step at the triad bandwidth.
+        boundMs = tSum / nF * double(bpt) * 2.0 / (bw->gbPerS * 1e9) * 1e3;
+        j["bandwidth"] = bandwidthJson(*bw);
+        j["tracer_bound_ms"] = boundMs;
+        j["tracer_pass_vs_bound"] = boundMs > 0 ? tracerPassMs / boundMs : 0.0;
+    }
+    if (asJson) {
+        std::cout << j.dump(1) << "\n";
+        return kExitOk;
+    }
+    std::printf("bench %s: %.0f vortons, %.0f tracers, %d threads, %d timed steps (%.2f substeps)\n", desc.name.c_str(),
+                vSum / nF, tSum / nF, usedThreads, frames, subSum / nF);
+    std::printf("fill: %d frames, %zu vortons and %zu tracers placed directly\n", fillFrames, placedV, placedT);
+    std::printf("%-16s %10s %7s\n", "stage", "ms", "share");
+    double stagesTotal = 0;
+    for (StageId id : defaultStages()) stagesTotal += stageSum[std::size_t(id)] / nF;
+    for (StageId id : defaultStages()) {
+        const double ms = stageSum[std::size_t(id)] / nF;
+        std::printf("%-16s %10.3f %6.1f%%\n", stageName(id), ms, stagesTotal > 0 ? 100.0 * ms / stagesTotal : 0.0);
+    }
+    std::printf("%-16s %10.3f\n", "ms per step", msPerStep);
+    std::printf("bytes per vorton %zu, per tracer %zu; peak RSS %.1f MiB\n", bpv, bpt,
+                double(peakRssBytes()) / 1048576.0);
+    if (bw)
+        std::printf("tracer passes %.3f ms vs bandwidth bound %.3f ms (triad %.2f GB/s): %.2fx\n", tracerPassMs, boundMs,
+                    bw->gbPerS, boundMs > 0 ? tracerPassMs / boundMs : 0.0);
+    return kExitOk;
+}
+
+}  // namespace pyro::cli
