@@ -16,10 +16,9 @@ public:
     void velocityAt(std::span<const Vec3> points, std::span<Vec3> out) const override {
         if (out.size() != points.size()) throw Error("velocityAt: output size differs from point count");
         dispatchKernel(kernel_, [&](auto k) {
-            using Kern = decltype(k);
             parallelFor(points.size(), [&](std::size_t b, std::size_t e) {
                 for (std::size_t i = b; i < e; ++i)
-                    out[i] = directVelocity<Kern>(packed_, 0, packed_.size(), points[i]);
+                    out[i] = directVelocity(k, packed_, 0, packed_.size(), points[i]);
             }, 16);
         });
     }

@@ -10,16 +10,63 @@ namespace pyro {
 
 using namespace velocity_detail;
 
+namespace velocity_detail {
+
+double GaussianTable::exactQ(double y) {
+    const double c = std::sqrt(2.0 / kPi);
+    if (y < 0.5) {
+        // sqrt(2/pi) * sum_n (-1/2)^n y^n / (n! (2n+3))
+        double term = 1.0, sum = 0.0;
+        for (int n = 0; n < 14; ++n) {
+            sum += term / double(2 * n + 3);
+            term *= -0.5 * y / double(n + 1);
+        }
+        return c * sum;
+    }
+    const double rho = std::sqrt(y);
+    return (std::erf(rho / std::sqrt(2.0)) - c * rho * std::exp(-0.5 * y)) / (y * rho);
+}
+
+double GaussianTable::exactDq(double y) {
+    const double c = std::sqrt(2.0 / kPi);
+    if (y < 0.5) {
+        // d/dy of the series: sqrt(2/pi) * sum_m (-1/2)^(m+1) y^m / (m! (2m+5))
+        double term = -0.5, sum = 0.0;
+        for (int m = 0; m < 14; ++m) {
+            sum += term / double(2 * m + 5);
+            term *= -0.5 * y / double(m + 1);
+        }
+        return c * sum;
+    }
+    // dq/dy = (sqrt(2/pi) exp(-y/2) - 3 q) / (2 y)
+    return (c * std::exp(-0.5 * y) - 3.0 * exactQ(y)) / (2.0 * y);
+}
+
+GaussianTable::GaussianTable() {
+    for (int i = 0; i <= size; ++i) {
+        const double y = double(i) * double(step);
+        q[i] = float(exactQ(y));
+        dq[i] = float(exactDq(y) * double(step));
+    }
+}
+
+const GaussianTable& gaussianTable() {
+    static const GaussianTable table;
+    return table;
+}
+
+}  // namespace velocity_detail
+
 float kernelFactor(KernelKind kind, float rho) {
     if (!(rho > 0.0f)) return 0.0f;
-    return dispatchKernel(kind, [rho](auto k) { return decltype(k)::q(rho * rho) * rho * rho * rho; });
+    return dispatchKernel(kind, [rho](auto k) { return k.q(rho * rho) * rho * rho * rho; });
 }
 
 Vec3 kernelVelocity(KernelKind kind, Vec3 r, Vec3 alpha, float sigma) {
     sigma = std::max(sigma, kMinSigma);
     const float inv = 1.0f / sigma;
     const float rho2 = lengthSquared(r) * inv * inv;
-    const float q = dispatchKernel(kind, [rho2](auto k) { return decltype(k)::q(rho2); });
+    const float q = dispatchKernel(kind, [rho2](auto k) { return k.q(rho2); });
     return cross(alpha, r) * (q * kInv4Pi * inv * inv * inv);
 }
 

@@ -18,34 +18,67 @@ inline constexpr float kInv4Pi = 0.0795774715459476678f;  // 1 / (4 pi)
 inline constexpr double kPi = 3.14159265358979323846;
 
 // Gaussian: zeta = (2 pi)^(-3/2) exp(-rho^2 / 2);  K = erf(rho/sqrt2) - sqrt(2/pi) rho exp(-rho^2/2).
+// q and dq/d(rho^2) are tabulated on [0, farRho2) and read by cubic Hermite interpolation
+// (relative error < 1e-8, far below float round-off): erf and exp per pair would cost ~4x more.
+struct GaussianTable {
+    static constexpr int size = 1024;
+    static constexpr float farRho2 = 36.0f;  // beyond rho = 6, 1 - K < 1e-7: the singular law
+    static constexpr float step = farRho2 / float(size);
+    float q[size + 1];   // q(y_i), y_i = i * step
+    float dq[size + 1];  // dq/dy (y_i) * step
+    GaussianTable();
+    // Exact evaluation in double (used to build the table and by the tests).
+    static double exactQ(double y);
+    static double exactDq(double y);
+};
+const GaussianTable& gaussianTable();
+
 struct GaussianKernel {
     static constexpr KernelKind kind = KernelKind::Gaussian;
-    // Beyond rho = 6 the kernel equals the singular law to float precision (1-K < 1e-7).
-    static constexpr float farRho2 = 36.0f;
-    static float q(float rho2) {
-        constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)
-        if (rho2 >= farRho2) return 1.0f / (rho2 * std::sqrt(rho2));
-        if (rho2 < 0.5f) {
-            // K / rho^3 = sqrt(2/pi) * sum_n (-1/2)^n rho^(2n) / (n! (2n+3)); avoids cancellation.
-            const float x = rho2;
-            return c * (1.0f / 3.0f +
-                        x * (-1.0f / 10.0f +
-                             x * (1.0f / 56.0f + x * (-1.0f / 432.0f + x * (1.0f / 4224.0f + x * (-1.0f / 49920.0f))))));
-        }
-        const float rho = std::sqrt(rho2);
-        const float k = std::erf(rho * 0.707106781186547524f) - c * rho * std::exp(-0.5f * rho2);
-        return k / (rho2 * rho);
+    const GaussianTable* table;
+    GaussianKernel() : table(&gaussianTable()) {}
+    float q(float y) const {
+        if (!(y < GaussianTable::farRho2)) return 1.0f / (y * std::sqrt(y));
+        const float u = y * (1.0f / GaussianTable::step);
+        const int i = int(u);
+        const float t = u - float(i);
+        const float t2 = t * t, t3 = t2 * t;
+        const float h00 = 2.0f * t3 - 3.0f * t2 + 1.0f, h10 = t3 - 2.0f * t2 + t;
+        const float h01 = -2.0f * t3 + 3.0f * t2, h11 = t3 - t2;
+        return h00 * table->q[i] + h10 * table->dq[i] + h01 * table->q[i + 1] + h11 * table->dq[i + 1];
+    }
+    // dq / d(rho^2).
+    float dq(float y) const {
+        if (!(y < GaussianTable::farRho2)) return -1.5f / (y * y * std::sqrt(y));
+        const float u = y * (1.0f / GaussianTable::step);
+        const int i = int(u);
+        const float t = u - float(i);
+        const float t2 = t * t;
+        const float d00 = 6.0f * t2 - 6.0f * t, d10 = 3.0f * t2 - 4.0f * t + 1.0f;
+        const float d01 = -6.0f * t2 + 6.0f * t, d11 = 3.0f * t2 - 2.0f * t;
+        return (d00 * table->q[i] + d10 * table->dq[i] + d01 * table->q[i + 1] + d11 * table->dq[i + 1]) *
+               (1.0f / GaussianTable::step);
+    }
+    // d^2 q / d(rho^2)^2 (second derivative of the interpolant: used only for corrections).
+    float d2q(float y) const {
+        if (!(y < GaussianTable::farRho2)) return 3.75f / (y * y * y * std::sqrt(y));
+        const float u = y * (1.0f / GaussianTable::step);
+        const int i = int(u);
+        const float t = u - float(i);
+        const float e00 = 12.0f * t - 6.0f, e10 = 6.0f * t - 4.0f;
+        const float e01 = -12.0f * t + 6.0f, e11 = 6.0f * t - 2.0f;
+        constexpr float inv = 1.0f / (GaussianTable::step * GaussianTable::step);
+        return (e00 * table->q[i] + e10 * table->dq[i] + e01 * table->q[i + 1] + e11 * table->dq[i + 1]) * inv;
     }
     // g(rho) = erf(rho / sqrt2) / rho.
-    static float g(float rho2) {
-        constexpr float c = 0.797884560802865356f;
-        if (rho2 >= farRho2) return 1.0f / std::sqrt(rho2);
-        if (rho2 < 0.5f) {
+    float g(float y) const {
+        constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)
+        if (!(y < GaussianTable::farRho2)) return 1.0f / std::sqrt(y);
+        if (y < 0.5f) {
             // erf(rho/sqrt2)/rho = sqrt(2/pi) * sum_n (-1/2)^n rho^(2n) / (n! (2n+1)).
-            const float x = rho2;
-            return c * (1.0f + x * (-1.0f / 6.0f + x * (1.0f / 40.0f + x * (-1.0f / 336.0f + x * (1.0f / 3456.0f)))));
+            return c * (1.0f + y * (-1.0f / 6.0f + y * (1.0f / 40.0f + y * (-1.0f / 336.0f + y * (1.0f / 3456.0f)))));
         }
-        const float rho = std::sqrt(rho2);
+        const float rho = std::sqrt(y);
         return std::erf(rho * 0.707106781186547524f) / rho;
     }
 };
@@ -54,13 +87,21 @@ struct GaussianKernel {
 // K = rho^3 (rho^2 + 5/2) / (rho^2 + 1)^(5/2);  g = (rho^2 + 3/2) / (rho^2 + 1)^(3/2).
 struct WinckelmansLeonardKernel {
     static constexpr KernelKind kind = KernelKind::WinckelmansLeonard;
-    static float q(float rho2) {
-        const float t = 1.0f / (rho2 + 1.0f);
-        return (rho2 + 2.5f) * t * t * std::sqrt(t);
+    float q(float y) const {
+        const float t = 1.0f / (y + 1.0f);
+        return (y + 2.5f) * t * t * std::sqrt(t);
     }
-    static float g(float rho2) {
-        const float t = 1.0f / (rho2 + 1.0f);
-        return (rho2 + 1.5f) * t * std::sqrt(t);
+    float dq(float y) const {
+        const float t = 1.0f / (y + 1.0f);
+        return -1.5f * (y + 3.5f) * t * t * t * std::sqrt(t);
+    }
+    float d2q(float y) const {
+        const float t = 1.0f / (y + 1.0f);
+        return 3.75f * (y + 4.5f) * t * t * t * t * std::sqrt(t);
+    }
+    float g(float y) const {
+        const float t = 1.0f / (y + 1.0f);
+        return (y + 1.5f) * t * std::sqrt(t);
     }
 };
 
@@ -69,11 +110,13 @@ struct WinckelmansLeonardKernel {
 // g = (3 - rho^2)/2 inside, 1/rho outside.
 struct TopHatKernel {
     static constexpr KernelKind kind = KernelKind::TopHat;
-    static float q(float rho2) { return rho2 < 1.0f ? 1.0f : 1.0f / (rho2 * std::sqrt(rho2)); }
-    static float g(float rho2) { return rho2 < 1.0f ? 0.5f * (3.0f - rho2) : 1.0f / std::sqrt(rho2); }
+    float q(float y) const { return y < 1.0f ? 1.0f : 1.0f / (y * std::sqrt(y)); }
+    float dq(float y) const { return y < 1.0f ? 0.0f : -1.5f / (y * y * std::sqrt(y)); }
+    float d2q(float y) const { return y < 1.0f ? 0.0f : 3.75f / (y * y * y * std::sqrt(y)); }
+    float g(float y) const { return y < 1.0f ? 0.5f * (3.0f - y) : 1.0f / std::sqrt(y); }
 };
 
-// Calls f(KernelTag{}) with the kernel type chosen at run time.
+// Calls f(kernel) with the kernel type chosen at run time.
 template <class F>
 decltype(auto) dispatchKernel(KernelKind kind, F&& f) {
     switch (kind) {

@@ -33,7 +33,7 @@ std::vector<std::uint32_t> finiteVortons(const VortonSource& src);
 
 // Velocity at x from vortons [begin, end) by direct summation with kernel Kern (m/s).
 template <class Kern>
-inline Vec3 directVelocity(const PackedVortons& v, std::size_t begin, std::size_t end, Vec3 x) {
+inline Vec3 directVelocity(const Kern& kern, const PackedVortons& v, std::size_t begin, std::size_t end, Vec3 x) {
     float ux = 0.0f, uy = 0.0f, uz = 0.0f;
     const float* px = v.px.data();
     const float* py = v.py.data();
@@ -46,7 +46,7 @@ inline Vec3 directVelocity(const PackedVortons& v, std::size_t begin, std::size_
     for (std::size_t j = begin; j < end; ++j) {
         const float rx = x.x - px[j], ry = x.y - py[j], rz = x.z - pz[j];
         const float r2 = rx * rx + ry * ry + rz * rz;
-        const float s = Kern::q(r2 * is2[j]) * cf[j];
+        const float s = kern.q(r2 * is2[j]) * cf[j];
         ux += s * (ay[j] * rz - az[j] * ry);
         uy += s * (az[j] * rx - ax[j] * rz);
         uz += s * (ax[j] * ry - ay[j] * rx);
@@ -56,13 +56,13 @@ inline Vec3 directVelocity(const PackedVortons& v, std::size_t begin, std::size_
 
 // Vector potential psi at x from vortons [begin, end) (m^2/s): psi = sum alpha g(rho)/(4 pi sigma).
 template <class Kern>
-inline Vec3 directPotential(const PackedVortons& v, std::size_t begin, std::size_t end, Vec3 x) {
+inline Vec3 directPotential(const Kern& kern, const PackedVortons& v, std::size_t begin, std::size_t end, Vec3 x) {
     float sx = 0.0f, sy = 0.0f, sz = 0.0f;
     for (std::size_t j = begin; j < end; ++j) {
         const float rx = x.x - v.px[j], ry = x.y - v.py[j], rz = x.z - v.pz[j];
         const float r2 = rx * rx + ry * ry + rz * rz;
         const float invS = 1.0f / v.sigma[j];
-        const float s = Kern::g(r2 * v.invSigma2[j]) * kInv4Pi * invS;
+        const float s = kern.g(r2 * v.invSigma2[j]) * kInv4Pi * invS;
         sx += s * v.ax[j];
         sy += s * v.ay[j];
         sz += s * v.az[j];
@@ -82,8 +82,12 @@ public:
         float invSigma2;    // monopole core: 1/sigma_eff^2
         float coef;         // 1/(4 pi sigma_eff^3)
         float invSigma;     // 1/sigma_eff
+        float coef2;        // 1/(4 pi sigma_eff^5): scales dq/d(rho^2) into dF/d(r^2)
         float m[9];         // first moment M_jk = sum (x_i - c)_j alpha_k, m^4/s
         float vx, vy, vz;   // axial vector of M: v_m = eps_mnk M_nk
+        float coef3;        // 1/(4 pi sigma_eff^7): scales d2q/d(rho^2)^2 into F''
+        float q[18];        // second moment Q_jlk = sum d_j d_l alpha_k, (j<=l) pairs xx,xy,xz,yy,yz,zz; m^5/s
+        float tx, ty, tz;   // trace tr_k = sum |d|^2 alpha_k
         std::uint32_t begin, end;  // vorton range
         std::uint32_t next;        // index of the next node after this subtree
         std::uint32_t leaf;        // 1 for a leaf
@@ -101,8 +105,8 @@ public:
     bool empty() const { return sorted_.size() == 0; }
 
 private:
-    template <class Kern> Vec3 velocityT(Vec3 x) const;
-    template <class Kern> Vec3 potentialT(Vec3 x) const;
+    template <class Kern> Vec3 velocityT(const Kern& kern, Vec3 x) const;
+    template <class Kern> Vec3 potentialT(const Kern& kern, Vec3 x) const;
 
     KernelKind kernel_ = KernelKind::Gaussian;
     PackedVortons sorted_;

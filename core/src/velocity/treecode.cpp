@@ -5,10 +5,15 @@
 // with R = x - c and d_i = x_i - c:
 //     u ~= grad G(R) x A  -  eps_mnk (d_n d_j G)(R) M_jk,   A = sum alpha_i,  M_jk = sum d_ij alpha_ik.
 // With signed vector strengths the first moment M does not vanish about any centre, so the
-// dipole term is kept: the error then falls as (size/distance)^2. The monopole uses the
-// regularised kernel with the cluster's strength-weighted core radius.
+// dipole term is kept: the error then falls as (size/distance)^2. Both terms use the
+// regularised kernel G_sigma with the cluster's strength-weighted core radius, whose Taylor
+// series converges for |d_i| < |R| like the singular one's, so a cluster may be used near
+// (even around) a target as long as the opening-angle test passes. Where core radii in a
+// cluster differ, or the kernel has a kink (top-hat), the cluster is only used once the
+// target is clear of every core, where all kernels agree with the singular law.
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cmath>
 #include <limits>
 
@@ -33,17 +38,13 @@ std::uint64_t spreadBits(std::uint64_t v) {
     return v;
 }
 
-// How far (in core radii) a target must be from a cluster's vortons before their kernels
-// are replaced by the singular law: beyond it the smoothing changes velocity by < ~1e-5
-// (Gaussian) or is exactly singular (top-hat). The WL kernel's algebraic tail (1 - K ~
-// 15/(8 rho^4)) is covered by the regularised monopole.
-float coreClearance(KernelKind k) {
-    switch (k) {
-        case KernelKind::TopHat: return 1.0f;
-        case KernelKind::WinckelmansLeonard: return 5.0f;
-        case KernelKind::Gaussian:
-        default: return 5.0f;
-    }
+// Distance (in core radii) a target must keep from a cluster's vortons before the cluster's
+// expansion may replace them, when one core radius cannot stand for all: beyond 5 sigma the
+// Gaussian kernel is the singular law to 1e-5 and WL to 3e-3 (covered by the regularised
+// monopole); the top-hat is exactly singular outside one radius.
+float coreClearance(KernelKind k, float sigmaMin, float sigmaMax) {
+    if (k == KernelKind::TopHat) return 1.0f;
+    return sigmaMax - sigmaMin > 0.02f * sigmaMin ? 4.0f : 0.0f;
 }
 
 }  // namespace
@@ -120,14 +121,13 @@ void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, in
     makeNode(makeNode, 0, std::uint32_t(n));
 
     // 3. Node data from each node's vorton range, all nodes in parallel (double sums).
-    const float clearance = coreClearance(kernel);
     const PackedVortons& v = sorted_;
     parallelFor(nodes_.size(), [&](std::size_t b, std::size_t e) {
         for (std::size_t id = b; id < e; ++id) {
             Node& nd = nodes_[id];
             double w = 0, wx = 0, wy = 0, wz = 0, gx = 0, gy = 0, gz = 0, ws = 0;
             double sx = 0, sy = 0, sz = 0;
-            float sigmaMax = 0.0f;
+            float sigmaMax = 0.0f, sigmaMin = std::numeric_limits<float>::max();
             for (std::uint32_t i = nd.begin; i < nd.end; ++i) {
                 const double a = std::sqrt(double(v.ax[i]) * v.ax[i] + double(v.ay[i]) * v.ay[i] + double(v.az[i]) * v.az[i]);
                 w += a;
@@ -142,6 +142,7 @@ void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, in
                 sy += v.ay[i];
                 sz += v.az[i];
                 sigmaMax = std::max(sigmaMax, v.sigma[i]);
+                sigmaMin = std::min(sigmaMin, v.sigma[i]);
             }
             const double count = double(nd.end - nd.begin);
             double cx, cy, cz, sigmaEff;
@@ -153,13 +154,19 @@ void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, in
                 sigmaEff = sigmaMax;
             }
             double m[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+            double q2[18] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
             double r2max = 0;
+            Box tight;
             for (std::uint32_t i = nd.begin; i < nd.end; ++i) {
                 const double d[3] = {v.px[i] - cx, v.py[i] - cy, v.pz[i] - cz};
                 const double a[3] = {v.ax[i], v.ay[i], v.az[i]};
                 for (int j = 0; j < 3; ++j)
                     for (int k = 0; k < 3; ++k) m[3 * j + k] += d[j] * a[k];
+                const double dd[6] = {d[0] * d[0], d[0] * d[1], d[0] * d[2], d[1] * d[1], d[1] * d[2], d[2] * d[2]};
+                for (int p = 0; p < 6; ++p)
+                    for (int k = 0; k < 3; ++k) q2[3 * p + k] += dd[p] * a[k];
                 r2max = std::max(r2max, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                tight.include(Vec3{v.px[i], v.py[i], v.pz[i]});
             }
             const float radius = float(std::sqrt(r2max));
             nd.cx = float(cx); nd.cy = float(cy); nd.cz = float(cz);
@@ -168,22 +175,69 @@ void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, in
             nd.invSigma2 = 1.0f / (se * se);
             nd.coef = kInv4Pi / (se * se * se);
             nd.invSigma = 1.0f / se;
+            nd.coef2 = nd.coef * nd.invSigma2;
             for (int j = 0; j < 9; ++j) nd.m[j] = float(m[j]);
+            for (int j = 0; j < 18; ++j) nd.q[j] = float(q2[j]);
+            nd.tx = float(q2[0] + q2[9] + q2[15]);
+            nd.ty = float(q2[1] + q2[10] + q2[16]);
+            nd.tz = float(q2[2] + q2[11] + q2[17]);
+            nd.coef3 = nd.coef2 * nd.invSigma2;
             nd.vx = float(m[5] - m[7]);  // M_yz - M_zy
             nd.vy = float(m[6] - m[2]);  // M_zx - M_xz
             nd.vz = float(m[1] - m[3]);  // M_xy - M_yx
             if (theta <= 0.0f) {
                 nd.accept2 = std::numeric_limits<float>::infinity();
             } else {
-                const float dist = std::max(radius / theta, radius + clearance * sigmaMax);
+                const float clearance = coreClearance(kernel, sigmaMin, sigmaMax);
+                // Barnes-Hut opening angle: cluster size / distance < theta, the size being the
+                // longest side of the cluster's tight bounding box; never inside the sphere
+                // around c that holds the cluster, where the expansion diverges.
+                const Vec3 ext = tight.extent();
+                const float side = std::max({ext.x, ext.y, ext.z});
+                const float dist = std::max({side / theta, 1.01f * radius, radius + clearance * sigmaMax});
                 nd.accept2 = dist * dist;
             }
         }
     }, 64);
 }
 
+// Far-field velocity of cluster nd at offset R = (rx, ry, rz) from its centre, added to u.
 template <class Kern>
-Vec3 Treecode::velocityT(Vec3 x) const {
+inline void addFarVelocity(const Kern& kern, const Treecode::Node& nd, float rx, float ry, float rz, float r2,
+                           float& ux, float& uy, float& uz) {
+    // u ~= F (A x R) + F v + 2 F' (R x w),  F = K/(4 pi r^3) of the cluster core,
+    // F' = dF/d(r^2), w = M^T R, v the axial vector of M.
+    const float y = r2 * nd.invSigma2;
+    const float f = kern.q(y) * nd.coef;
+    const float f2 = 2.0f * kern.dq(y) * nd.coef2;
+    const float wx = nd.m[0] * rx + nd.m[3] * ry + nd.m[6] * rz;
+    const float wy = nd.m[1] * rx + nd.m[4] * ry + nd.m[7] * rz;
+    const float wz = nd.m[2] * rx + nd.m[5] * ry + nd.m[8] * rz;
+    ux += f * (nd.ay * rz - nd.az * ry + nd.vx) + f2 * (ry * wz - rz * wy);
+    uy += f * (nd.az * rx - nd.ax * rz + nd.vy) + f2 * (rz * wx - rx * wz);
+    uz += f * (nd.ax * ry - nd.ay * rx + nd.vz) + f2 * (rx * wy - ry * wx);
+    // Quadrupole: -2F' axial(P) - F' (R x tr) - 2F'' (R x S), P_nk = sum_l Q_nlk R_l,
+    // S_k = sum_n R_n P_nk.
+    const float* Q = nd.q;
+    float P[9];
+    for (int k = 0; k < 3; ++k) {
+        P[0 + k] = Q[0 + k] * rx + Q[3 + k] * ry + Q[6 + k] * rz;    // n = x: Q_xx, Q_xy, Q_xz
+        P[3 + k] = Q[3 + k] * rx + Q[9 + k] * ry + Q[12 + k] * rz;   // n = y: Q_yx, Q_yy, Q_yz
+        P[6 + k] = Q[6 + k] * rx + Q[12 + k] * ry + Q[15 + k] * rz;  // n = z: Q_zx, Q_zy, Q_zz
+    }
+    const float Sx = rx * P[0] + ry * P[3] + rz * P[6];
+    const float Sy = rx * P[1] + ry * P[4] + rz * P[7];
+    const float Sz = rx * P[2] + ry * P[5] + rz * P[8];
+    const float f1 = 0.5f * f2;  // F'
+    const float f3 = 2.0f * kern.d2q(y) * nd.coef3;  // 2 F''
+    const float ax = P[5] - P[7], ay = P[6] - P[2], az = P[1] - P[3];
+    ux -= 2.0f * f1 * ax + f1 * (ry * nd.tz - rz * nd.ty) + f3 * (ry * Sz - rz * Sy);
+    uy -= 2.0f * f1 * ay + f1 * (rz * nd.tx - rx * nd.tz) + f3 * (rz * Sx - rx * Sz);
+    uz -= 2.0f * f1 * az + f1 * (rx * nd.ty - ry * nd.tx) + f3 * (rx * Sy - ry * Sx);
+}
+
+template <class Kern>
+Vec3 Treecode::velocityT(const Kern& kern, Vec3 x) const {
     float ux = 0.0f, uy = 0.0f, uz = 0.0f;
     const Node* nodes = nodes_.data();
     const std::uint32_t count = std::uint32_t(nodes_.size());
@@ -193,23 +247,10 @@ Vec3 Treecode::velocityT(Vec3 x) const {
         const float rx = x.x - nd.cx, ry = x.y - nd.cy, rz = x.z - nd.cz;
         const float r2 = rx * rx + ry * ry + rz * rz;
         if (r2 > nd.accept2) {
-            // Monopole, regularised with the cluster core.
-            const float s = Kern::q(r2 * nd.invSigma2) * nd.coef;
-            ux += s * (nd.ay * rz - nd.az * ry);
-            uy += s * (nd.az * rx - nd.ax * rz);
-            uz += s * (nd.ax * ry - nd.ay * rx);
-            // Dipole: -(3 R x w - r^2 v) / (4 pi r^5), w = M^T R.
-            const float invR2 = 1.0f / r2;
-            const float invR5 = invR2 * invR2 * std::sqrt(invR2) * kInv4Pi;
-            const float wx = nd.m[0] * rx + nd.m[3] * ry + nd.m[6] * rz;
-            const float wy = nd.m[1] * rx + nd.m[4] * ry + nd.m[7] * rz;
-            const float wz = nd.m[2] * rx + nd.m[5] * ry + nd.m[8] * rz;
-            ux -= invR5 * (3.0f * (ry * wz - rz * wy) - r2 * nd.vx);
-            uy -= invR5 * (3.0f * (rz * wx - rx * wz) - r2 * nd.vy);
-            uz -= invR5 * (3.0f * (rx * wy - ry * wx) - r2 * nd.vz);
+            addFarVelocity(kern, nd, rx, ry, rz, r2, ux, uy, uz);
             i = nd.next;
         } else if (nd.leaf) {
-            const Vec3 u = directVelocity<Kern>(sorted_, nd.begin, nd.end, x);
+            const Vec3 u = directVelocity(kern, sorted_, nd.begin, nd.end, x);
             ux += u.x;
             uy += u.y;
             uz += u.z;
@@ -222,7 +263,7 @@ Vec3 Treecode::velocityT(Vec3 x) const {
 }
 
 template <class Kern>
-Vec3 Treecode::potentialT(Vec3 x) const {
+Vec3 Treecode::potentialT(const Kern& kern, Vec3 x) const {
     float sx = 0.0f, sy = 0.0f, sz = 0.0f;
     const std::uint32_t count = std::uint32_t(nodes_.size());
     std::uint32_t i = 0;
@@ -231,19 +272,27 @@ Vec3 Treecode::potentialT(Vec3 x) const {
         const float rx = x.x - nd.cx, ry = x.y - nd.cy, rz = x.z - nd.cz;
         const float r2 = rx * rx + ry * ry + rz * rz;
         if (r2 > nd.accept2) {
-            // psi ~= A G(R) + M^T R / (4 pi r^3).
-            const float g = Kern::g(r2 * nd.invSigma2) * nd.invSigma * kInv4Pi;
-            const float invR2 = 1.0f / r2;
-            const float invR3 = invR2 * std::sqrt(invR2) * kInv4Pi;
+            // psi ~= A G_sigma(R) + F w,  w = M^T R.
+            const float y = r2 * nd.invSigma2;
+            const float g = kern.g(y) * nd.invSigma * kInv4Pi;
+            const float f = kern.q(y) * nd.coef;
             const float wx = nd.m[0] * rx + nd.m[3] * ry + nd.m[6] * rz;
             const float wy = nd.m[1] * rx + nd.m[4] * ry + nd.m[7] * rz;
             const float wz = nd.m[2] * rx + nd.m[5] * ry + nd.m[8] * rz;
-            sx += g * nd.ax + invR3 * wx;
-            sy += g * nd.ay + invR3 * wy;
-            sz += g * nd.az + invR3 * wz;
+            // Quadrupole: -F tr/2 - F' S, S_k = sum_jl R_j R_l Q_jlk.
+            const float* Q = nd.q;
+            const float xx = rx * rx, xy = 2.0f * rx * ry, xz = 2.0f * rx * rz, yy = ry * ry, yz = 2.0f * ry * rz,
+                        zz = rz * rz;
+            const float Sx = xx * Q[0] + xy * Q[3] + xz * Q[6] + yy * Q[9] + yz * Q[12] + zz * Q[15];
+            const float Sy = xx * Q[1] + xy * Q[4] + xz * Q[7] + yy * Q[10] + yz * Q[13] + zz * Q[16];
+            const float Sz = xx * Q[2] + xy * Q[5] + xz * Q[8] + yy * Q[11] + yz * Q[14] + zz * Q[17];
+            const float f1 = kern.dq(y) * nd.coef2;
+            sx += g * nd.ax + f * (wx - 0.5f * nd.tx) - f1 * Sx;
+            sy += g * nd.ay + f * (wy - 0.5f * nd.ty) - f1 * Sy;
+            sz += g * nd.az + f * (wz - 0.5f * nd.tz) - f1 * Sz;
             i = nd.next;
         } else if (nd.leaf) {
-            const Vec3 p = directPotential<Kern>(sorted_, nd.begin, nd.end, x);
+            const Vec3 p = directPotential(kern, sorted_, nd.begin, nd.end, x);
             sx += p.x;
             sy += p.y;
             sz += p.z;
@@ -256,19 +305,22 @@ Vec3 Treecode::potentialT(Vec3 x) const {
 }
 
 Vec3 Treecode::velocity(Vec3 x) const {
-    return dispatchKernel(kernel_, [&](auto k) { return velocityT<decltype(k)>(x); });
+    return dispatchKernel(kernel_, [&](auto k) { return velocityT(k, x); });
 }
 
 Vec3 Treecode::potential(Vec3 x) const {
-    return dispatchKernel(kernel_, [&](auto k) { return potentialT<decltype(k)>(x); });
+    return dispatchKernel(kernel_, [&](auto k) { return potentialT(k, x); });
 }
 
 void Treecode::velocities(std::span<const Vec3> points, std::span<Vec3> out) const {
     if (out.size() != points.size()) throw Error("velocityAt: output size differs from point count");
+    if (nodes_.empty()) {
+        std::fill(out.begin(), out.end(), Vec3{});
+        return;
+    }
     dispatchKernel(kernel_, [&](auto k) {
-        using Kern = decltype(k);
         parallelFor(points.size(), [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) out[i] = velocityT<Kern>(points[i]);
+            for (std::size_t i = b; i < e; ++i) out[i] = velocityT(k, points[i]);
         }, 64);
     });
 }

@@ -1,0 +1,141 @@
+// Kernel laws: far field equals the singular Biot-Savart law; a thin ring moves at Kelvin's
+// speed with the kernel's own constant C.
+#include <QtTest/QtTest>
+
+#include <cmath>
+#include <vector>
+
+#include "pyrograph/core/velocity.h"
+#include "vorton_sets.h"
+
+using namespace pyro;
+
+namespace {
+
+const KernelKind kAllKernels[] = {KernelKind::Gaussian, KernelKind::WinckelmansLeonard, KernelKind::TopHat};
+
+const char* kernelName(KernelKind k) {
+    switch (k) {
+        case KernelKind::Gaussian: return "Gaussian";
+        case KernelKind::WinckelmansLeonard: return "Winckelmans-Leonard";
+        case KernelKind::TopHat: return "top-hat";
+    }
+    return "?";
+}
+
+// Singular Biot-Savart velocity of a point vortex, in double: alpha x r / (4 pi |r|^3).
+Vec3 singular(Vec3 r, Vec3 alpha) {
+    const double r2 = double(r.x) * r.x + double(r.y) * r.y + double(r.z) * r.z;
+    const double f = 1.0 / (4.0 * M_PI * r2 * std::sqrt(r2));
+    const Vec3 c = cross(alpha, r);
+    return {float(c.x * f), float(c.y * f), float(c.z * f)};
+}
+
+// Theory bound on |1 - K(rho)| far from the core (leading asymptotic term of each kernel).
+double farFieldBound(KernelKind k, double rho) {
+    switch (k) {
+        case KernelKind::Gaussian:
+            // 1 - K = erfc(rho/sqrt2) + sqrt(2/pi) rho exp(-rho^2/2)
+            return std::erfc(rho / std::sqrt(2.0)) + std::sqrt(2.0 / M_PI) * rho * std::exp(-0.5 * rho * rho);
+        case KernelKind::WinckelmansLeonard: return 15.0 / (8.0 * rho * rho * rho * rho);
+        case KernelKind::TopHat: return 0.0;  // exactly singular outside the core
+    }
+    return 0.0;
+}
+
+}  // namespace
+
+class KernelTest : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void theKernelFarFieldEqualsTheSingularBiotSavartLaw() {
+        const float sigma = 0.05f;
+        const Vec3 alpha{0.3f, -1.2f, 0.7f};
+        // Float round-off of the evaluation, relative.
+        const double roundOff = 2e-6;
+        for (KernelKind k : kAllKernels) {
+            for (double rho : {8.0, 20.0, 60.0}) {
+                const Vec3 dir = normalized(Vec3{0.48f, -0.6f, 0.64f});
+                const Vec3 r = dir * float(rho * sigma);
+                const Vec3 u = kernelVelocity(k, r, alpha, sigma);
+                const Vec3 s = singular(r, alpha);
+                const double rel = length(u - s) / length(s);
+                const double bound = farFieldBound(k, rho) + roundOff;
+                QVERIFY2(rel <= bound, qPrintable(QString("%1 at rho=%2: relative difference %3 > %4")
+                                                      .arg(kernelName(k)).arg(rho).arg(rel).arg(bound)));
+                QVERIFY(std::abs(kernelFactor(k, float(rho)) - 1.0) <= bound);
+            }
+        }
+        // The top-hat is exactly the singular law anywhere outside its core.
+        for (double rho : {1.0001, 1.5, 3.0}) {
+            const Vec3 r = Vec3{0.0f, 0.6f, 0.8f} * float(rho * sigma);
+            const double rel = length(kernelVelocity(KernelKind::TopHat, r, alpha, sigma) - singular(r, alpha)) /
+                               length(singular(r, alpha));
+            QVERIFY2(rel <= roundOff, qPrintable(QString("top-hat at rho=%1: %2").arg(rho).arg(rel)));
+        }
+        // ...and solid-body rotation inside it: u = alpha x r / (4 pi sigma^3).
+        const Vec3 rin{0.01f, -0.02f, 0.015f};
+        const Vec3 solid = cross(alpha, rin) * float(1.0 / (4.0 * M_PI * sigma * sigma * sigma));
+        QVERIFY(length(kernelVelocity(KernelKind::TopHat, rin, alpha, sigma) - solid) <= 1e-5 * length(solid));
+    }
+
+    void theSmoothKernelsAreFiniteAndVanishAtTheCentre() {
+        const Vec3 alpha{1, 2, 3};
+        for (KernelKind k : kAllKernels) {
+            QCOMPARE(kernelVelocity(k, Vec3{}, alpha, 0.1f), Vec3{});
+            // Near the centre the velocity grows linearly (solid-body), so it stays bounded.
+            const Vec3 u = kernelVelocity(k, Vec3{1e-6f, 0, 0}, alpha, 0.1f);
+            QVERIFY(isFinite(u));
+            QVERIFY(length(u) < 1e-2f);
+        }
+    }
+
+    void aThinVortexRingMovesAtKelvinsSpeed_data() {
+        QTest::addColumn<int>("kernel");
+        QTest::addColumn<double>("radiusOverSigma");
+        QTest::newRow("Gaussian R/sigma=10") << int(KernelKind::Gaussian) << 10.0;
+        QTest::newRow("Gaussian R/sigma=40") << int(KernelKind::Gaussian) << 40.0;
+        QTest::newRow("WL R/sigma=10") << int(KernelKind::WinckelmansLeonard) << 10.0;
+        QTest::newRow("WL R/sigma=40") << int(KernelKind::WinckelmansLeonard) << 40.0;
+        QTest::newRow("top-hat R/sigma=10") << int(KernelKind::TopHat) << 10.0;
+        QTest::newRow("top-hat R/sigma=40") << int(KernelKind::TopHat) << 40.0;
+    }
+    void aThinVortexRingMovesAtKelvinsSpeed() {
+        QFETCH(int, kernel);
+        QFETCH(double, radiusOverSigma);
+        const KernelKind k = KernelKind(kernel);
+        const float R = 0.5f, gamma = 0.2f;
+        const float sigma = float(R / radiusOverSigma);
+        // Eight particles per core radius along the ring: the discrete ring's speed differs
+        // from the continuous line's by far less than the tolerance for these smooth kernels.
+        const int n = int(std::ceil(2.0 * M_PI * R / (sigma / 8.0)));
+        const pyrotest::VortonSet ring = pyrotest::ring(n, R, sigma, gamma);
+        for (VelocityMethod m : {VelocityMethod::Direct, VelocityMethod::Treecode}) {
+            VelocitySettings s;
+            s.method = m;
+            s.kernel = k;
+            s.theta = 0.25f;
+            auto solver = makeVelocitySolver(s);
+            solver->update(ring.source());
+            std::vector<Vec3> u(ring.size());
+            solver->velocityAt(ring.position, u);
+            double uz = 0, ur = 0;
+            for (std::size_t i = 0; i < u.size(); ++i) {
+                uz += u[i].z;
+                ur += dot(u[i], normalized(ring.position[i]));
+            }
+            uz /= double(u.size());
+            ur /= double(u.size());
+            const double kelvin = gamma / (4.0 * M_PI * R) * (std::log(8.0 * R / sigma) - kernelRingConstant(k));
+            const double rel = std::abs(uz - kelvin) / kelvin;
+            QVERIFY2(rel <= 0.02, qPrintable(QString("%1 (%2): U = %3 m/s, Kelvin %4 m/s, off by %5%")
+                                                 .arg(kernelName(k)).arg(solver->name()).arg(uz).arg(kelvin)
+                                                 .arg(100 * rel)));
+            // A ring neither grows nor shrinks by its self-induced velocity.
+            QVERIFY(std::abs(ur) <= 0.02 * kelvin);
+        }
+    }
+};
+
+QTEST_APPLESS_MAIN(KernelTest)
+#include "test_kernels.moc"
