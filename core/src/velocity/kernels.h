@@ -17,6 +17,15 @@ namespace pyro::velocity_detail {
 inline constexpr float kInv4Pi = 0.0795774715459476678f;  // 1 / (4 pi)
 inline constexpr double kPi = 3.14159265358979323846;
 
+// The singular law's q = y^(-3/2) and its first two derivatives, with one square root and
+// one division.
+inline void singularQd(float y, float& q0, float& q1, float& q2) {
+    const float inv = 1.0f / y;
+    q0 = inv * std::sqrt(inv);
+    q1 = -1.5f * q0 * inv;
+    q2 = -2.5f * q1 * inv;
+}
+
 // Gaussian: zeta = (2 pi)^(-3/2) exp(-rho^2 / 2);  K = erf(rho/sqrt2) - sqrt(2/pi) rho exp(-rho^2/2).
 // q and dq/d(rho^2) are tabulated on [0, farRho2) and read by cubic Hermite interpolation
 // (relative error < 1e-8, far below float round-off): erf and exp per pair would cost ~4x more.
@@ -70,6 +79,16 @@ struct GaussianKernel {
         constexpr float inv = 1.0f / (GaussianTable::step * GaussianTable::step);
         return (e00 * table->q[i] + e10 * table->dq[i] + e01 * table->q[i + 1] + e11 * table->dq[i + 1]) * inv;
     }
+    // q, dq/dy and d2q/dy2 together (far-field expansions).
+    void qd(float y, float& q0, float& q1, float& q2) const {
+        if (!(y < GaussianTable::farRho2)) {
+            singularQd(y, q0, q1, q2);
+            return;
+        }
+        q0 = q(y);
+        q1 = dq(y);
+        q2 = d2q(y);
+    }
     // g(rho) = erf(rho / sqrt2) / rho.
     float g(float y) const {
         constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)
@@ -99,6 +118,13 @@ struct WinckelmansLeonardKernel {
         const float t = 1.0f / (y + 1.0f);
         return 3.75f * (y + 4.5f) * t * t * t * t * std::sqrt(t);
     }
+    void qd(float y, float& q0, float& q1, float& q2) const {
+        const float t = 1.0f / (y + 1.0f);
+        const float t52 = t * t * std::sqrt(t), t72 = t52 * t, t92 = t72 * t;
+        q0 = (y + 2.5f) * t52;
+        q1 = -1.5f * (y + 3.5f) * t72;
+        q2 = 3.75f * (y + 4.5f) * t92;
+    }
     float g(float y) const {
         const float t = 1.0f / (y + 1.0f);
         return (y + 1.5f) * t * std::sqrt(t);
@@ -113,6 +139,14 @@ struct TopHatKernel {
     float q(float y) const { return y < 1.0f ? 1.0f : 1.0f / (y * std::sqrt(y)); }
     float dq(float y) const { return y < 1.0f ? 0.0f : -1.5f / (y * y * std::sqrt(y)); }
     float d2q(float y) const { return y < 1.0f ? 0.0f : 3.75f / (y * y * y * std::sqrt(y)); }
+    void qd(float y, float& q0, float& q1, float& q2) const {
+        if (y < 1.0f) {
+            q0 = 1.0f;
+            q1 = q2 = 0.0f;
+        } else {
+            singularQd(y, q0, q1, q2);
+        }
+    }
     float g(float y) const { return y < 1.0f ? 0.5f * (3.0f - y) : 1.0f / std::sqrt(y); }
 };
 

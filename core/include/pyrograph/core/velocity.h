@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "pyrograph/core/description.h"
 #include "pyrograph/core/grid.h"
@@ -35,6 +36,7 @@ struct VelocitySettings {
     KernelKind kernel = KernelKind::Gaussian;
     float theta = 0.5f;          // treecode opening angle
     int gridResolution = 32;     // points along the longest axis of the velocity grid
+                                 // (the Poisson method's own grid; fillGrid takes any shape)
 };
 
 class VelocitySolver {
@@ -55,5 +57,22 @@ std::unique_ptr<VelocitySolver> makeVelocitySolver(const VelocitySettings& setti
 
 // Central-difference velocity gradient on the grid points: g[i][j] = d u_i / d x_j (1/s).
 void velocityGradient(const UniformGrid<Vec3>& velocity, UniformGrid<Mat3>& gradient);
+
+// Multigrid solve of the vector Poisson equation  lap(psi) = -omega  on the points of a
+// uniform grid (7-point Laplacian, spacing per axis from the grid). The boundary points of
+// `psi` hold Dirichlet values and are not changed; interior values are the initial guess.
+// V-cycles with red-black Gauss-Seidel smoothing (2 sweeps before and after), full-weighting
+// restriction and trilinear prolongation; the grid is coarsened while every axis has an even
+// number of cells and at least 4. Stops when the residual falls below relTolerance times its
+// initial value, or after maxCycles. Deterministic at any thread count.
+struct MultigridReport {
+    // L2 norm of the residual omega + lap(psi) over interior points (1/s): before the first
+    // V-cycle, then after each.
+    std::vector<double> residualNorm;
+    int levels = 0;  // grids in the hierarchy, the finest included
+    int cycles() const { return residualNorm.empty() ? 0 : int(residualNorm.size()) - 1; }
+};
+MultigridReport solvePoissonMultigrid(UniformGrid<Vec3>& psi, const UniformGrid<Vec3>& omega, int maxCycles = 12,
+                                      double relTolerance = 1e-5);
 
 }  // namespace pyro
