@@ -8,3 +8,4 @@ target_include_directories(pyrograph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pyrograph_nodes PUBLIC pyrograph::core nlohmann_json::nlohmann_json)
 target_compile_options(pyrograph_nodes PRIVATE ${PYROGRAPH_WARNINGS})
+add_subdirectory(tools)

@@ -1,1 +1,24 @@
-set(PYRO_NODES_SOURCES)
+# nodes sources. One file per node type under types/; add a new type to types/registry.cpp too.
+set(PYRO_NODES_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/declaration.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/graph.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/compile.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/json_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/preset.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/runtime.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/docs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/registry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/emitter.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/initial_shape.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/merge.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/combustion.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/flame_to_smoke.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/buoyancy.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/heat.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/wind.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/lifetime.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/sphere_body.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/solver.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/render_layer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/output.cpp
+)

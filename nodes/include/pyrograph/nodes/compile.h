@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ struct Issue {
     std::string nodeId;  // empty for graph-level problems (e.g. "no emitter")
     std::string field;   // param or port id, may be empty
     std::string message;
+    std::string fieldKind = "param";  // what `field` names: "param" or "port"
     std::string toString() const;  // "node 'emitter1', param 'rate': value -3 below minimum 0"
 };
 
@@ -31,6 +33,9 @@ struct CompileContext {
     const Graph& graph;
     CompiledScene scene;
     std::vector<Issue> issues;
+    // Processes present in the graph. compile() turns this into scene.simulation.stages,
+    // in defaultStages() order: a process without a node does not run.
+    std::set<pyro::StageId> stages;
 };
 
 struct CompileResult {

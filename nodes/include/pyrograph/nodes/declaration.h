@@ -76,15 +76,19 @@ struct NodeDecl {
     std::function<void(const Node&, CompileContext&)> compile;
     // At most one node of this type per graph (e.g. solver, output).
     bool unique = false;
+    // When muted, forwards what arrives on its inputs to its outputs (Merge / Reroute).
+    // Other muted nodes contribute nothing.
+    bool passThrough = false;
 
     const ParamDecl* param(const std::string& id) const;
     const PortDecl* input(const std::string& id) const;
     const PortDecl* output(const std::string& id) const;
 };
 
-// Fluent builder in the style of Blender's node declarations:
+// Fluent builder in the style of Blender's node declarations (pyrograph/nodes/builder.h):
 //   b.addFloat("rate", "Rate").unit("1/s").range(0, 1e5).defaultValue(100).tooltip("...");
 class DeclBuilder;
+const char* paramTypeName(ParamType t);  // "float", "int", "bool", "enum", "color", "vec3"
 
 // All node types, in menu order.
 const std::vector<NodeDecl>& nodeTypes();

@@ -41,6 +41,15 @@ public:
     pyro::Vec3 getVec3(const std::string& param) const;
 };
 
+// Editor-only viewport camera, saved in the preset's "editor" object.
+struct ViewportCamera {
+    pyro::Vec3 target{0.0f, 1.0f, 0.0f};  // m, orbit centre
+    double yaw = 30.0;       // degrees about +y
+    double pitch = 15.0;     // degrees above the horizon
+    double distance = 4.0;   // m from target
+    bool operator==(const ViewportCamera&) const = default;
+};
+
 struct Connection {
     std::string fromNode, fromPort;  // an output
     std::string toNode, toPort;      // an input
@@ -56,6 +65,7 @@ class Graph {
 public:
     std::string name;         // preset name, used for file names of bakes
     std::string description;
+    ViewportCamera camera;    // editor metadata
 
     const std::vector<Node>& nodes() const { return nodes_; }
     const std::vector<Connection>& connections() const { return connections_; }
@@ -77,6 +87,9 @@ public:
     // that already has a wire replaces it; the replaced wire is returned.
     std::optional<Connection> connect(const Connection& c);
     bool disconnect(const Connection& c);
+    // Appends a wire without any check (loaders and undo). validate() reports what is wrong
+    // with it (dangling, duplicate, self, cycle, type mismatch).
+    void insertConnectionUnchecked(const Connection& c, std::size_t index = std::size_t(-1));
 
     std::string uniqueId(const std::string& type) const;
     std::size_t indexOf(const std::string& nodeId) const;  // npos when absent

@@ -1,0 +1,48 @@
+// Output: the end of the graph; viewport and bake settings.
+#include "types/types.h"
+
+namespace pyro::nodes::types {
+
+NodeDecl declareOutput() {
+    DeclBuilder b("output", "Output", "Output");
+    b.description("What the viewport shows and the bake writes: the simulation and its render layers, "
+                  "drawn in the order they are connected. Holds the OpenVDB bake and flipbook settings.");
+    b.unique();
+    b.addInput("simulation", "Simulation", PortType::Simulation).required().tooltip("The Solver's output.");
+    b.addInput("layers", "Layers", PortType::Layer).multiple().tooltip("Render layers, drawn in wire order.");
+    b.addFloat("voxel_size", "Voxel size").unit("m").range(0.0001, 10).softRange(0.005, 0.2).defaultValue(0.05)
+        .tooltip("Edge of a voxel in the baked OpenVDB grids.");
+    b.addBool("half_precision", "Half precision").defaultValue(false)
+        .tooltip("Store baked float grids as 16-bit halves: smaller files.");
+    b.addBool("compress", "Compress").defaultValue(true).tooltip("Compress the baked .vdb files.");
+    b.addInt("bake_start", "Bake start").range(1, 1000000).softRange(1, 500).defaultValue(1LL)
+        .tooltip("First frame baked.");
+    b.addInt("bake_end", "Bake end").range(1, 1000000).softRange(1, 500).defaultValue(100LL)
+        .tooltip("Last frame baked (inclusive).");
+    b.addInt("preview_fps", "Preview rate").unit("frames/s").range(1, 240).softRange(12, 120).defaultValue(60LL)
+        .tooltip("Playback rate of the viewport and the flipbook.");
+    b.addInt("flipbook_rows", "Flipbook rows").range(1, 64).softRange(1, 16).defaultValue(4LL)
+        .tooltip("Rows of frames in an exported flipbook texture.");
+    b.addInt("flipbook_columns", "Flipbook columns").range(1, 64).softRange(1, 16).defaultValue(4LL)
+        .tooltip("Columns of frames in an exported flipbook texture.");
+    b.addInt("flipbook_cell_size", "Flipbook cell size").unit("px").range(8, 8192).softRange(64, 1024)
+        .defaultValue(256LL).tooltip("Size of one flipbook frame.");
+    b.compile([](const Node& n, CompileContext& ctx) {
+        OutputSettings& o = ctx.scene.output;
+        o.voxelSize = f(n, "voxel_size");
+        o.halfPrecision = n.getBool("half_precision");
+        o.compress = n.getBool("compress");
+        o.bakeStart = static_cast<int>(n.getInt("bake_start"));
+        o.bakeEnd = static_cast<int>(n.getInt("bake_end"));
+        o.previewFps = static_cast<int>(n.getInt("preview_fps"));
+        o.flipbookRows = static_cast<int>(n.getInt("flipbook_rows"));
+        o.flipbookColumns = static_cast<int>(n.getInt("flipbook_columns"));
+        o.flipbookCellSize = static_cast<int>(n.getInt("flipbook_cell_size"));
+        if (o.bakeEnd < o.bakeStart)
+            ctx.issues.push_back({Severity::Error, n.id, "bake_end", "bake end (" + std::to_string(o.bakeEnd) +
+                                  ") is before bake start (" + std::to_string(o.bakeStart) + ")"});
+    });
+    return b.build();
+}
+
+}  // namespace pyro::nodes::types

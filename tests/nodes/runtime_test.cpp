@@ -1,0 +1,156 @@
+// The runtime export holds exactly the compiled scene, simulates bit for bit like it, and its
+// loader returns errors instead of throwing.
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <QTemporaryDir>
+
+#include <nlohmann/json.hpp>
+
+#include "helpers.h"
+#include "presets_list.h"
+#include "pyrograph/core/simulation.h"
+#include "pyrograph/nodes/preset.h"
+#include "pyrograph/nodes/runtime.h"
+
+using namespace testing;
+
+bool runExportedEffect(const char* path, int frames);  // docs/runtime.md's example
+
+namespace {
+
+CompiledScene compilePreset(const std::string& name) {
+    CompileResult r = compile(loadPresetFile(presetPath(name)));
+    if (!r.scene) throw std::runtime_error(name + " does not compile:\n" + issuesText(r.issues));
+    return *r.scene;
+}
+
+template <class T>
+bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expectLoadError(const std::string& text, const std::string& words) {
+    RuntimeLoadResult r = loadRuntime(text, "effect.json");
+    QVERIFY2(!r.ok, ("accepted: " + text.substr(0, 120)).c_str());
+    QVERIFY2(r.error.find("effect.json") == 0, r.error.c_str());
+    QVERIFY2(r.error.find(words) != std::string::npos, r.error.c_str());
+}
+
+}  // namespace
+
+class RuntimeExportMatchesThePreset : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void theRuntimeExportCompilesToTheSameDescription_data() {
+        QTest::addColumn<QString>("name");
+        for (const std::string& n : shippedPresetNames()) QTest::newRow(n.c_str()) << QString::fromStdString(n);
+    }
+    void theRuntimeExportCompilesToTheSameDescription() {
+        QFETCH(QString, name);
+        const CompiledScene scene = compilePreset(name.toStdString());
+        const std::string text = exportRuntime(scene);
+        QVERIFY(text.find("\"editor\"") == std::string::npos);
+        RuntimeLoadResult r = loadRuntime(text);
+        QVERIFY2(r.ok, r.error.c_str());
+        QCOMPARE(exportRuntime(r.scene), text);
+        const pyro::SimulationDesc& a = scene.simulation;
+        const pyro::SimulationDesc& b = r.scene.simulation;
+        QCOMPARE(b.emitters.size(), a.emitters.size());
+        for (std::size_t i = 0; i < a.emitters.size(); ++i) {
+            QVERIFY(std::memcmp(&a.emitters[i].temperature, &b.emitters[i].temperature, sizeof(float)) == 0);
+            QVERIFY(a.emitters[i].velocity == b.emitters[i].velocity);
+        }
+        QCOMPARE(b.solver.timeStep, a.solver.timeStep);
+        QCOMPARE(b.solver.seed, a.solver.seed);
+        QVERIFY(b.stages == a.stages);
+        QCOMPARE(r.scene.layers.size(), scene.layers.size());
+    }
+
+    void floatsRoundTripExactly() {
+        CompiledScene s = compilePreset("campfire");
+        // Values with no short decimal form must survive too.
+        s.simulation.solver.timeStep = 1.0f / 60.0f;
+        s.simulation.fluid.radiativeCooling = 1.17549435e-38f;  // smallest normal float
+        s.simulation.emitters.at(0).temperature = 1234.5678f;
+        s.layers.at(0).gain = 3.4028235e38f;
+        RuntimeLoadResult r = loadRuntime(exportRuntime(s));
+        QVERIFY2(r.ok, r.error.c_str());
+        QVERIFY(r.scene.simulation.solver.timeStep == s.simulation.solver.timeStep);
+        QVERIFY(r.scene.simulation.fluid.radiativeCooling == s.simulation.fluid.radiativeCooling);
+        QVERIFY(r.scene.simulation.emitters[0].temperature == s.simulation.emitters[0].temperature);
+        QVERIFY(r.scene.layers[0].gain == s.layers[0].gain);
+    }
+
+    void theExportSimulatesBitForBitLikeThePreset() {
+        CompiledScene scene = compilePreset("seed-ball");
+        capForTestBuild(scene);
+        RuntimeLoadResult r = loadRuntime(exportRuntime(scene));
+        QVERIFY2(r.ok, r.error.c_str());
+        pyro::Simulation a(scene.simulation);
+        pyro::Simulation b(r.scene.simulation);
+        for (int i = 0; i < 60; ++i) {
+            a.step();
+            b.step();
+        }
+        QVERIFY(a.vortons().size() > 0);
+        QVERIFY(sameBits(a.vortons().position, b.vortons().position));
+        QVERIFY(sameBits(a.vortons().vorticity, b.vortons().vorticity));
+        QVERIFY(sameBits(a.vortons().temperature, b.vortons().temperature));
+        QVERIFY(sameBits(a.vortons().flame, b.vortons().flame));
+        QVERIFY(sameBits(a.tracers().position, b.tracers().position));
+        QVERIFY(sameBits(a.tracers().smoke, b.tracers().smoke));
+        QCOMPARE(a.bodies().size(), b.bodies().size());
+        for (std::size_t i = 0; i < a.bodies().size(); ++i)
+            QVERIFY(std::memcmp(&a.bodies()[i].position, &b.bodies()[i].position, sizeof(pyro::Vec3)) == 0);
+    }
+
+    void theLoaderReturnsErrorsAndNeverThrows() {
+        const std::string good = exportRuntime(compilePreset("campfire"));
+        expectLoadError("", "empty document");
+        expectLoadError("{\"format\": \"pyrograph-runtime\"", "not valid JSON");
+        expectLoadError("[]", "expected a JSON object");
+        expectLoadError(good + "garbage", "not valid JSON");
+        expectLoadError(std::string(200000, '['), "nested more than");
+        expectLoadError(graphToString(minimalGraph()), "not a Pyrograph runtime export");
+        auto doc = nlohmann::ordered_json::parse(good);
+        auto broken = doc;
+        broken["version"] = 99;
+        expectLoadError(broken.dump(), "version 99 is not supported");
+        broken = doc;
+        broken["simulation"]["emitters"][0]["vorton_rate"] = "many";
+        expectLoadError(broken.dump(), "/simulation/emitters/0/vorton_rate: expected a number");
+        broken = doc;
+        broken["simulation"]["solver"].erase("seed");
+        expectLoadError(broken.dump(), "/simulation/solver: missing key 'seed'");
+        broken = doc;
+        broken["simulation"]["solver"]["max_vortons"] = -4;
+        expectLoadError(broken.dump(), "/simulation/solver/max_vortons: integer out of range");
+        broken = doc;
+        broken["simulation"]["stages"].push_back("teleport");
+        expectLoadError(broken.dump(), "unknown stage 'teleport'");
+        broken = doc;
+        broken["layers"][0]["wobble"] = 1;
+        expectLoadError(broken.dump(), "/layers/0/wobble: unknown key");
+        broken = doc;
+        broken["simulation"]["emitters"][0]["vorton_radius"] = -1.0;  // core refuses it
+        expectLoadError(broken.dump(), "invalid simulation");
+        RuntimeLoadResult missing = loadRuntimeFile("/nonexistent/dir/effect.json");
+        QVERIFY(!missing.ok);
+        QVERIFY2(missing.error.find("no such file") != std::string::npos, missing.error.c_str());
+    }
+
+    void theDocumentedExampleLoadsAndRunsAnExport() {
+        QTemporaryDir dir;
+        const std::string path = dir.path().toStdString() + "/candle.runtime.json";
+        CompiledScene scene = compilePreset("candle");
+        capForTestBuild(scene);
+        writeFileAtomically(path, exportRuntime(scene));
+        QVERIFY(runExportedEffect(path.c_str(), 10));
+        QVERIFY(!runExportedEffect((dir.path().toStdString() + "/missing.json").c_str(), 10));
+    }
+};
+
+QTEST_APPLESS_MAIN(RuntimeExportMatchesThePreset)
+#include "runtime_test.moc"
