@@ -5,6 +5,7 @@
 #include <QObject>
 #include <QString>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "pyrograph/core/simulation.h"
@@ -45,10 +46,27 @@ public:
     // Blocks until `frames` frames are stepped (for --screenshot and tests only).
     bool runFramesBlocking(int frames, int timeoutMs = 600000);
 
+    // Added by the viewport owner -------------------------------------------------------
+    // Frames stepped since the last construction/reset of the simulation (GUI-safe read).
+    std::uint64_t frame() const;
+    // The id of the worker thread that steps the simulation (tests: it is not the GUI's).
+    std::thread::id workerThreadId() const;
+    // True once a scene has been accepted and a Simulation built from it.
+    bool hasSimulation() const;
+
+    // Builds a snapshot of `sim` (worker-side copy; also used by tools that step on their own).
+    static std::shared_ptr<const FrameSnapshot> makeSnapshot(const pyro::Simulation& sim,
+                                                             const std::vector<pyro::nodes::RenderLayer>& layers,
+                                                             double simMs);
+
 Q_SIGNALS:
     void frameReady(quint64 frame);
     void simulationError(const QString& message);
     void playingChanged(bool playing);
+
+private:
+    struct Worker;
+    std::unique_ptr<Worker> w_;
 };
 
 }  // namespace pyro::app

@@ -1,13 +1,20 @@
 // The live 3D preview: QOpenGLWidget, OpenGL 3.3 core, instanced billboards in three layers.
 #pragma once
 
+#include <QColor>
 #include <QImage>
 #include <QOpenGLWidget>
+#include <QPointF>
+#include <QSurfaceFormat>
+#include <QVector3D>
 #include <memory>
+
+#include "pyrograph/core/vec3.h"
 
 namespace pyro::app {
 
 class SimulationController;
+struct FrameSnapshot;
 
 enum class DebugView { None, Vortons, VelocitySlice };
 
@@ -24,7 +31,64 @@ public:
 
     // Renders the current frame into an image of the given size with alpha (flipbook,
     // thumbnails). Uses an offscreen framebuffer; the widget needs a valid context.
+    // The image is QImage::Format_RGBA8888_Premultiplied (or another premultiplied format):
+    // additive layers add colour; with transparentBackground they also write coverage
+    // (max of their RGB), and ground, grid and bodies are left out so only the effect remains.
     QImage renderImage(const QSize& size, bool transparentBackground);
+
+    // Added by the viewport owner -------------------------------------------------------
+    // The OpenGL 3.3 core format this widget asks for (an application may make it the default).
+    static QSurfaceFormat surfaceFormat();
+
+    // Draw this snapshot (tests, tools); the controller's next frame replaces it.
+    void setSnapshot(std::shared_ptr<const FrameSnapshot> snapshot);
+    std::shared_ptr<const FrameSnapshot> snapshot() const;
+
+    DebugView debugView() const;
+    bool showOverlay() const;
+    void setShowGround(bool show);     // ground plane with grid (default on)
+    void setShowBodies(bool show);     // shaded spheres (default on)
+    void setBackgroundColor(const QColor& color);
+
+    // Camera: orbit around target (m) at distance (m); yaw about +y, pitch above the horizon.
+    void setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg);
+    QVector3D cameraTarget() const;
+    float cameraDistance() const;
+    // Pixel of a world point in an image of the given size rendered with the current camera.
+    QPointF project(const pyro::Vec3& world, const QSize& imageSize) const;
+
+    struct RenderStats {
+        double gpuMs = 0.0;       // GL time of the last frame's draw (timer query), -1 if unknown
+        double cpuMs = 0.0;       // GUI-thread time of the last paintGL, upload included
+        double uploadMs = 0.0;    // part of cpuMs spent on instance buffer uploads
+        double prepMs = 0.0;      // worker time of the last sort / preparation
+        double fps = 0.0;         // frames painted per second (smoothed)
+        std::size_t drawnTracers = 0;
+        int layers = 0;
+        bool glOk = false;        // an OpenGL 3.3 core context was obtained
+        QString glRenderer;
+    };
+    RenderStats stats() const;
+    // True when every requested preparation has been uploaded (tools that need a settled frame).
+    bool preparationIdle() const;
+
+Q_SIGNALS:
+    void statsUpdated();
+
+protected:
+    void initializeGL() override;
+    void resizeGL(int w, int h) override;
+    void paintGL() override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> d_;
 };
 
 }  // namespace pyro::app

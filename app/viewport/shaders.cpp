@@ -1,0 +1,250 @@
+// All colours are written premultiplied by alpha and blended with (ONE, ONE_MINUS_SRC_ALPHA):
+// an opacity-blended sprite writes (c*a, a) (the "over" operator), an additive sprite writes
+// (c, 0), which adds c and leaves what is behind untouched. One blend state therefore serves
+// both kinds, so all layers of all tracers go back to front in one instanced draw and a smoke
+// puff in front of a flame really hides it.
+#include "shaders.h"
+
+namespace pyro::app::shaders {
+
+const char* const kParticleVertex = R"(#version 330 core
+layout(location = 0) in vec2 aCorner;     // quad corner, [-1,1]^2
+layout(location = 1) in vec3 iPosition;   // m
+layout(location = 2) in vec3 iFraction;   // fuel, flame, smoke mass fractions
+layout(location = 3) in vec2 iTempSeed;   // temperature K, per-tracer seed [0,1)
+
+uniform mat4 uViewProj;
+uniform vec3 uCamRight;
+uniform vec3 uCamUp;
+uniform int uLayerCount;
+uniform int uSpecies[8];     // 0 fuel, 1 flame, 2 smoke
+uniform int uAdditive[8];    // 1 additive, 0 opacity-blended
+uniform int uRampMode[8];    // 1 temperature ramp, 0 constant colour
+uniform vec3 uColor[8];
+uniform float uGain[8];
+uniform float uSize[8];      // billboard size, m
+uniform vec3 uRamp[8];       // ramp low K, ramp high K, blue core (0/1)
+uniform vec3 uLightPos;
+uniform vec3 uLightColor;
+uniform float uLightIntensity;
+uniform float uLightRange;   // m
+
+out vec2 vUV;
+out vec4 vColor;
+flat out int vAdditive;
+flat out float vSeed;
+
+// Blackbody-like glow: dark red, orange, yellow, white with rising temperature; an optional
+// blue band at the ramp's low end, where fuel has just reached its activation temperature.
+vec3 temperatureRamp(float T, vec3 r) {
+    float span = max(r.y - r.x, 1.0);
+    float t = clamp((T - r.x) / span, 0.0, 1.0);
+    vec3 c;
+    if (t < 0.3)       c = mix(vec3(0.45, 0.04, 0.0), vec3(1.0, 0.28, 0.03), t / 0.3);
+    else if (t < 0.6)  c = mix(vec3(1.0, 0.28, 0.03), vec3(1.0, 0.58, 0.12), (t - 0.3) / 0.3);
+    else if (t < 0.85) c = mix(vec3(1.0, 0.58, 0.12), vec3(1.0, 0.84, 0.42), (t - 0.6) / 0.25);
+    else               c = mix(vec3(1.0, 0.84, 0.42), vec3(1.0, 0.96, 0.86), (t - 0.85) / 0.15);
+    c *= clamp(1.0 - (r.x - T) / (0.25 * span), 0.0, 1.0);  // below the ramp the glow dies out
+    if (r.z > 0.5) {
+        float d = (T - r.x) / (0.08 * span);
+        c = mix(c, vec3(0.25, 0.45, 1.0), 0.85 * exp(-d * d));
+    }
+    return c;
+}
+
+void main() {
+    int layer = gl_InstanceID % uLayerCount;
+    int sp = uSpecies[layer];
+    float f = clamp(sp == 0 ? iFraction.x : (sp == 1 ? iFraction.y : iFraction.z), 0.0, 1.0);
+    vec3 base = uRampMode[layer] == 1 ? temperatureRamp(iTempSeed.x, uRamp[layer]) : uColor[layer];
+    float strength;
+    if (uAdditive[layer] == 1) {
+        vColor = vec4(base * (f * uGain[layer]), 0.0);
+        strength = max(vColor.r, max(vColor.g, vColor.b));
+    } else {
+        float a = clamp(f * uGain[layer], 0.0, 1.0);
+        vec3 d = uLightPos - iPosition;
+        float att = uLightIntensity / (1.0 + dot(d, d) / (uLightRange * uLightRange));
+        vColor = vec4(base * (vec3(1.0) + 0.6 * att * uLightColor), a);
+        strength = a;
+    }
+    vAdditive = uAdditive[layer];
+    vSeed = iTempSeed.y;
+    vUV = aCorner;
+    if (strength < 1.0 / 512.0) {  // invisible in this layer: collapse outside the clip volume
+        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+        return;
+    }
+    float size = uSize[layer] * (0.85 + 0.3 * fract(vSeed * 7.31));
+    vec3 world = iPosition + (uCamRight * aCorner.x + uCamUp * aCorner.y) * (0.5 * size);
+    gl_Position = uViewProj * vec4(world, 1.0);
+}
+)";
+
+const char* const kParticleFragment = R"(#version 330 core
+in vec2 vUV;
+in vec4 vColor;
+flat in int vAdditive;
+flat in float vSeed;
+uniform int uTransparent;  // 1: additive sprites also write coverage (sprite sheets)
+out vec4 fragColor;
+
+void main() {
+    float r2 = dot(vUV, vUV);
+    if (r2 >= 1.0) discard;
+    // Soft round sprite, (1 - r^2)^2, with a ragged rim that varies per tracer; flat at the centre.
+    float n = 0.0;
+    if (r2 > 1e-6) {
+        float ang = atan(vUV.y, vUV.x);
+        n = 0.5 * sin(3.0 * ang + 6.2831853 * vSeed) + 0.5 * sin(5.0 * ang + 19.0 * vSeed);
+    }
+    float m = (1.0 - r2) * (1.0 - r2) * max(0.0, 1.0 + 0.35 * n * r2);
+    if (vAdditive == 1) {
+        vec3 c = vColor.rgb * m;
+        float a = uTransparent == 1 ? clamp(max(c.r, max(c.g, c.b)), 0.0, 1.0) : 0.0;
+        fragColor = vec4(c, a);
+    } else {
+        float a = vColor.a * m;
+        fragColor = vec4(vColor.rgb * a, a);
+    }
+}
+)";
+
+const char* const kSphereVertex = R"(#version 330 core
+layout(location = 0) in vec3 aPosition;      // unit sphere
+layout(location = 1) in vec4 iCenterRadius;  // m
+layout(location = 2) in float iTemperature;  // K
+uniform mat4 uViewProj;
+out vec3 vWorld;
+out vec3 vNormal;
+out float vTemperature;
+void main() {
+    vNormal = aPosition;
+    vWorld = iCenterRadius.xyz + aPosition * iCenterRadius.w;
+    vTemperature = iTemperature;
+    gl_Position = uViewProj * vec4(vWorld, 1.0);
+}
+)";
+
+const char* const kSphereFragment = R"(#version 330 core
+in vec3 vWorld;
+in vec3 vNormal;
+in float vTemperature;
+uniform vec3 uEye;
+uniform vec3 uLightPos;
+uniform vec3 uLightColor;
+uniform float uLightIntensity;
+uniform float uLightRange;
+out vec4 fragColor;
+void main() {
+    vec3 n = normalize(vNormal);
+    vec3 albedo = vec3(0.72, 0.70, 0.68);
+    vec3 ambient = mix(vec3(0.05, 0.045, 0.04), vec3(0.15, 0.16, 0.19), 0.5 + 0.5 * n.y);
+    vec3 key = vec3(0.22) * max(dot(n, normalize(vec3(0.4, 0.8, 0.3))), 0.0);
+    vec3 d = uLightPos - vWorld;
+    float dist2 = dot(d, d);
+    vec3 l = d * inversesqrt(max(dist2, 1e-8));
+    float att = uLightIntensity / (1.0 + dist2 / (uLightRange * uLightRange));
+    vec3 v = normalize(uEye - vWorld);
+    vec3 h = normalize(l + v);
+    vec3 fire = uLightColor * att * (2.2 * max(dot(n, l), 0.0));
+    vec3 spec = uLightColor * att * 0.35 * pow(max(dot(n, h), 0.0), 32.0);
+    vec3 glow = vec3(1.0, 0.3, 0.05) * clamp((vTemperature - 800.0) / 1500.0, 0.0, 1.0);
+    fragColor = vec4(albedo * (ambient + key + fire) + spec + glow, 1.0);
+}
+)";
+
+const char* const kGroundVertex = R"(#version 330 core
+layout(location = 0) in vec2 aCorner;  // [-1,1]^2
+uniform mat4 uViewProj;
+uniform vec3 uCenter;      // m, on the ground
+uniform float uHalfSize;   // m
+out vec3 vWorld;
+void main() {
+    vWorld = uCenter + vec3(aCorner.x, 0.0, aCorner.y) * uHalfSize;
+    gl_Position = uViewProj * vec4(vWorld, 1.0);
+}
+)";
+
+const char* const kGroundFragment = R"(#version 330 core
+in vec3 vWorld;
+uniform vec3 uCenter;
+uniform float uHalfSize;
+uniform float uSpacing;    // m between minor lines; every 4th is a major line
+uniform vec3 uLightPos;
+uniform vec3 uLightColor;
+uniform float uLightIntensity;
+uniform float uLightRange;
+out vec4 fragColor;
+
+float gridLine(vec2 p, float spacing) {
+    vec2 c = p / spacing;
+    vec2 g = abs(fract(c - 0.5) - 0.5) / max(fwidth(c), vec2(1e-6));
+    return 1.0 - min(min(g.x, g.y), 1.0);
+}
+
+void main() {
+    vec2 p = vWorld.xz;
+    float minor = gridLine(p, uSpacing);
+    float major = gridLine(p, uSpacing * 4.0);
+    vec3 base = vec3(0.085, 0.085, 0.09);
+    vec3 c = mix(base, vec3(0.2, 0.2, 0.22), minor * 0.6);
+    c = mix(c, vec3(0.34, 0.34, 0.37), major * 0.8);
+    vec3 d = uLightPos - vWorld;
+    float dist2 = dot(d, d);
+    float att = uLightIntensity / (1.0 + dist2 / (uLightRange * uLightRange));
+    float lambert = max(d.y, 0.0) * inversesqrt(max(dist2, 1e-8));
+    c *= vec3(0.75) + 3.0 * att * lambert * uLightColor;
+    float r = length(vWorld.xz - uCenter.xz) / uHalfSize;
+    fragColor = vec4(c * (1.0 - smoothstep(0.6, 1.0, r)), 1.0);
+}
+)";
+
+const char* const kLineVertex = R"(#version 330 core
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aColor;
+uniform mat4 uViewProj;
+out vec3 vColor;
+void main() {
+    vColor = aColor;
+    gl_Position = uViewProj * vec4(aPosition, 1.0);
+}
+)";
+
+const char* const kLineFragment = R"(#version 330 core
+in vec3 vColor;
+out vec4 fragColor;
+void main() { fragColor = vec4(vColor, 1.0); }
+)";
+
+const char* const kPointVertex = R"(#version 330 core
+layout(location = 0) in vec4 aPositionOmega;  // m, |omega| 1/s
+uniform mat4 uViewProj;
+uniform float uMaxOmega;
+uniform float uPointSize;  // px
+out vec3 vColor;
+vec3 heat(float t) {
+    t = clamp(t, 0.0, 1.0) * 4.0;
+    if (t < 1.0) return mix(vec3(0.1, 0.2, 1.0), vec3(0.0, 0.9, 1.0), t);
+    if (t < 2.0) return mix(vec3(0.0, 0.9, 1.0), vec3(0.1, 1.0, 0.2), t - 1.0);
+    if (t < 3.0) return mix(vec3(0.1, 1.0, 0.2), vec3(1.0, 0.95, 0.1), t - 2.0);
+    return mix(vec3(1.0, 0.95, 0.1), vec3(1.0, 0.15, 0.05), t - 3.0);
+}
+void main() {
+    vColor = heat(aPositionOmega.w / max(uMaxOmega, 1e-6));
+    gl_PointSize = uPointSize;
+    gl_Position = uViewProj * vec4(aPositionOmega.xyz, 1.0);
+}
+)";
+
+const char* const kPointFragment = R"(#version 330 core
+in vec3 vColor;
+out vec4 fragColor;
+void main() {
+    vec2 q = gl_PointCoord * 2.0 - 1.0;
+    if (dot(q, q) > 1.0) discard;
+    fragColor = vec4(vColor, 1.0);
+}
+)";
+
+}  // namespace pyro::app::shaders

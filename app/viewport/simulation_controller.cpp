@@ -1,0 +1,331 @@
+// SimulationController: one std::thread owns the pyro::Simulation. The GUI thread only posts
+// commands under a small mutex and reads the last published snapshot (a shared_ptr swapped under
+// a second mutex that is held for a pointer copy only). Stepping, error handling and the
+// snapshot copy all happen on the worker.
+#include "simulation_controller.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+
+#include "pyrograph/core/parallel.h"
+
+namespace pyro::app {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+}
+
+struct SimulationController::Worker {
+    SimulationController* owner = nullptr;
+
+    // ---- commands, guarded by `m` ----
+    mutable std::mutex m;
+    std::condition_variable wake;      // the worker waits for commands here
+    std::condition_variable progress;  // runFramesBlocking waits for steps here
+    std::optional<pyro::nodes::CompiledScene> pendingScene;
+    bool pendingReset = false;
+    bool quit = false;
+    bool playing = false;
+    int stepRequests = 0;
+    int threads = 0;
+    bool threadsChanged = false;
+    std::uint64_t stepsDone = 0;   // steps completed since the controller was made
+    std::uint64_t failures = 0;    // scene or step errors since the controller was made
+    bool simulationExists = false;
+    std::thread::id workerId;
+
+    // ---- published, read by any thread ----
+    mutable std::mutex snapshotMutex;
+    std::shared_ptr<const FrameSnapshot> latest;
+    std::atomic<std::uint64_t> frame{0};
+
+    // ---- worker-thread only ----
+    std::unique_ptr<pyro::Simulation> sim;
+    std::vector<pyro::nodes::RenderLayer> layers;
+    double framePeriodS = 1.0 / 60.0;
+    double lastSimMs = 0.0;
+    std::unique_ptr<pyro::ThreadLimit> threadLimit;
+
+    std::thread thread;
+
+    void run();
+    void fail(const QString& message, bool stopPlaying);
+    void publish();
+};
+
+void SimulationController::Worker::fail(const QString& message, bool stopPlaying) {
+    bool wasPlaying = false;
+    {
+        std::lock_guard lk(m);
+        ++failures;
+        if (stopPlaying) {
+            wasPlaying = playing;
+            playing = false;
+            stepRequests = 0;
+        }
+    }
+    progress.notify_all();
+    Q_EMIT owner->simulationError(message);
+    if (wasPlaying) Q_EMIT owner->playingChanged(false);
+}
+
+void SimulationController::Worker::publish() {
+    auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs);
+    frame.store(snap->frame);
+    {
+        std::lock_guard lk(snapshotMutex);
+        latest = snap;
+    }
+    Q_EMIT owner->frameReady(quint64(snap->frame));
+}
+
+void SimulationController::Worker::run() {
+    Clock::time_point nextFrame = Clock::now();
+    for (;;) {
+        std::optional<pyro::nodes::CompiledScene> scene;
+        bool doReset = false, doStep = false, requestedStep = false;
+        int newThreads = -1;
+        {
+            std::unique_lock lk(m);
+            auto commandWaiting = [&] {
+                return quit || pendingScene || pendingReset || threadsChanged || stepRequests > 0;
+            };
+            if (playing && sim) {
+                wake.wait_until(lk, nextFrame, commandWaiting);
+            } else {
+                wake.wait(lk, [&] { return commandWaiting() || (playing && (sim || pendingScene)); });
+            }
+            if (quit) return;
+            if (pendingScene) {
+                scene = std::move(pendingScene);
+                pendingScene.reset();
+            }
+            doReset = pendingReset;
+            pendingReset = false;
+            if (threadsChanged) {
+                newThreads = threads;
+                threadsChanged = false;
+            }
+            if (stepRequests > 0) {
+                --stepRequests;
+                doStep = requestedStep = true;
+            } else if (playing && Clock::now() >= nextFrame) {
+                doStep = true;
+            }
+        }
+
+        if (newThreads >= 0) {
+            threadLimit.reset();
+            if (newThreads > 0) threadLimit = std::make_unique<pyro::ThreadLimit>(newThreads);
+        }
+
+        bool changed = false;
+        if (scene) {
+            layers = scene->layers;
+            const int fps = scene->output.previewFps;
+            const float dt = scene->simulation.solver.timeStep;
+            framePeriodS = fps > 0 ? 1.0 / double(fps) : (dt > 0.0f ? double(dt) : 1.0 / 60.0);
+            try {
+                if (!sim || doReset) {
+                    sim = std::make_unique<pyro::Simulation>(scene->simulation);
+                    doReset = false;  // a fresh simulation is already at its start
+                } else {
+                    sim->updateDescription(scene->simulation);
+                }
+                changed = true;
+            } catch (const std::exception& e) {
+                fail(QStringLiteral("The scene was not accepted: %1").arg(QString::fromUtf8(e.what())), !sim);
+            }
+            std::lock_guard lk(m);
+            simulationExists = bool(sim);
+        }
+        if (doReset && sim) {
+            try {
+                sim->reset();
+                changed = true;
+            } catch (const std::exception& e) {
+                fail(QStringLiteral("Reset failed: %1").arg(QString::fromUtf8(e.what())), true);
+            }
+        }
+        if (doStep) {
+            if (!sim) {
+                std::lock_guard lk(m);
+                stepRequests = 0;
+                ++failures;  // nothing to step: wake runFramesBlocking with a failure
+            } else {
+                const auto t0 = Clock::now();
+                try {
+                    sim->step();
+                    lastSimMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+                    changed = true;
+                    std::lock_guard lk(m);
+                    ++stepsDone;
+                } catch (const std::exception& e) {
+                    fail(QStringLiteral("Simulation step failed: %1").arg(QString::fromUtf8(e.what())), true);
+                }
+                if (!requestedStep) {
+                    // Pace to the scene's frame rate; if a step takes longer than a frame, run flat out
+                    // instead of accumulating a backlog.
+                    const auto period = std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(framePeriodS));
+                    nextFrame += period;
+                    const auto now = Clock::now();
+                    if (nextFrame < now - period) nextFrame = now;
+                }
+            }
+        }
+        {
+            std::lock_guard lk(m);
+            if (!playing) nextFrame = Clock::now();
+        }
+        if (changed && sim) {
+            try {
+                publish();
+            } catch (const std::exception& e) {  // e.g. std::bad_alloc copying a huge frame
+                fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
+            }
+        }
+        progress.notify_all();
+    }
+}
+
+SimulationController::SimulationController(QObject* parent) : QObject(parent), w_(std::make_unique<Worker>()) {
+    w_->owner = this;
+    w_->thread = std::thread([this] { w_->run(); });
+    std::lock_guard lk(w_->m);
+    w_->workerId = w_->thread.get_id();
+}
+
+SimulationController::~SimulationController() {
+    {
+        std::lock_guard lk(w_->m);
+        w_->quit = true;
+    }
+    w_->wake.notify_all();
+    w_->progress.notify_all();
+    if (w_->thread.joinable()) w_->thread.join();
+}
+
+void SimulationController::setScene(const pyro::nodes::CompiledScene& scene, bool resetSimulation) {
+    {
+        std::lock_guard lk(w_->m);
+        w_->pendingScene = scene;
+        if (resetSimulation) w_->pendingReset = true;
+    }
+    w_->wake.notify_all();
+}
+
+void SimulationController::play() {
+    bool changed;
+    {
+        std::lock_guard lk(w_->m);
+        changed = !w_->playing;
+        w_->playing = true;
+    }
+    w_->wake.notify_all();
+    if (changed) Q_EMIT playingChanged(true);
+}
+
+void SimulationController::pause() {
+    bool changed;
+    {
+        std::lock_guard lk(w_->m);
+        changed = w_->playing;
+        w_->playing = false;
+    }
+    w_->wake.notify_all();
+    if (changed) Q_EMIT playingChanged(false);
+}
+
+void SimulationController::stepOnce() {
+    pause();
+    {
+        std::lock_guard lk(w_->m);
+        ++w_->stepRequests;
+    }
+    w_->wake.notify_all();
+}
+
+void SimulationController::reset() {
+    {
+        std::lock_guard lk(w_->m);
+        w_->pendingReset = true;
+    }
+    w_->wake.notify_all();
+}
+
+bool SimulationController::isPlaying() const {
+    std::lock_guard lk(w_->m);
+    return w_->playing;
+}
+
+void SimulationController::setThreads(int threads) {
+    {
+        std::lock_guard lk(w_->m);
+        w_->threads = std::max(0, threads);
+        w_->threadsChanged = true;
+    }
+    w_->wake.notify_all();
+}
+
+std::shared_ptr<const FrameSnapshot> SimulationController::latest() const {
+    std::lock_guard lk(w_->snapshotMutex);
+    return w_->latest;
+}
+
+bool SimulationController::runFramesBlocking(int frames, int timeoutMs) {
+    if (frames <= 0) return true;
+    std::unique_lock lk(w_->m);
+    if (!w_->simulationExists && !w_->pendingScene) return false;
+    const std::uint64_t target = w_->stepsDone + std::uint64_t(frames);
+    const std::uint64_t failuresBefore = w_->failures;
+    w_->stepRequests += frames;
+    w_->wake.notify_all();
+    const bool ok = w_->progress.wait_for(lk, std::chrono::milliseconds(std::max(0, timeoutMs)), [&] {
+        return w_->stepsDone >= target || w_->failures != failuresBefore || w_->quit;
+    });
+    const bool reached = ok && w_->stepsDone >= target;
+    if (!reached) w_->stepRequests = 0;  // do not keep stepping after a timeout or failure
+    return reached;
+}
+
+std::uint64_t SimulationController::frame() const { return w_->frame.load(); }
+
+std::thread::id SimulationController::workerThreadId() const {
+    std::lock_guard lk(w_->m);
+    return w_->workerId;
+}
+
+bool SimulationController::hasSimulation() const {
+    std::lock_guard lk(w_->m);
+    return w_->simulationExists;
+}
+
+std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
+    const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers, double simMs) {
+    auto s = std::make_shared<FrameSnapshot>();
+    const pyro::Diagnostics& d = sim.diagnostics();
+    s->diagnostics = d;
+    s->frame = d.frame;
+    const pyro::Tracers& t = sim.tracers();
+    s->tracerPosition = t.position;
+    s->tracerFuel = t.fuel;
+    s->tracerFlame = t.flame;
+    s->tracerSmoke = t.smoke;
+    s->tracerTemperature = t.temperature;
+    const pyro::Vortons& v = sim.vortons();
+    s->vortonPosition = v.position;
+    s->vortonVorticity = v.vorticity;
+    s->bodies = sim.bodies();
+    s->velocity = sim.velocityGrid();
+    s->layers = layers;
+    s->simMs = d.stepMs > 0.0 ? d.stepMs : simMs;
+    return s;
+}
+
+}  // namespace pyro::app

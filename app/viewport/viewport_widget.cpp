@@ -1,0 +1,768 @@
+// ViewportWidget: OpenGL 3.3 core drawing of a PreparedFrame.
+//
+// Threads: the simulation thread publishes snapshots; the FramePreparer thread culls and sorts
+// them for the current view; the GUI thread only uploads the prepared instance array (one
+// glBufferData orphan + glBufferSubData per new frame) and issues a handful of draw calls.
+#include "viewport_widget.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QOpenGLFramebufferObject>
+#include <QOpenGLFunctions_3_3_Core>
+#include <QOpenGLShaderProgram>
+#include <QPainter>
+#include <QPointer>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "frame_prep.h"
+#include "orbit_camera.h"
+#include "shaders.h"
+#include "simulation_controller.h"
+
+namespace pyro::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// The fire light's flicker and wander, a function of simulated time so renders are repeatable.
+float flicker(double t) {
+    const double twoPi = 6.283185307179586;
+    const double n = 0.5 * std::sin(twoPi * 1.7 * t) + 0.3 * std::sin(twoPi * 4.3 * t + 1.3) +
+                     0.2 * std::sin(twoPi * 9.1 * t + 0.4);
+    return float(0.8 + 0.2 * n);
+}
+
+pyro::Vec3 wander(double t) {
+    const double twoPi = 6.283185307179586;
+    return {float(std::sin(twoPi * 2.3 * t)), float(std::sin(twoPi * 3.1 * t + 1.0)),
+            float(std::sin(twoPi * 1.9 * t + 2.0))};
+}
+
+struct LightParams {
+    QVector3D position;
+    QVector3D color{1.0f, 0.55f, 0.22f};  // orange
+    float intensity = 0.0f;
+    float range = 0.5f;  // m
+};
+
+}  // namespace
+
+struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
+    ViewportWidget* q = nullptr;
+    QPointer<SimulationController> controller;
+    std::shared_ptr<const FrameSnapshot> snapshot;
+    std::shared_ptr<const PreparedFrame> uploaded;  // what the instance buffer holds
+    std::unique_ptr<FramePreparer> preparer;
+    ViewKey requestedView;
+    bool requestPending = false;
+    OrbitCamera camera;
+    DebugView debug = DebugView::None;
+    bool overlay = true, ground = true, bodies = true;
+    QColor background{15, 16, 21};
+
+    // GL
+    bool glReady = false, glFailed = false;
+    QString glError;
+    std::unique_ptr<QOpenGLShaderProgram> particleProg, sphereProg, groundProg, lineProg, pointProg;
+    GLuint quadVbo = 0, particleVao = 0, instanceVbo = 0;
+    std::size_t instanceCapacity = 0;  // bytes
+    GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, sphereInstVbo = 0;
+    GLsizei sphereIndexCount = 0;
+    GLuint groundVao = 0;
+    GLuint lineVao = 0, lineVbo = 0;
+    GLsizei lineVertexCount = 0;
+    GLuint pointVao = 0, pointVbo = 0;
+    GLsizei pointCount = 0;
+    GLuint timerQuery[2] = {0, 0};
+    int timerIndex = 0;
+    bool timerIssued[2] = {false, false};
+
+    RenderStats stats;
+    Clock::time_point lastPaint{};
+    QPointF lastMouse;
+    QOpenGLContext* watchedContext = nullptr;
+
+    bool initGL();
+    void destroyGL();
+    void upload(const PreparedFrame& p);
+    LightParams light() const;
+    void drawScene(const QSize& px, bool transparent);
+    void drawParticles(const QMatrix4x4& vp, const LightParams& L, bool transparent);
+    void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
+    void drawGround(const QMatrix4x4& vp, const LightParams& L);
+    void drawDebug(const QMatrix4x4& vp);
+    void drawOverlay(QPainter& p);
+
+    ViewKey viewKey() const {
+        const QVector3D e = camera.eye(), f = camera.forward();
+        return {{e.x(), e.y(), e.z()}, {f.x(), f.y(), f.z()}};
+    }
+    PrepOptions options() const {
+        return {debug == DebugView::Vortons, debug == DebugView::VelocitySlice};
+    }
+    void requestPrep() {
+        if (!snapshot) return;
+        requestedView = viewKey();
+        preparer->request(snapshot, requestedView, options());
+        requestPending = true;
+    }
+    // Re-sort when the camera has moved enough to change the back-to-front order visibly.
+    void cameraMoved() {
+        const ViewKey v = viewKey();
+        const float turn = 1.0f - pyro::dot(v.forward, requestedView.forward);
+        const float moved = pyro::length(v.eye - requestedView.eye);
+        if (turn > 1e-4f || moved > 0.01f * camera.distance) requestPrep();
+        q->update();
+    }
+};
+
+// ---- GL resources ------------------------------------------------------------------------
+
+static std::unique_ptr<QOpenGLShaderProgram> makeProgram(const char* vs, const char* fs, QString& error) {
+    auto p = std::make_unique<QOpenGLShaderProgram>();
+    if (!p->addShaderFromSourceCode(QOpenGLShader::Vertex, vs) ||
+        !p->addShaderFromSourceCode(QOpenGLShader::Fragment, fs) || !p->link()) {
+        error += p->log();
+        return nullptr;
+    }
+    return p;
+}
+
+bool ViewportWidget::Impl::initGL() {
+    QOpenGLContext* ctx = QOpenGLContext::currentContext();
+    const QSurfaceFormat f = ctx ? ctx->format() : QSurfaceFormat();
+    if (!ctx || f.version() < qMakePair(3, 3) || !initializeOpenGLFunctions()) {
+        glFailed = true;
+        glError = QStringLiteral("OpenGL 3.3 core is not available (got %1.%2)")
+                      .arg(f.majorVersion())
+                      .arg(f.minorVersion());
+        return false;
+    }
+    stats.glRenderer = QString::fromLatin1(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+    particleProg = makeProgram(shaders::kParticleVertex, shaders::kParticleFragment, glError);
+    sphereProg = makeProgram(shaders::kSphereVertex, shaders::kSphereFragment, glError);
+    groundProg = makeProgram(shaders::kGroundVertex, shaders::kGroundFragment, glError);
+    lineProg = makeProgram(shaders::kLineVertex, shaders::kLineFragment, glError);
+    pointProg = makeProgram(shaders::kPointVertex, shaders::kPointFragment, glError);
+    if (!particleProg || !sphereProg || !groundProg || !lineProg || !pointProg) {
+        glFailed = true;
+        glError = QStringLiteral("Viewport shaders failed to build: ") + glError;
+        return false;
+    }
+
+    // One unit quad shared by billboards and the ground.
+    const float quad[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
+    glGenBuffers(1, &quadVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, quadVbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+
+    // Billboards: corner per vertex, tracer attributes per instance (divisor set per draw).
+    glGenVertexArrays(1, &particleVao);
+    glBindVertexArray(particleVao);
+    glBindBuffer(GL_ARRAY_BUFFER, quadVbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    glGenBuffers(1, &instanceVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
+    const GLsizei stride = sizeof(TracerInstance);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(TracerInstance, x)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(TracerInstance, fuel)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(offsetof(TracerInstance, temperature)));
+
+    // Ground: the same quad.
+    glGenVertexArrays(1, &groundVao);
+    glBindVertexArray(groundVao);
+    glBindBuffer(GL_ARRAY_BUFFER, quadVbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+
+    // Sphere: a UV sphere, instanced per body (centre+radius, temperature).
+    {
+        const int stacks = 18, slices = 32;
+        std::vector<float> v;
+        std::vector<GLushort> idx;
+        for (int i = 0; i <= stacks; ++i) {
+            const float th = 3.14159265f * float(i) / float(stacks);
+            for (int j = 0; j <= slices; ++j) {
+                const float ph = 6.2831853f * float(j) / float(slices);
+                v.insert(v.end(), {std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)});
+            }
+        }
+        for (int i = 0; i < stacks; ++i)
+            for (int j = 0; j < slices; ++j) {
+                const GLushort a = GLushort(i * (slices + 1) + j), b = GLushort(a + slices + 1);
+                idx.insert(idx.end(), {a, b, GLushort(a + 1), GLushort(a + 1), b, GLushort(b + 1)});
+            }
+        sphereIndexCount = GLsizei(idx.size());
+        glGenVertexArrays(1, &sphereVao);
+        glBindVertexArray(sphereVao);
+        glGenBuffers(1, &sphereVbo);
+        glBindBuffer(GL_ARRAY_BUFFER, sphereVbo);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+        glGenBuffers(1, &sphereIbo);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, sphereIbo);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(GLushort)), idx.data(), GL_STATIC_DRAW);
+        glGenBuffers(1, &sphereInstVbo);
+        glBindBuffer(GL_ARRAY_BUFFER, sphereInstVbo);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+        glVertexAttribDivisor(1, 1);
+        glEnableVertexAttribArray(2);
+        glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(4 * sizeof(float)));
+        glVertexAttribDivisor(2, 1);
+    }
+
+    // Debug lines and points.
+    glGenVertexArrays(1, &lineVao);
+    glBindVertexArray(lineVao);
+    glGenBuffers(1, &lineVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, lineVbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glGenVertexArrays(1, &pointVao);
+    glBindVertexArray(pointVao);
+    glGenBuffers(1, &pointVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, pointVbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glBindVertexArray(0);
+
+    glGenQueries(2, timerQuery);
+    glReady = true;
+    stats.glOk = true;
+    return true;
+}
+
+void ViewportWidget::Impl::destroyGL() {
+    if (!glReady) return;
+    glDeleteQueries(2, timerQuery);
+    const GLuint buffers[] = {quadVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, pointVbo};
+    glDeleteBuffers(GLsizei(std::size(buffers)), buffers);
+    const GLuint arrays[] = {particleVao, sphereVao, groundVao, lineVao, pointVao};
+    glDeleteVertexArrays(GLsizei(std::size(arrays)), arrays);
+    particleProg.reset();
+    sphereProg.reset();
+    groundProg.reset();
+    lineProg.reset();
+    pointProg.reset();
+    glReady = false;
+    uploaded.reset();
+    instanceCapacity = 0;
+}
+
+void ViewportWidget::Impl::upload(const PreparedFrame& p) {
+    const auto t0 = Clock::now();
+    const std::size_t bytes = p.tracers.size() * sizeof(TracerInstance);
+    glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
+    if (bytes > instanceCapacity) {
+        instanceCapacity = std::max<std::size_t>(bytes + bytes / 4, 64 * 1024);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instanceCapacity), nullptr, GL_STREAM_DRAW);
+    } else {
+        // Orphan the old storage so the driver need not wait for draws still reading it.
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instanceCapacity), nullptr, GL_STREAM_DRAW);
+    }
+    if (bytes) glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), p.tracers.data());
+
+    if (p.snapshot) {
+        std::vector<float> b;
+        for (const auto& body : p.snapshot->bodies)
+            b.insert(b.end(), {body.position.x, body.position.y, body.position.z, body.radius, body.temperature});
+        glBindBuffer(GL_ARRAY_BUFFER, sphereInstVbo);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(b.size() * sizeof(float)), b.empty() ? nullptr : b.data(),
+                     GL_STREAM_DRAW);
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, lineVbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(p.sliceLines.size() * sizeof(float)),
+                 p.sliceLines.empty() ? nullptr : p.sliceLines.data(), GL_STREAM_DRAW);
+    lineVertexCount = GLsizei(p.sliceLines.size() / 6);
+    glBindBuffer(GL_ARRAY_BUFFER, pointVbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(p.vortonPoints.size() * sizeof(float)),
+                 p.vortonPoints.empty() ? nullptr : p.vortonPoints.data(), GL_STREAM_DRAW);
+    pointCount = GLsizei(p.vortonPoints.size() / 4);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    stats.uploadMs = msSince(t0);
+    stats.prepMs = p.prepMs;
+    stats.drawnTracers = p.tracers.size();
+    stats.layers = int(p.layers.size());
+}
+
+LightParams ViewportWidget::Impl::light() const {
+    LightParams L;
+    if (!uploaded) return L;
+    const double t = uploaded->snapshot ? uploaded->snapshot->diagnostics.time : 0.0;
+    const float spread = std::max(uploaded->flameSpread, 0.05f);
+    const pyro::Vec3 p = uploaded->lightPosition + wander(t) * (0.15f * spread);
+    L.position = QVector3D(p.x, p.y, p.z);
+    L.intensity = uploaded->lightStrength * flicker(t);
+    L.range = std::max(0.35f, 2.5f * spread);
+    return L;
+}
+
+void ViewportWidget::Impl::drawGround(const QMatrix4x4& vp, const LightParams& L) {
+    // Minor grid lines every 0.25 m, coarser by powers of 4 as the camera backs away.
+    const float k = std::max(0.0f, std::ceil(std::log(camera.distance / 8.0f) / std::log(4.0f)));
+    const float minorSpacing = 0.25f * std::pow(4.0f, k);
+    groundProg->bind();
+    groundProg->setUniformValue("uViewProj", vp);
+    const QVector3D c(std::round(camera.target.x() / (4 * minorSpacing)) * 4 * minorSpacing, 0.0f,
+                      std::round(camera.target.z() / (4 * minorSpacing)) * 4 * minorSpacing);
+    groundProg->setUniformValue("uCenter", c);
+    groundProg->setUniformValue("uHalfSize", std::max(4.0f, camera.distance * 2.5f));
+    groundProg->setUniformValue("uSpacing", minorSpacing);
+    groundProg->setUniformValue("uLightPos", L.position);
+    groundProg->setUniformValue("uLightColor", L.color);
+    groundProg->setUniformValue("uLightIntensity", L.intensity);
+    groundProg->setUniformValue("uLightRange", L.range);
+    glBindVertexArray(groundVao);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+}
+
+void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& L) {
+    if (!uploaded || !uploaded->snapshot || uploaded->snapshot->bodies.empty()) return;
+    sphereProg->bind();
+    sphereProg->setUniformValue("uViewProj", vp);
+    sphereProg->setUniformValue("uEye", camera.eye());
+    sphereProg->setUniformValue("uLightPos", L.position);
+    sphereProg->setUniformValue("uLightColor", L.color);
+    sphereProg->setUniformValue("uLightIntensity", L.intensity);
+    sphereProg->setUniformValue("uLightRange", L.range);
+    glBindVertexArray(sphereVao);
+    glDrawElementsInstanced(GL_TRIANGLES, sphereIndexCount, GL_UNSIGNED_SHORT, nullptr,
+                            GLsizei(uploaded->snapshot->bodies.size()));
+}
+
+void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams& L, bool transparent) {
+    if (!uploaded || uploaded->tracers.empty() || uploaded->layers.empty()) return;
+    const int n = int(uploaded->layers.size());
+    GLint species[kMaxRenderLayers] = {}, additive[kMaxRenderLayers] = {}, ramp[kMaxRenderLayers] = {};
+    QVector3D color[kMaxRenderLayers], rampParams[kMaxRenderLayers];
+    GLfloat gain[kMaxRenderLayers] = {}, size[kMaxRenderLayers] = {};
+    for (int i = 0; i < n; ++i) {
+        const auto& layer = uploaded->layers[std::size_t(i)];
+        species[i] = layer.species == pyro::nodes::Species::Fuel ? 0 : (layer.species == pyro::nodes::Species::Flame ? 1 : 2);
+        additive[i] = layer.blend == pyro::nodes::BlendMode::Additive ? 1 : 0;
+        ramp[i] = layer.colorMode == pyro::nodes::ColorMode::TemperatureRamp ? 1 : 0;
+        color[i] = QVector3D(layer.color.r, layer.color.g, layer.color.b);
+        gain[i] = std::isfinite(layer.gain) ? layer.gain : 0.0f;
+        size[i] = std::isfinite(layer.particleSize) ? std::max(0.0f, layer.particleSize) : 0.0f;
+        rampParams[i] = QVector3D(layer.rampLow, layer.rampHigh, layer.blueCore ? 1.0f : 0.0f);
+    }
+    particleProg->bind();
+    particleProg->setUniformValue("uViewProj", vp);
+    particleProg->setUniformValue("uCamRight", camera.right());
+    particleProg->setUniformValue("uCamUp", camera.up());
+    particleProg->setUniformValue("uLayerCount", n);
+    particleProg->setUniformValueArray("uSpecies", species, n);
+    particleProg->setUniformValueArray("uAdditive", additive, n);
+    particleProg->setUniformValueArray("uRampMode", ramp, n);
+    particleProg->setUniformValueArray("uColor", color, n);
+    particleProg->setUniformValueArray("uGain", gain, n, 1);
+    particleProg->setUniformValueArray("uSize", size, n, 1);
+    particleProg->setUniformValueArray("uRamp", rampParams, n);
+    particleProg->setUniformValue("uLightPos", L.position);
+    particleProg->setUniformValue("uLightColor", L.color);
+    particleProg->setUniformValue("uLightIntensity", L.intensity);
+    particleProg->setUniformValue("uLightRange", L.range);
+    particleProg->setUniformValue("uTransparent", transparent ? 1 : 0);
+
+    glBindVertexArray(particleVao);
+    // Tracer attributes advance once per n instances: instance k draws layer k % n of tracer k / n,
+    // so the layers of one tracer are drawn together, in back-to-front tracer order.
+    for (GLuint a = 1; a <= 3; ++a) glVertexAttribDivisor(a, GLuint(n));
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(uploaded->tracers.size() * std::size_t(n)));
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+}
+
+void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp) {
+    if (debug == DebugView::Vortons && pointCount > 0) {
+        pointProg->bind();
+        pointProg->setUniformValue("uViewProj", vp);
+        pointProg->setUniformValue("uMaxOmega", uploaded ? uploaded->maxVorticity : 1.0f);
+        pointProg->setUniformValue("uPointSize", 5.0f * float(q->devicePixelRatioF()));
+        glEnable(GL_PROGRAM_POINT_SIZE);
+        glBindVertexArray(pointVao);
+        glDrawArrays(GL_POINTS, 0, pointCount);
+        glDisable(GL_PROGRAM_POINT_SIZE);
+    }
+    if (debug == DebugView::VelocitySlice && lineVertexCount > 0) {
+        lineProg->bind();
+        lineProg->setUniformValue("uViewProj", vp);
+        glBindVertexArray(lineVao);
+        glDrawArrays(GL_LINES, 0, lineVertexCount);
+    }
+}
+
+void ViewportWidget::Impl::drawScene(const QSize& px, bool transparent) {
+    glViewport(0, 0, px.width(), px.height());
+    if (transparent)
+        glClearColor(0, 0, 0, 0);
+    else
+        glClearColor(background.redF(), background.greenF(), background.blueF(), 1.0f);
+    glClearDepth(1.0);
+    glDepthMask(GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+
+    const QMatrix4x4 vp = camera.projection(float(px.width()) / float(std::max(1, px.height()))) * camera.view();
+    const LightParams L = light();
+    if (!transparent) {
+        if (ground) drawGround(vp, L);
+        if (bodies) drawSpheres(vp, L);
+    }
+    drawParticles(vp, L, transparent);
+    if (!transparent) drawDebug(vp);
+    glBindVertexArray(0);
+    glDisable(GL_DEPTH_TEST);
+}
+
+void ViewportWidget::Impl::drawOverlay(QPainter& p) {
+    QStringList lines;
+    if (glFailed) {
+        lines << glError;
+    } else if (!snapshot) {
+        lines << QStringLiteral("No simulation frame yet");
+    } else {
+        const FrameSnapshot& s = *snapshot;
+        lines << QStringLiteral("frame %1   t = %2 s").arg(s.frame).arg(s.diagnostics.time, 0, 'f', 2);
+        lines << QStringLiteral("sim %1 ms/step (%2 substep%3)")
+                     .arg(s.simMs, 0, 'f', 2)
+                     .arg(s.diagnostics.substeps)
+                     .arg(s.diagnostics.substeps == 1 ? "" : "s");
+        QString gpu = stats.gpuMs >= 0.0 ? QStringLiteral("%1").arg(stats.gpuMs, 0, 'f', 1) : QStringLiteral("?");
+        lines << QStringLiteral("render %1 ms GL, %2 ms CPU, %3 fps").arg(gpu).arg(stats.cpuMs, 0, 'f', 1).arg(stats.fps, 0, 'f', 0);
+        lines << QStringLiteral("vortons %1   tracers %2 (%3 drawn)")
+                     .arg(s.vortonPosition.size())
+                     .arg(s.tracerPosition.size())
+                     .arg(stats.drawnTracers);
+        if (debug == DebugView::Vortons && uploaded)
+            lines << QStringLiteral("vortons coloured by |w|, max %1 1/s").arg(uploaded->maxVorticity, 0, 'g', 3);
+        if (debug == DebugView::VelocitySlice && uploaded)
+            lines << QStringLiteral("velocity slice z = mid, max %1 m/s").arg(uploaded->maxSliceSpeed, 0, 'g', 3);
+        for (const auto& w : s.diagnostics.warnings) lines << QString::fromStdString(w);
+    }
+    QFont font = p.font();
+    font.setPointSizeF(9.0);
+    p.setFont(font);
+    const QFontMetrics fm(font);
+    int width = 0;
+    for (const auto& l : lines) width = std::max(width, fm.horizontalAdvance(l));
+    const QRect box(8, 8, width + 16, fm.height() * int(lines.size()) + 10);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0, 0, 0, 140));
+    p.drawRoundedRect(box, 4, 4);
+    p.setPen(QColor(230, 230, 235));
+    int y = box.top() + 5 + fm.ascent();
+    for (const auto& l : lines) {
+        p.drawText(box.left() + 8, y, l);
+        y += fm.height();
+    }
+}
+
+// ---- ViewportWidget ----------------------------------------------------------------------
+
+QSurfaceFormat ViewportWidget::surfaceFormat() {
+    QSurfaceFormat f;
+    f.setRenderableType(QSurfaceFormat::OpenGL);
+    f.setVersion(3, 3);
+    f.setProfile(QSurfaceFormat::CoreProfile);
+    f.setDepthBufferSize(24);
+    f.setStencilBufferSize(8);
+    f.setAlphaBufferSize(8);
+    return f;
+}
+
+ViewportWidget::ViewportWidget(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Impl>()) {
+    d_->q = this;
+    setFormat(surfaceFormat());
+    setFocusPolicy(Qt::StrongFocus);
+    setMinimumSize(160, 120);
+    d_->preparer = std::make_unique<FramePreparer>([this] {
+        // Worker thread: hop to the GUI thread; dropped if the widget is gone.
+        QMetaObject::invokeMethod(this, [this] { update(); }, Qt::QueuedConnection);
+    });
+}
+
+ViewportWidget::~ViewportWidget() {
+    d_->preparer.reset();  // joins the worker before anything it could call back into goes away
+    if (d_->glReady && context()) {
+        makeCurrent();
+        d_->destroyGL();
+        doneCurrent();
+    }
+}
+
+void ViewportWidget::setController(SimulationController* controller) {
+    if (d_->controller) disconnect(d_->controller, nullptr, this, nullptr);
+    d_->controller = controller;
+    if (!controller) return;
+    connect(controller, &SimulationController::frameReady, this, [this] {
+        if (!d_->controller) return;
+        auto s = d_->controller->latest();
+        if (s && s != d_->snapshot) {
+            d_->snapshot = std::move(s);
+            d_->requestPrep();
+        }
+    });
+    if (auto s = controller->latest()) setSnapshot(std::move(s));
+}
+
+void ViewportWidget::setSnapshot(std::shared_ptr<const FrameSnapshot> snapshot) {
+    d_->snapshot = std::move(snapshot);
+    d_->requestPrep();
+    update();
+}
+
+std::shared_ptr<const FrameSnapshot> ViewportWidget::snapshot() const { return d_->snapshot; }
+
+void ViewportWidget::setDebugView(DebugView view) {
+    if (view == d_->debug) return;
+    d_->debug = view;
+    d_->requestPrep();
+    update();
+}
+
+DebugView ViewportWidget::debugView() const { return d_->debug; }
+
+void ViewportWidget::setShowOverlay(bool show) {
+    d_->overlay = show;
+    update();
+}
+
+bool ViewportWidget::showOverlay() const { return d_->overlay; }
+
+void ViewportWidget::setShowGround(bool show) {
+    d_->ground = show;
+    update();
+}
+
+void ViewportWidget::setShowBodies(bool show) {
+    d_->bodies = show;
+    update();
+}
+
+void ViewportWidget::setBackgroundColor(const QColor& color) {
+    d_->background = color;
+    update();
+}
+
+void ViewportWidget::setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg) {
+    d_->camera.target = target;
+    d_->camera.distance = std::max(0.02f, distance);
+    d_->camera.yawDeg = yawDeg;
+    d_->camera.pitchDeg = std::clamp(pitchDeg, -89.0f, 89.0f);
+    d_->cameraMoved();
+}
+
+QVector3D ViewportWidget::cameraTarget() const { return d_->camera.target; }
+float ViewportWidget::cameraDistance() const { return d_->camera.distance; }
+
+QPointF ViewportWidget::project(const pyro::Vec3& world, const QSize& imageSize) const {
+    const QMatrix4x4 vp =
+        d_->camera.projection(float(imageSize.width()) / float(std::max(1, imageSize.height()))) * d_->camera.view();
+    const QVector4D c = vp * QVector4D(world.x, world.y, world.z, 1.0f);
+    if (c.w() <= 0.0f) return QPointF(-1, -1);
+    const float x = c.x() / c.w(), y = c.y() / c.w();
+    return QPointF((x * 0.5 + 0.5) * imageSize.width(), (0.5 - y * 0.5) * imageSize.height());
+}
+
+void ViewportWidget::frameScene() {
+    pyro::Box box;
+    if (d_->snapshot) {
+        for (const auto& p : d_->snapshot->tracerPosition)
+            if (pyro::isFinite(p)) box.include(p);
+        for (const auto& p : d_->snapshot->vortonPosition)
+            if (pyro::isFinite(p)) box.include(p);
+        for (const auto& b : d_->snapshot->bodies) {
+            pyro::Box bb;
+            bb.include(b.position);
+            bb.inflate(b.radius);
+            box.include(bb);
+        }
+    }
+    if (box.empty()) {
+        box.include(pyro::Vec3{-0.5f, 0.0f, -0.5f});
+        box.include(pyro::Vec3{0.5f, 1.2f, 0.5f});
+    }
+    d_->camera.frame(box);
+    d_->cameraMoved();
+}
+
+ViewportWidget::RenderStats ViewportWidget::stats() const { return d_->stats; }
+
+bool ViewportWidget::preparationIdle() const {
+    return !d_->preparer->busy() && !(d_->requestPending && d_->snapshot &&
+                                      (!d_->uploaded || d_->uploaded->snapshot != d_->snapshot));
+}
+
+void ViewportWidget::initializeGL() {
+    if (!d_->initGL()) qWarning("pyrograph viewport: %s", qPrintable(d_->glError));
+    // The context can be recreated (e.g. the widget is re-parented): drop GL state with it.
+    if (d_->watchedContext != context()) {
+        d_->watchedContext = context();
+        connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+            makeCurrent();
+            d_->destroyGL();
+            doneCurrent();
+        });
+    }
+}
+
+void ViewportWidget::resizeGL(int, int) {}
+
+void ViewportWidget::paintGL() {
+    const auto t0 = Clock::now();
+    if (d_->glReady) {
+        if (auto p = d_->preparer->take()) {
+            d_->uploaded = std::move(p);
+            d_->upload(*d_->uploaded);
+            d_->requestPending = false;
+        }
+        // Read the previous frame's GL timer without waiting for it.
+        const int prev = d_->timerIndex ^ 1;
+        if (d_->timerIssued[prev]) {
+            GLint available = 0;
+            d_->glGetQueryObjectiv(d_->timerQuery[prev], GL_QUERY_RESULT_AVAILABLE, &available);
+            if (available) {
+                GLuint64 ns = 0;
+                d_->glGetQueryObjectui64v(d_->timerQuery[prev], GL_QUERY_RESULT, &ns);
+                d_->stats.gpuMs = double(ns) * 1e-6;
+                d_->timerIssued[prev] = false;
+            }
+        }
+        const bool timing = !d_->timerIssued[d_->timerIndex];
+        if (timing) d_->glBeginQuery(GL_TIME_ELAPSED, d_->timerQuery[d_->timerIndex]);
+        const qreal dpr = devicePixelRatioF();
+        d_->drawScene(QSize(int(width() * dpr), int(height() * dpr)), false);
+        if (timing) {
+            d_->glEndQuery(GL_TIME_ELAPSED);
+            d_->timerIssued[d_->timerIndex] = true;
+            d_->timerIndex ^= 1;
+        }
+    }
+    d_->stats.cpuMs = msSince(t0);
+    const auto now = Clock::now();
+    if (d_->lastPaint != Clock::time_point{}) {
+        const double dt = std::chrono::duration<double>(now - d_->lastPaint).count();
+        if (dt > 0.0) d_->stats.fps = d_->stats.fps > 0.0 ? 0.9 * d_->stats.fps + 0.1 / dt : 1.0 / dt;
+    }
+    d_->lastPaint = now;
+    if (d_->overlay || d_->glFailed) {
+        QPainter p(this);
+        p.setRenderHint(QPainter::TextAntialiasing);
+        d_->drawOverlay(p);
+    }
+    Q_EMIT statsUpdated();
+}
+
+QImage ViewportWidget::renderImage(const QSize& size, bool transparentBackground) {
+    if (size.isEmpty() || size.width() > 16384 || size.height() > 16384) return {};
+    if (!context()) {
+        // Not shown yet: QOpenGLWidget creates its context on first show; without a window there
+        // is nothing to render with.
+        qWarning("pyrograph viewport: renderImage needs the widget to have been shown once");
+        return {};
+    }
+    makeCurrent();
+    if (!d_->glReady) {
+        doneCurrent();
+        return {};
+    }
+    // Prepare synchronously so the image is exactly the current snapshot seen from the camera now.
+    auto prepared = prepareFrame(d_->snapshot, d_->viewKey(), d_->options());
+    d_->uploaded = prepared;
+    d_->upload(*prepared);
+    QOpenGLFramebufferObjectFormat fmt;
+    fmt.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+    fmt.setInternalTextureFormat(GL_RGBA8);
+    QImage image;
+    {
+        QOpenGLFramebufferObject fbo(size, fmt);
+        if (fbo.isValid() && fbo.bind()) {
+            d_->drawScene(size, transparentBackground);
+            image = fbo.toImage(true);
+            fbo.release();
+        }
+    }
+    doneCurrent();
+    update();
+    return image;
+}
+
+void ViewportWidget::mousePressEvent(QMouseEvent* e) {
+    d_->lastMouse = e->position();
+    setFocus();
+    e->accept();
+}
+
+// Left drag orbits (with Shift: pans), middle drag pans, right drag zooms.
+void ViewportWidget::mouseMoveEvent(QMouseEvent* e) {
+    const QPointF pos = e->position();
+    const QPointF delta = pos - d_->lastMouse;
+    d_->lastMouse = pos;
+    const Qt::MouseButtons b = e->buttons();
+    if ((b & Qt::MiddleButton) || ((b & Qt::LeftButton) && (e->modifiers() & Qt::ShiftModifier))) {
+        d_->camera.pan(float(delta.x()), float(delta.y()), float(height()));
+    } else if (b & Qt::LeftButton) {
+        d_->camera.orbit(float(delta.x()), float(delta.y()));
+    } else if (b & Qt::RightButton) {
+        d_->camera.zoom(float(-delta.y()) / 40.0f);
+    } else {
+        return;
+    }
+    d_->cameraMoved();
+    e->accept();
+}
+
+void ViewportWidget::mouseReleaseEvent(QMouseEvent* e) { e->accept(); }
+
+void ViewportWidget::mouseDoubleClickEvent(QMouseEvent* e) {
+    frameScene();
+    e->accept();
+}
+
+void ViewportWidget::wheelEvent(QWheelEvent* e) {
+    d_->camera.zoom(float(e->angleDelta().y()) / 120.0f);
+    d_->cameraMoved();
+    e->accept();
+}
+
+void ViewportWidget::keyPressEvent(QKeyEvent* e) {
+    switch (e->key()) {
+        case Qt::Key_F: frameScene(); break;
+        case Qt::Key_Left: d_->camera.orbit(-20, 0); d_->cameraMoved(); break;
+        case Qt::Key_Right: d_->camera.orbit(20, 0); d_->cameraMoved(); break;
+        case Qt::Key_Up: d_->camera.orbit(0, 20); d_->cameraMoved(); break;
+        case Qt::Key_Down: d_->camera.orbit(0, -20); d_->cameraMoved(); break;
+        case Qt::Key_Plus: case Qt::Key_Equal: d_->camera.zoom(1); d_->cameraMoved(); break;
+        case Qt::Key_Minus: d_->camera.zoom(-1); d_->cameraMoved(); break;
+        default: QOpenGLWidget::keyPressEvent(e); return;
+    }
+    e->accept();
+}
+
+}  // namespace pyro::app

@@ -1,0 +1,138 @@
+// The viewport's CPU preparation: back-to-front order for the view, culling of tracers that no
+// layer shows, and the fire light at the emission-weighted centroid.
+#include <QtTest/QtTest>
+
+#include <cmath>
+#include <atomic>
+#include <cstring>
+
+#include "frame_prep.h"
+#include "synthetic_fire.h"
+
+using namespace pyro::app;
+using pyro::nodes::BlendMode;
+using pyro::nodes::RenderLayer;
+using pyro::nodes::Species;
+
+namespace {
+RenderLayer layer(Species s, BlendMode b, float gain) {
+    RenderLayer L;
+    L.species = s;
+    L.blend = b;
+    L.gain = gain;
+    L.color = {1.0f, 0.5f, 0.2f};
+    return L;
+}
+}  // namespace
+
+class FramePrepTest : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void preparedTracersAreOrderedBackToFront() {
+        auto s = makeSyntheticFire(20000, 7);
+        const ViewKey views[] = {{{0, 0.5f, 3}, {0, 0, -1}},
+                                 {{3, 2, 0}, pyro::normalized(pyro::Vec3{-3, -1.5f, 0})},
+                                 {{0, 5, 0}, {0, -1, 0}}};
+        for (const ViewKey& v : views) {
+            auto p = prepareFrame(s, v, {});
+            QVERIFY(!p->tracers.empty());
+            for (std::size_t i = 1; i < p->tracers.size(); ++i) {
+                const auto& a = p->tracers[i - 1];
+                const auto& b = p->tracers[i];
+                const float da = pyro::dot(pyro::Vec3{a.x, a.y, a.z} - v.eye, v.forward);
+                const float db = pyro::dot(pyro::Vec3{b.x, b.y, b.z} - v.eye, v.forward);
+                QVERIFY2(da >= db, "a nearer tracer is drawn before a farther one");
+            }
+        }
+    }
+
+    void tracersNoLayerShowsAreCulled() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {layer(Species::Smoke, BlendMode::Alpha, 1.0f)};
+        // 0: visible smoke; 1: only flame (no flame layer); 2: NaN position; 3: negligible smoke.
+        s->tracerPosition = {{0, 0, 0}, {1, 0, 0}, {std::nanf(""), 0, 0}, {2, 0, 0}};
+        s->tracerSmoke = {0.5f, 0.0f, 0.5f, 1e-4f};
+        s->tracerFlame = {0.0f, 1.0f, 0.0f, 0.0f};
+        auto p = prepareFrame(s, {}, {});
+        QCOMPARE(p->tracers.size(), std::size_t(1));
+        QCOMPARE(p->tracers[0].x, 0.0f);
+        QCOMPARE(p->culled, std::size_t(3));
+    }
+
+    void missingArraysReadAsZeroAndNeverCrash() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {layer(Species::Flame, BlendMode::Additive, 1.0f)};
+        s->tracerPosition.assign(10, {0, 0, 0});
+        s->tracerFlame.assign(3, 1.0f);  // shorter than positions
+        auto p = prepareFrame(s, {}, {});
+        QCOMPARE(p->tracers.size(), std::size_t(3));
+        auto empty = prepareFrame(nullptr, {}, {});
+        QVERIFY(empty->tracers.empty());
+    }
+
+    void theFireLightSitsAtTheFlameWeightedCentroid() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {layer(Species::Flame, BlendMode::Additive, 1.0f), layer(Species::Smoke, BlendMode::Alpha, 1.0f)};
+        // Flame 3 at x=0 and 1 at x=4: centroid x = (3*0 + 1*4)/4 = 1. Smoke elsewhere must not pull it.
+        s->tracerPosition = {{0, 1, 0}, {4, 1, 0}, {-10, 5, 0}};
+        s->tracerFlame = {0.75f, 0.25f, 0.0f};
+        s->tracerSmoke = {0.0f, 0.0f, 1.0f};
+        auto p = prepareFrame(s, {}, {});
+        QVERIFY(std::abs(p->lightPosition.x - 1.0f) < 1e-5f);
+        QVERIFY(std::abs(p->lightPosition.y - 1.0f) < 1e-5f);
+        // RMS distance from the centroid: sqrt((0.75*1 + 0.25*9)/1) = sqrt(3).
+        QVERIFY(std::abs(p->flameSpread - std::sqrt(3.0f)) < 1e-4f);
+        QVERIFY(p->lightStrength > 0.0f && p->lightStrength < 1.0f);
+
+        s->tracerFlame = {0.0f, 0.0f, 0.0f};
+        auto dark = prepareFrame(s, {}, {});
+        QCOMPARE(dark->lightStrength, 0.0f);
+    }
+
+    void debugGeometryIsBuiltOnlyWhenAsked() {
+        auto s = makeSyntheticFire(100);
+        s->vortonPosition = {{0, 0, 0}, {0, 1, 0}};
+        s->vortonVorticity = {{0, 0, 2}, {3, 4, 0}};
+        pyro::GridShape g;
+        g.nx = g.ny = g.nz = 4;
+        g.spacing = {0.5f, 0.5f, 0.5f};
+        s->velocity.reset(g, pyro::Vec3{0, 1, 0});
+        auto none = prepareFrame(s, {}, {});
+        QVERIFY(none->vortonPoints.empty());
+        QVERIFY(none->sliceLines.empty());
+        auto dbg = prepareFrame(s, {}, {true, true});
+        QCOMPARE(dbg->vortonPoints.size(), std::size_t(8));
+        QCOMPARE(dbg->maxVorticity, 5.0f);  // |(3,4,0)|
+        QCOMPARE(dbg->maxSliceSpeed, 1.0f);
+        // Outline (4 lines) plus one arrow (3 lines) per grid point of the slice.
+        QCOMPARE(dbg->sliceLines.size() / 6, std::size_t(8 + 16 * 6));
+    }
+
+    void preparationIsDeterministic() {
+        auto s = makeSyntheticFire(50000, 3);
+        const ViewKey v{{1, 1, 3}, pyro::normalized(pyro::Vec3{-1, -0.3f, -3})};
+        auto a = prepareFrame(s, v, {});
+        auto b = prepareFrame(s, v, {});
+        QCOMPARE(a->tracers.size(), b->tracers.size());
+        QVERIFY(std::memcmp(a->tracers.data(), b->tracers.data(), a->tracers.size() * sizeof(TracerInstance)) == 0);
+    }
+
+    void thePreparerDeliversTheNewestRequest() {
+        std::atomic<int> ready{0};
+        FramePreparer prep([&] { ++ready; });
+        auto s1 = makeSyntheticFire(1000, 1);
+        auto s2 = makeSyntheticFire(2000, 2);
+        prep.request(s1, {}, {});
+        prep.request(s2, {}, {});
+        std::shared_ptr<const PreparedFrame> got;
+        QTRY_VERIFY_WITH_TIMEOUT(!prep.busy(), 10000);
+        got = prep.take();
+        QVERIFY(got);
+        QCOMPARE(got->snapshot, std::shared_ptr<const FrameSnapshot>(s2));
+        QVERIFY(ready.load() >= 1);
+        QVERIFY(!prep.take());  // taken once
+    }
+};
+
+QTEST_GUILESS_MAIN(FramePrepTest)
+#include "test_frame_prep.moc"

@@ -1,0 +1,272 @@
+// Viewport pixel tests on synthetic snapshots (independent of the solver's tuning). Each
+// expected value follows from the compositing law the layer claims to use:
+//   additive:  C = C_bg + sum_i c_i            (two coincident sprites give twice one)
+//   blended:   C = c a + C_bg (1 - a)          ("over", applied back to front)
+// at a sprite's centre, where its soft profile is 1. Images are written to
+// <build>/viewport-test-images/ for people to look at.
+#include <QtTest/QtTest>
+
+#include <QDir>
+
+#include "simulation_controller.h"
+#include "viewport_widget.h"
+
+using namespace pyro::app;
+using pyro::nodes::BlendMode;
+using pyro::nodes::ColorMode;
+using pyro::nodes::RenderLayer;
+using pyro::nodes::Species;
+
+namespace {
+
+const QSize kSize(320, 240);
+constexpr int kTol = 4;  // 8-bit levels: quantisation and the sprite profile's slope at the centre pixel
+
+RenderLayer makeLayer(Species s, BlendMode b, pyro::nodes::Color c, float gain, float size = 0.3f) {
+    RenderLayer L;
+    L.name = "test";
+    L.species = s;
+    L.blend = b;
+    L.colorMode = ColorMode::Constant;
+    L.color = c;
+    L.gain = gain;
+    L.particleSize = size;
+    return L;
+}
+
+struct Rgb {
+    int r, g, b, a;
+};
+
+Rgb pixelAt(const QImage& img, QPointF p) {
+    const QColor c = img.pixelColor(int(std::floor(p.x())), int(std::floor(p.y())));
+    return {c.red(), c.green(), c.blue(), c.alpha()};
+}
+
+void save(const QImage& img, const QString& name) {
+    const QString dir = QStringLiteral(PYROGRAPH_BINARY_DIR) + "/viewport-test-images";
+    QDir().mkpath(dir);
+    img.save(dir + "/" + name + ".png");
+}
+
+QString str(Rgb c) { return QStringLiteral("(%1,%2,%3,%4)").arg(c.r).arg(c.g).arg(c.b).arg(c.a); }
+
+bool near(int v, double expected, int tol = kTol) { return std::abs(double(v) - expected) <= tol; }
+
+}  // namespace
+
+class PixelTest : public QObject {
+    Q_OBJECT
+    ViewportWidget* w = nullptr;
+
+    QImage render(std::shared_ptr<FrameSnapshot> s, bool transparent = false) {
+        w->setSnapshot(std::move(s));
+        return w->renderImage(kSize, transparent).convertToFormat(QImage::Format_RGBA8888_Premultiplied);
+    }
+
+private Q_SLOTS:
+    void initTestCase() {
+        w = new ViewportWidget;
+        w->resize(kSize);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w));
+        QVERIFY2(w->stats().glOk, "no OpenGL 3.3 core context (run under xvfb-run)");
+        w->setShowGround(false);
+        w->setShowOverlay(false);
+    }
+    void init() {
+        w->setBackgroundColor(Qt::black);
+        // Eye on +z, 2 m from the origin, looking down -z.
+        w->setCamera(QVector3D(0, 0, 0), 2.0f, 0.0f, 0.0f);
+    }
+    void cleanupTestCase() { delete w; }
+
+    void theFlameLayerIsWarmAndAdditive() {
+        auto s = std::make_shared<FrameSnapshot>();
+        const pyro::nodes::Color orange{1.0f, 0.5f, 0.15f};
+        const float gain = 0.35f;
+        s->layers = {makeLayer(Species::Flame, BlendMode::Additive, orange, gain)};
+        const pyro::Vec3 single{-0.4f, 0, 0}, pair{0.4f, 0, 0};
+        s->tracerPosition = {single, pair, pair};
+        s->tracerFlame = {1.0f, 1.0f, 1.0f};
+        const QImage img = render(s);
+        save(img, "flame_additive");
+        QVERIFY(!img.isNull());
+        const Rgb one = pixelAt(img, w->project(single, kSize));
+        const Rgb two = pixelAt(img, w->project(pair, kSize));
+        const Rgb bg = pixelAt(img, QPointF(5, 5));
+        QVERIFY2(bg.r == 0 && bg.g == 0 && bg.b == 0, qPrintable(str(bg)));
+        // Warm: R > G > B, at the level the layer's colour and gain say.
+        QVERIFY2(one.r > one.g && one.g > one.b, qPrintable(str(one)));
+        QVERIFY2(near(one.r, 255.0 * gain * orange.r) && near(one.g, 255.0 * gain * orange.g) &&
+                     near(one.b, 255.0 * gain * orange.b),
+                 qPrintable(str(one)));
+        // Additive: where two sprites overlap the light is twice one sprite's.
+        QVERIFY2(two.r > one.r && two.g > one.g && two.b > one.b, qPrintable(str(one) + " vs " + str(two)));
+        QVERIFY2(near(two.r, 2.0 * one.r) && near(two.g, 2.0 * one.g) && near(two.b, 2.0 * one.b),
+                 qPrintable(str(one) + " vs " + str(two)));
+        QVERIFY2(two.r > two.g && two.g > two.b, qPrintable(str(two)));
+    }
+
+    void smokeIsGrey() {
+        const float gain = 0.6f, grey = 0.5f;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain)};
+        const pyro::Vec3 p{0, 0, 0};
+        s->tracerPosition = {p};
+        s->tracerSmoke = {1.0f};
+        for (const int bgLevel : {0, 255}) {
+            w->setBackgroundColor(QColor(bgLevel, bgLevel, bgLevel));
+            const QImage img = render(s);
+            save(img, QStringLiteral("smoke_grey_bg%1").arg(bgLevel));
+            const Rgb c = pixelAt(img, w->project(p, kSize));
+            QVERIFY2(std::abs(c.r - c.g) <= 2 && std::abs(c.g - c.b) <= 2, qPrintable(str(c)));
+            const double expected = 255.0 * grey * gain + bgLevel * (1.0 - gain);
+            QVERIFY2(near(c.r, expected), qPrintable(str(c) + QStringLiteral(" expected %1").arg(expected)));
+            if (bgLevel == 0) QVERIFY(c.r > 0);      // lighter than a black background
+            if (bgLevel == 255) QVERIFY(c.r < 255);  // darker than a white one
+        }
+    }
+
+    void blendedLayersAreDrawnBackToFront() {
+        // A red fuel puff and a blue smoke puff on the view axis, 1 m apart, listed near-first.
+        const float gain = 0.9f;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Fuel, BlendMode::Alpha, {1, 0, 0}, gain),
+                     makeLayer(Species::Smoke, BlendMode::Alpha, {0, 0, 1}, gain)};
+        const pyro::Vec3 red{0, 0, 0.5f}, blue{0, 0, -0.5f};
+        s->tracerPosition = {red, blue};
+        s->tracerFuel = {1.0f, 0.0f};
+        s->tracerSmoke = {0.0f, 1.0f};
+        const double front = 255.0 * gain, behind = 255.0 * gain * (1.0 - gain);
+
+        const QImage fromFront = render(s);  // eye at +z: red is nearer
+        save(fromFront, "back_to_front_red_near");
+        const Rgb a = pixelAt(fromFront, w->project(red, kSize));
+        QVERIFY2(near(a.r, front) && near(a.b, behind) && a.g <= 2, qPrintable(str(a)));
+
+        w->setCamera(QVector3D(0, 0, 0), 2.0f, 180.0f, 0.0f);  // eye at -z: blue is nearer
+        const QImage fromBack = render(s);
+        save(fromBack, "back_to_front_blue_near");
+        const Rgb b = pixelAt(fromBack, w->project(blue, kSize));
+        QVERIFY2(near(b.b, front) && near(b.r, behind) && b.g <= 2, qPrintable(str(b)));
+    }
+
+    void aSmokePuffInFrontHidesTheFlameBehindIt() {
+        // Additive and blended layers share one back-to-front pass: smoke in front of a flame
+        // attenuates it by (1 - a); the flame is not simply added on top afterwards.
+        const float smokeGain = 0.8f, flameGain = 0.5f;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Flame, BlendMode::Additive, {1.0f, 0.5f, 0.15f}, flameGain),
+                     makeLayer(Species::Smoke, BlendMode::Alpha, {0.2f, 0.2f, 0.2f}, smokeGain)};
+        const pyro::Vec3 flame{0, 0, -0.5f}, smoke{0, 0, 0.5f};
+        s->tracerPosition = {smoke, flame};
+        s->tracerFlame = {0.0f, 1.0f};
+        s->tracerSmoke = {1.0f, 0.0f};
+        const QImage img = render(s);
+        save(img, "smoke_hides_flame");
+        const Rgb c = pixelAt(img, w->project(smoke, kSize));
+        const double r = 255.0 * (0.2 * smokeGain + flameGain * 1.0 * (1.0 - smokeGain));
+        const double b = 255.0 * (0.2 * smokeGain + flameGain * 0.15 * (1.0 - smokeGain));
+        QVERIFY2(near(c.r, r) && near(c.b, b), qPrintable(str(c) + QStringLiteral(" expected r %1 b %2").arg(r).arg(b)));
+    }
+
+    void theTemperatureRampGlowsWarmWithABlueCoreNearActivation() {
+        RenderLayer L = makeLayer(Species::Flame, BlendMode::Additive, {1, 1, 1}, 0.8f);
+        L.colorMode = ColorMode::TemperatureRamp;
+        L.rampLow = 600.0f;
+        L.rampHigh = 1800.0f;
+        L.blueCore = true;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {L};
+        const pyro::Vec3 cool{-0.5f, 0, 0}, hot{0.5f, 0, 0};
+        s->tracerPosition = {cool, hot};
+        s->tracerFlame = {1.0f, 1.0f};
+        s->tracerTemperature = {600.0f, 1300.0f};
+        QImage img = render(s);
+        save(img, "ramp_blue_core");
+        const Rgb core = pixelAt(img, w->project(cool, kSize));
+        const Rgb body = pixelAt(img, w->project(hot, kSize));
+        QVERIFY2(core.b > core.r && core.b > core.g, qPrintable(str(core)));
+        QVERIFY2(body.r > body.g && body.g > body.b, qPrintable(str(body)));
+        // Without the blue core the activation temperature glows dim red, still warm.
+        auto s2 = std::make_shared<FrameSnapshot>(*s);
+        s2->layers[0].blueCore = false;
+        img = render(s2);
+        const Rgb red = pixelAt(img, w->project(cool, kSize));
+        QVERIFY2(red.r > red.g && red.g >= red.b && red.r > 2 * red.b + 10, qPrintable(str(red)));
+        // Hotter is brighter (a blackbody ramp rises monotonically in luminance).
+        QVERIFY(body.r + body.g + body.b > red.r + red.g + red.b);
+    }
+
+    void aTransparentRenderKeepsPremultipliedAlpha() {
+        const float gain = 0.6f, grey = 0.5f;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain),
+                     makeLayer(Species::Flame, BlendMode::Additive, {1.0f, 0.5f, 0.15f}, 0.5f)};
+        const pyro::Vec3 smoke{-0.4f, 0, 0}, flame{0.4f, 0, 0};
+        s->tracerPosition = {smoke, flame};
+        s->tracerSmoke = {1.0f, 0.0f};
+        s->tracerFlame = {0.0f, 1.0f};
+        w->setBackgroundColor(Qt::white);  // must not leak into a transparent render
+        w->setSnapshot(s);
+        const QImage raw = w->renderImage(kSize, true);
+        QVERIFY(raw.format() == QImage::Format_RGBA8888_Premultiplied ||
+                raw.format() == QImage::Format_ARGB32_Premultiplied);
+        const QImage img = raw.convertToFormat(QImage::Format_RGBA8888_Premultiplied);
+        save(img, "transparent_premultiplied");
+        const QRgb corner = img.pixel(3, 3);
+        QCOMPARE(qAlpha(corner), 0);
+        // Premultiplied: stored colour = c * a.
+        const QPointF ps = w->project(smoke, kSize);
+        const QRgb sp = img.pixel(int(ps.x()), int(ps.y()));
+        QVERIFY2(near(qAlpha(sp), 255.0 * gain), qPrintable(QString::number(qAlpha(sp))));
+        QVERIFY2(near(qRed(sp), 255.0 * grey * gain), qPrintable(QString::number(qRed(sp))));
+        // Additive sprites write their colour and a coverage of max(RGB), so sheets keep the glow.
+        const QPointF pf = w->project(flame, kSize);
+        const QRgb fp = img.pixel(int(pf.x()), int(pf.y()));
+        QVERIFY2(near(qRed(fp), 255.0 * 0.5) && near(qAlpha(fp), 255.0 * 0.5),
+                 qPrintable(QStringLiteral("%1 %2").arg(qRed(fp)).arg(qAlpha(fp))));
+    }
+
+    void theFireLightLightsTheSpheres() {
+        w->setShowGround(false);
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Flame, BlendMode::Additive, {1.0f, 0.5f, 0.15f}, 1.0f, 0.08f)};
+        pyro::BodyState ball;
+        ball.position = {0, 0, 0};
+        ball.radius = 0.3f;
+        s->bodies = {ball};
+        const pyro::Vec3 fire{0.9f, 0, 0.3f};
+        s->tracerPosition.assign(200, fire);
+        s->tracerFlame.assign(200, 1.0f);
+        const pyro::Vec3 lit = pyro::normalized(pyro::Vec3{1, 0, 1}) * ball.radius;   // faces the fire
+        const pyro::Vec3 away = pyro::normalized(pyro::Vec3{-1, 0, 1}) * ball.radius; // faces away
+        const QImage img = render(s);
+        save(img, "fire_lights_sphere");
+        const Rgb onLit = pixelAt(img, w->project(lit, kSize));
+        const Rgb onAway = pixelAt(img, w->project(away, kSize));
+        auto dark = std::make_shared<FrameSnapshot>(*s);
+        dark->tracerFlame.assign(200, 0.0f);
+        const QImage darkImg = render(dark);
+        save(darkImg, "no_fire_sphere");
+        const Rgb unlit = pixelAt(darkImg, w->project(lit, kSize));
+        QVERIFY2(onLit.r > unlit.r + 30, qPrintable(str(onLit) + " vs " + str(unlit)));
+        QVERIFY2(onLit.r > onLit.b + 20, qPrintable(str(onLit)));  // the light is orange
+        QVERIFY2(onLit.r > onAway.r + 20, qPrintable(str(onLit) + " vs " + str(onAway)));
+        QVERIFY(unlit.r > 0);  // spheres are visible without a fire too
+    }
+
+    void aSnapshotWithoutLayersDrawsNothingAndDoesNotCrash() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->tracerPosition = {{0, 0, 0}};
+        const QImage img = render(s);
+        QVERIFY(!img.isNull());
+        const Rgb c = pixelAt(img, w->project({0, 0, 0}, kSize));
+        QCOMPARE(c.r + c.g + c.b, 0);
+        QVERIFY(w->renderImage(QSize(0, 0), false).isNull());
+    }
+};
+
+QTEST_MAIN(PixelTest)
+#include "test_viewport_pixels.moc"
