@@ -4,8 +4,7 @@
 #include <cstring>
 #include <vector>
 
-#include <tbb/global_control.h>
-
+#include "pyrograph/core/parallel.h"
 #include "pyrograph/core/velocity.h"
 #include "vorton_sets.h"
 
@@ -20,7 +19,7 @@ struct Result {
 };
 
 Result run(VelocityMethod m, int threads, const pyrotest::VortonSet& set) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    ThreadLimit limit(threads);
     VelocitySettings s;
     s.method = m;
     auto solver = makeVelocitySolver(s);
