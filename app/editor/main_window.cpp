@@ -1,0 +1,627 @@
+#include "main_window.h"
+
+#include <QActionGroup>
+#include <QApplication>
+#include <QPushButton>
+#include <QThread>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGraphicsScene>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPainter>
+#include <QProgressDialog>
+#include <QSettings>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
+#include <filesystem>
+
+#include "add_node_popup.h"
+#include "app_paths.h"
+#include "autosave.h"
+#include "document.h"
+#include "file_actions.h"
+#include "flipbook.h"
+#include "inspector.h"
+#include "node_canvas.h"
+#include "presets_browser.h"
+#include "pyrograph/nodes/preset.h"
+#include "pyrograph/nodes/runtime.h"
+#include "simulation_controller.h"
+#include "viewport_widget.h"
+#ifdef PYROGRAPH_HAVE_BAKE
+#include "bake_dialog.h"
+#endif
+
+namespace pyro::editor {
+
+namespace {
+constexpr int kMaxRecent = 10;
+QString q(const std::string& s) { return QString::fromStdString(s); }
+}  // namespace
+
+MainWindow::MainWindow(const Options& options, QWidget* parent)
+    : QMainWindow(parent), options_(options), doc_(new Document(this)) {
+    setObjectName("mainWindow");
+    controller_ = new app::SimulationController(this);
+    viewport_ = new app::ViewportWidget;
+    viewport_->setObjectName("viewport");
+    viewport_->setController(controller_);
+    viewport_->setShowOverlay(true);
+    viewport_->setMinimumSize(320, 240);
+    canvas_ = new NodeCanvasView(doc_);
+    splitter_ = new QSplitter(Qt::Vertical);
+    splitter_->addWidget(viewport_);
+    splitter_->addWidget(canvas_);
+    splitter_->setStretchFactor(0, 3);
+    splitter_->setStretchFactor(1, 2);
+    setCentralWidget(splitter_);
+
+    inspector_ = new Inspector(doc_);
+    auto* inspDock = new QDockWidget(tr("Inspector"), this);
+    inspDock->setObjectName("inspectorDock");
+    inspDock->setWidget(inspector_);
+    addDockWidget(Qt::RightDockWidgetArea, inspDock);
+    presets_ = new PresetsBrowser;
+    auto* presetDock = new QDockWidget(tr("Presets"), this);
+    presetDock->setObjectName("presetsDock");
+    presetDock->setWidget(presets_);
+    addDockWidget(Qt::RightDockWidgetArea, presetDock);
+    tabifyDockWidget(presetDock, inspDock);
+    inspDock->raise();
+
+    frameLabel_ = new QLabel(tr("Frame 0"));
+    frameLabel_->setObjectName("frameLabel");
+    frameLabel_->setMinimumWidth(90);
+    issuesLabel_ = new QLabel;
+    statusBar()->addPermanentWidget(issuesLabel_);
+
+    buildActions();
+    buildMenus();
+
+    connect(canvas_->nodeScene(), &QGraphicsScene::selectionChanged, this, [this] {
+        const QStringList ids = canvas_->nodeScene()->selectedNodeIds();
+        inspector_->setNode(ids.size() == 1 ? ids.front() : QString());
+    });
+    connect(canvas_, &NodeCanvasView::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m, 6000); });
+    connect(doc_, &Document::graphChanged, this, [this](bool reset) { schedulePush(reset); });
+    connect(doc_, &Document::graphReset, this, [this] {
+        thumbnailTaken_ = false;
+        QTimer::singleShot(0, this, [this] {
+            canvas_->frameAll();
+            viewport_->frameScene();
+        });
+    });
+    connect(doc_, &Document::dirtyChanged, this, &MainWindow::updateTitle);
+    connect(doc_, &Document::filePathChanged, this, &MainWindow::updateTitle);
+    connect(doc_, &Document::issuesChanged, this, [this] {
+        int errors = 0, warnings = 0;
+        QStringList lines;
+        for (const auto& i : doc_->issues()) {
+            (i.severity == nodes::Severity::Error ? errors : warnings)++;
+            lines << q(i.toString());
+        }
+        issuesLabel_->setText(errors + warnings == 0 ? tr("Graph OK")
+                                                     : tr("%1 error(s), %2 warning(s)").arg(errors).arg(warnings));
+        issuesLabel_->setStyleSheet(errors ? "color: #ff7070;" : (warnings ? "color: #e8b020;" : "color: #70d070;"));
+        issuesLabel_->setToolTip(lines.join('\n'));
+    });
+    connect(controller_, &app::SimulationController::frameReady, this, [this](quint64 frame) {
+        frameLabel_->setText(tr("Frame %1").arg(frame));
+        // The first time a preset has run a while, its picture becomes its browser thumbnail.
+        if (!thumbnailTaken_ && frame >= 120 && !doc_->filePath().isEmpty() && isVisible() &&
+            !presets_->hasThumbnail(doc_->filePath())) {
+            thumbnailTaken_ = true;
+            QTimer::singleShot(0, this, &MainWindow::captureThumbnail);
+        }
+    });
+    connect(controller_, &app::SimulationController::simulationError, this,
+            [this](const QString& m) { statusBar()->showMessage(tr("Simulation: %1").arg(m), 10000); });
+    connect(controller_, &app::SimulationController::playingChanged, this, [this](bool playing) {
+        QSignalBlocker b(playAct_);
+        playAct_->setChecked(playing);
+        playAct_->setText(playing ? tr("Pause") : tr("Play"));
+    });
+    connect(presets_, &PresetsBrowser::openRequested, this, [this](const QString& p) {
+        if (maybeSave()) openFile(p);
+    });
+    connect(presets_, &PresetsBrowser::saveAsUserPresetRequested, this, &MainWindow::saveAsUserPreset);
+    connect(presets_, &PresetsBrowser::refreshThumbnailRequested, this, &MainWindow::captureThumbnail);
+
+    if (options_.autosave) {
+        autosave_ = new Autosave(doc_, options_.recoveryRoot.isEmpty() ? recoveryRoot() : options_.recoveryRoot, this);
+        autosave_->setIntervalSeconds(QSettings().value("autosaveSeconds", options_.autosaveSeconds).toInt());
+        connect(autosave_, &Autosave::autosaved, this,
+                [this](const QString&) { statusBar()->showMessage(tr("Autosaved a recovery copy"), 3000); });
+        connect(autosave_, &Autosave::autosaveFailed, this,
+                [this](const QString& m) { statusBar()->showMessage(tr("Autosave failed: %1").arg(m), 10000); });
+        autosave_->start();
+    }
+
+    resize(1600, 1000);
+    const QByteArray geo = QSettings().value("windowGeometry").toByteArray();
+    if (!geo.isEmpty() && options_.autosave) restoreGeometry(geo);
+    updateTitle();
+    updateRecentMenu();
+    Q_EMIT doc_->issuesChanged();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildActions() {
+    auto make = [this](const QString& text, const QKeySequence& key, auto slot) {
+        auto* a = new QAction(text, this);
+        if (!key.isEmpty()) a->setShortcut(key);
+        connect(a, &QAction::triggered, this, slot);
+        return a;
+    };
+    newAct_ = make(tr("&New"), QKeySequence::New, [this] { newFile(); });
+    openAct_ = make(tr("&Open…"), QKeySequence::Open, [this] { openDialog(); });
+    saveAct_ = make(tr("&Save"), QKeySequence::Save, [this] { save(); });
+    saveAsAct_ = make(tr("Save &As…"), QKeySequence::SaveAs, [this] { saveAs(); });
+    exportAct_ = make(tr("Export for &Runtime…"), QKeySequence(tr("Ctrl+E")), [this] { exportRuntime(); });
+    bakeAct_ = make(tr("&Bake VDB…"), QKeySequence(tr("Ctrl+B")), [this] { bakeVdb(); });
+    flipbookAct_ = make(tr("Export &Flipbook…"), QKeySequence(), [this] { exportFlipbook(); });
+    quitAct_ = make(tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+#ifndef PYROGRAPH_HAVE_BAKE
+    bakeAct_->setEnabled(false);
+    bakeAct_->setToolTip(tr("This build has no OpenVDB bake library"));
+#endif
+    undoAct_ = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undoAct_->setShortcut(QKeySequence::Undo);
+    redoAct_ = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redoAct_->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Shift+Z"))});
+    // Canvas edits only fire while the canvas has focus, so text fields keep their own keys.
+    auto canvasAct = [this](const QString& text, const QKeySequence& key, auto slot) {
+        auto* a = new QAction(text, this);
+        a->setShortcut(key);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        canvas_->addAction(a);
+        connect(a, &QAction::triggered, canvas_, slot);
+        return a;
+    };
+    cutAct_ = canvasAct(tr("Cu&t"), QKeySequence::Cut, [this] { canvas_->cutSelection(); });
+    copyAct_ = canvasAct(tr("&Copy"), QKeySequence::Copy, [this] { canvas_->copySelection(); });
+    pasteAct_ = canvasAct(tr("&Paste"), QKeySequence::Paste, [this] { canvas_->pasteClipboard(); });
+    dupAct_ = canvasAct(tr("&Duplicate"), QKeySequence(tr("Ctrl+D")), [this] { canvas_->duplicateSelection(); });
+    delAct_ = canvasAct(tr("De&lete"), QKeySequence::Delete, [this] { canvas_->deleteSelection(); });
+    muteAct_ = canvasAct(tr("&Mute / Unmute"), QKeySequence(tr("M")), [this] { canvas_->toggleMuteSelection(); });
+    addAct_ = canvasAct(tr("&Add Node…"), QKeySequence(tr("Shift+A")), [this] { canvas_->openAddMenu(); });
+    frameAllAct_ = canvasAct(tr("Frame &All"), QKeySequence(tr("Home")), [this] { canvas_->frameAll(); });
+    frameSelAct_ = canvasAct(tr("Frame &Selected"), QKeySequence(tr("F")), [this] { canvas_->frameSelected(); });
+    playAct_ = make(tr("Play"), QKeySequence(tr("Space")), [this] {
+        if (controller_->isPlaying())
+            controller_->pause();
+        else
+            controller_->play();
+    });
+    playAct_->setCheckable(true);
+    stepAct_ = make(tr("Step"), QKeySequence(tr("Ctrl+Right")), [this] { controller_->stepOnce(); });
+    resetAct_ = make(tr("Reset"), QKeySequence(tr("Ctrl+R")), [this] {
+        controller_->reset();
+        frameLabel_->setText(tr("Frame 0"));
+    });
+}
+
+void MainWindow::buildMenus() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(newAct_);
+    file->addAction(openAct_);
+    recentMenu_ = file->addMenu(tr("Open &Recent"));
+    file->addSeparator();
+    file->addAction(saveAct_);
+    file->addAction(saveAsAct_);
+    file->addAction(tr("Save as &User Preset…"), this, &MainWindow::saveAsUserPreset);
+    file->addSeparator();
+    file->addAction(exportAct_);
+    file->addAction(bakeAct_);
+    file->addAction(flipbookAct_);
+    file->addSeparator();
+    file->addAction(quitAct_);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    edit->addAction(undoAct_);
+    edit->addAction(redoAct_);
+    edit->addSeparator();
+    edit->addAction(addAct_);
+    edit->addAction(cutAct_);
+    edit->addAction(copyAct_);
+    edit->addAction(pasteAct_);
+    edit->addAction(dupAct_);
+    edit->addAction(delAct_);
+    edit->addAction(muteAct_);
+    edit->addSeparator();
+    edit->addAction(tr("Rename Graph…"), this, [this] {
+        bool ok = false;
+        const QString n = QInputDialog::getText(this, tr("Rename graph"), tr("Name"), QLineEdit::Normal,
+                                                q(doc_->graph().name), &ok);
+        if (ok) doc_->renameGraph(n);
+    });
+    edit->addAction(tr("Autosave Interval…"), this, [this] {
+        if (!autosave_) return;
+        bool ok = false;
+        const int s = QInputDialog::getInt(this, tr("Autosave"), tr("Seconds between recovery copies"),
+                                           autosave_->intervalSeconds(), 5, 3600, 5, &ok);
+        if (ok) {
+            autosave_->setIntervalSeconds(s);
+            QSettings().setValue("autosaveSeconds", s);
+        }
+    });
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    view->addAction(frameAllAct_);
+    view->addAction(frameSelAct_);
+    view->addAction(tr("Zoom In"), QKeySequence::ZoomIn, this, [this] { canvas_->zoomBy(1.2); });
+    view->addAction(tr("Zoom Out"), QKeySequence::ZoomOut, this, [this] { canvas_->zoomBy(1 / 1.2); });
+    view->addSeparator();
+    view->addAction(tr("Frame Particles in Viewport"), this, [this] { viewport_->frameScene(); });
+    auto* debugGroup = new QActionGroup(this);
+    const std::pair<QString, app::DebugView> views[] = {{tr("Shaded"), app::DebugView::None},
+                                                        {tr("Debug: Vortons"), app::DebugView::Vortons},
+                                                        {tr("Debug: Velocity Slice"), app::DebugView::VelocitySlice}};
+    for (const auto& [name, v] : views) {
+        QAction* a = view->addAction(name);
+        a->setCheckable(true);
+        a->setChecked(v == app::DebugView::None);
+        debugGroup->addAction(a);
+        const app::DebugView dv = v;
+        connect(a, &QAction::triggered, this, [this, dv] { viewport_->setDebugView(dv); });
+    }
+    QAction* overlay = view->addAction(tr("Statistics Overlay"));
+    overlay->setCheckable(true);
+    overlay->setChecked(true);
+    connect(overlay, &QAction::toggled, this, [this](bool on) { viewport_->setShowOverlay(on); });
+
+    QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
+    sim->addAction(playAct_);
+    sim->addAction(stepAct_);
+    sim->addAction(resetAct_);
+
+    QToolBar* tb = addToolBar(tr("Transport"));
+    tb->setObjectName("transport");
+    tb->addAction(playAct_);
+    tb->addAction(stepAct_);
+    tb->addAction(resetAct_);
+    tb->addWidget(frameLabel_);
+    tb->addSeparator();
+    tb->addAction(addAct_);
+    tb->addAction(frameAllAct_);
+    tb->addSeparator();
+    tb->addAction(saveAct_);
+    tb->addAction(exportAct_);
+    tb->addAction(bakeAct_);
+    tb->addAction(flipbookAct_);
+}
+
+void MainWindow::updateTitle() {
+    const QString path = doc_->filePath();
+    QString name = path.isEmpty() ? tr("untitled") : QFileInfo(path).fileName();
+    if (isFactoryPreset(path)) name += tr(" (factory preset, read-only)");
+    setWindowTitle(QStringLiteral("%1%2 — Pyrograph").arg(name, doc_->isDirty() ? "*" : ""));
+    setWindowModified(doc_->isDirty());
+}
+
+void MainWindow::addRecent(const QString& path) {
+    QSettings s;
+    QStringList r = s.value("recentFiles").toStringList();
+    const QString abs = QFileInfo(path).absoluteFilePath();
+    r.removeAll(abs);
+    r.prepend(abs);
+    while (r.size() > kMaxRecent) r.removeLast();
+    s.setValue("recentFiles", r);
+    updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+    if (!recentMenu_) return;
+    recentMenu_->clear();
+    const QStringList r = QSettings().value("recentFiles").toStringList();
+    for (const QString& p : r) {
+        recentMenu_->addAction(QFileInfo(p).fileName() + "  —  " + QFileInfo(p).absolutePath(), this, [this, p] {
+            if (maybeSave()) openFile(p);
+        });
+    }
+    recentMenu_->setEnabled(!r.isEmpty());
+    if (!r.isEmpty()) {
+        recentMenu_->addSeparator();
+        recentMenu_->addAction(tr("Clear List"), this, [this] {
+            QSettings().remove("recentFiles");
+            updateRecentMenu();
+        });
+    }
+}
+
+bool MainWindow::openFile(const QString& path) {
+    if (!openFileReportingErrors(*doc_, path, this)) return false;
+    addRecent(path);
+    statusBar()->showMessage(tr("Opened %1").arg(path), 4000);
+    return true;
+}
+
+bool MainWindow::maybeSave() {
+    if (!doc_->isDirty()) return true;
+    const auto b = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the changes to the graph first?"),
+                                         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (b == QMessageBox::Cancel) return false;
+    if (b == QMessageBox::Save) return save();
+    return true;
+}
+
+bool MainWindow::save() {
+    const QString path = doc_->filePath();
+    if (path.isEmpty() || isFactoryPreset(path)) return saveAs(userPresetsDir());
+    if (!saveFileReportingErrors(*doc_, path, this)) return false;
+    addRecent(path);
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+    return true;
+}
+
+bool MainWindow::saveAs(const QString& suggestedDir) {
+    QString dir = suggestedDir;
+    if (dir.isEmpty()) dir = doc_->filePath().isEmpty() || isFactoryPreset(doc_->filePath())
+                                 ? userPresetsDir() : QFileInfo(doc_->filePath()).absolutePath();
+    QString base = q(doc_->graph().name);
+    if (base.isEmpty()) base = doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).completeBaseName();
+    QString path = QFileDialog::getSaveFileName(this, tr("Save preset"), QDir(dir).filePath(base + ".json"),
+                                                tr("Pyrograph presets (*.json)"));
+    if (path.isEmpty()) return false;
+    if (!path.endsWith(".json", Qt::CaseInsensitive)) path += ".json";
+    if (QFileInfo(QFileInfo(path).absolutePath()).canonicalFilePath() == QFileInfo(factoryPresetsDir()).canonicalFilePath()) {
+        QMessageBox::warning(this, tr("Read-only"), tr("Factory presets are read-only. Save your copy elsewhere, "
+                                                       "for example in your user presets folder."));
+        return false;
+    }
+    if (!saveFileReportingErrors(*doc_, path, this)) return false;
+    addRecent(path);
+    presets_->refresh();
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+    return true;
+}
+
+void MainWindow::saveAsUserPreset() {
+    if (saveAs(userPresetsDir())) captureThumbnail();
+}
+
+void MainWindow::captureThumbnail() {
+    const QString path = doc_->filePath();
+    if (path.isEmpty() || !viewport_->isVisible()) return;
+    const QImage img = viewport_->renderImage(QSize(192, 192), false);
+    if (!img.isNull()) presets_->setThumbnail(path, img);
+}
+
+void MainWindow::newFile() {
+    if (!maybeSave()) return;
+    doc_->newGraph();
+}
+
+void MainWindow::openDialog() {
+    if (!maybeSave()) return;
+    const QString start = doc_->filePath().isEmpty() ? factoryPresetsDir() : QFileInfo(doc_->filePath()).absolutePath();
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open preset"), start, tr("Pyrograph presets (*.json);;All files (*)"));
+    if (!path.isEmpty()) openFile(path);
+}
+
+std::optional<nodes::CompiledScene> MainWindow::compileOrExplain(const QString& what) {
+    const nodes::CompileResult r = nodes::compile(doc_->graph());
+    if (r.scene) return r.scene;
+    QStringList lines;
+    for (const auto& i : r.issues)
+        if (i.severity == nodes::Severity::Error) lines << q(i.toString());
+    QMessageBox::warning(this, what, tr("The graph has errors:\n\n%1").arg(lines.join('\n')));
+    return std::nullopt;
+}
+
+void MainWindow::exportRuntime() {
+    const auto scene = compileOrExplain(tr("Export for runtime"));
+    if (!scene) return;
+    const QString base = doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).completeBaseName();
+    QString path = QFileDialog::getSaveFileName(this, tr("Export for runtime"),
+                                                QDir(userPresetsDir()).filePath(base + ".runtime.json"),
+                                                tr("Pyrograph runtime (*.runtime.json *.json)"));
+    if (path.isEmpty()) return;
+    try {
+        nodes::writeFileAtomically(std::filesystem::path(path.toStdString()), nodes::exportRuntime(*scene));
+        statusBar()->showMessage(tr("Exported %1").arg(path), 5000);
+    } catch (const std::exception& e) {
+        QMessageBox::critical(this, tr("Export failed"), QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::bakeVdb() {
+#ifdef PYROGRAPH_HAVE_BAKE
+    const auto scene = compileOrExplain(tr("Bake VDB"));
+    if (!scene) return;
+    const bool wasPlaying = controller_->isPlaying();
+    controller_->pause();  // the bake runs its own simulation; free the cores for it
+    runBakeDialog(*scene, q(doc_->graph().name), this);
+    if (wasPlaying) controller_->play();
+#else
+    QMessageBox::information(this, tr("Bake VDB"), tr("This build has no OpenVDB bake library."));
+#endif
+}
+
+void MainWindow::exportFlipbook() {
+    const auto scene = compileOrExplain(tr("Export flipbook"));
+    if (!scene) return;
+    QDialog dlg(this);
+    dlg.setWindowTitle(tr("Export flipbook"));
+    auto* form = new QFormLayout(&dlg);
+    auto* rows = new QSpinBox;
+    rows->setRange(1, 32);
+    rows->setValue(scene->output.flipbookRows);
+    auto* cols = new QSpinBox;
+    cols->setRange(1, 32);
+    cols->setValue(scene->output.flipbookColumns);
+    auto* cell = new QSpinBox;
+    cell->setRange(16, 2048);
+    cell->setSuffix(" px");
+    cell->setValue(scene->output.flipbookCellSize);
+    auto* step = new QSpinBox;
+    step->setRange(1, 100);
+    step->setValue(2);
+    step->setToolTip(tr("Simulation frames between two cells of the sheet"));
+    auto* warmup = new QSpinBox;
+    warmup->setRange(0, 10000);
+    warmup->setValue(30);
+    warmup->setToolTip(tr("Frames simulated after a reset before the first cell"));
+    auto* transparent = new QCheckBox(tr("Transparent background (alpha)"));
+    transparent->setChecked(true);
+    form->addRow(tr("Rows"), rows);
+    form->addRow(tr("Columns"), cols);
+    form->addRow(tr("Cell size"), cell);
+    form->addRow(tr("Frames per cell"), step);
+    form->addRow(tr("Warm-up frames"), warmup);
+    form->addRow(QString(), transparent);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
+    if (dlg.exec() != QDialog::Accepted) return;
+    const QString base = doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).completeBaseName();
+    QString path = QFileDialog::getSaveFileName(this, tr("Save sprite sheet"),
+                                                QDir(userPresetsDir()).filePath(base + "-flipbook.png"), tr("PNG (*.png)"));
+    if (path.isEmpty()) return;
+    if (!path.endsWith(".png", Qt::CaseInsensitive)) path += ".png";
+
+    FlipbookLayout layout{rows->value(), cols->value(), QSize(cell->value(), cell->value())};
+    const bool wasPlaying = controller_->isPlaying();
+    controller_->pause();
+    controller_->setScene(*scene, true);
+    QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, layout.frames(), this);
+    pd.setWindowModality(Qt::WindowModal);
+    pd.setMinimumDuration(0);
+    std::vector<QImage> frames;
+    bool ok = warmup->value() == 0 || controller_->runFramesBlocking(warmup->value());
+    for (int i = 0; ok && i < layout.frames(); ++i) {
+        pd.setValue(i);
+        QApplication::processEvents();
+        if (pd.wasCanceled()) break;
+        if (!controller_->runFramesBlocking(step->value())) {
+            ok = false;
+            break;
+        }
+        frames.push_back(viewport_->renderImage(layout.cell, transparent->isChecked()));
+    }
+    pd.setValue(layout.frames());
+    if (wasPlaying) controller_->play();
+    if (!ok) {
+        QMessageBox::warning(this, tr("Export flipbook"), tr("The simulation failed; no sprite sheet was written."));
+        return;
+    }
+    if (int(frames.size()) < layout.frames()) {
+        statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
+        return;
+    }
+    const QImage sheet = composeSpriteSheet(frames, layout);
+    const QString tmp = path + ".tmp.png";
+    if (!sheet.save(tmp, "PNG") || (QFile::exists(path) && !QFile::remove(path)) || !QFile::rename(tmp, path)) {
+        QFile::remove(tmp);
+        QMessageBox::critical(this, tr("Export flipbook"), tr("Could not write %1").arg(path));
+        return;
+    }
+    statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)")
+                                 .arg(path).arg(layout.columns).arg(layout.rows).arg(layout.cell.width()), 8000);
+}
+
+void MainWindow::schedulePush(bool reset) {
+    pushReset_ = pushReset_ || reset;
+    if (pushPending_) return;
+    pushPending_ = true;
+    // Coalesce the bursts of one edit (a paste, a slider drag) into one compile.
+    QTimer::singleShot(0, this, [this] { pushSceneNow(pushReset_); });
+}
+
+void MainWindow::pushSceneNow(bool reset) {
+    pushPending_ = false;
+    pushReset_ = false;
+    const nodes::CompileResult r = nodes::compile(doc_->graph());
+    if (!r.scene) {
+        // Keep the last good scene running; the badges and status bar say what is wrong.
+        for (const auto& i : r.issues)
+            if (i.severity == nodes::Severity::Error) {
+                statusBar()->showMessage(tr("Preview not updated: %1").arg(q(i.toString())), 8000);
+                break;
+            }
+        return;
+    }
+    controller_->setScene(*r.scene, reset);
+}
+
+bool MainWindow::offerRecovery() {
+    const QString root = options_.recoveryRoot.isEmpty() ? recoveryRoot() : options_.recoveryRoot;
+    auto stale = Autosave::findStale(root);
+    for (const auto& s : stale) {
+        QMessageBox box(QMessageBox::Question, tr("Recover unsaved work?"),
+                        tr("Pyrograph did not close normally. A recovery copy from %1 was found.")
+                            .arg(QLocale().toString(s.savedAt.toLocalTime(), QLocale::ShortFormat)),
+                        QMessageBox::NoButton, this);
+        box.setInformativeText(s.originalPath.isEmpty() ? tr("It was an unsaved graph.")
+                                                        : tr("It was editing %1. That file was not changed.").arg(s.originalPath));
+        QPushButton* recover = box.addButton(tr("Recover"), QMessageBox::AcceptRole);
+        box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+        QPushButton* later = box.addButton(tr("Later"), QMessageBox::RejectRole);
+        box.exec();
+        if (box.clickedButton() == later) continue;
+        if (box.clickedButton() == recover) {
+            try {
+                const nodes::Graph g = nodes::loadPresetFile(std::filesystem::path(s.graphFile.toStdString()));
+                doc_->setGraph(g, s.originalPath);
+                doc_->setForcedDirty(true);  // the recovered work is not on disk yet
+                Autosave::discard(s);
+                statusBar()->showMessage(tr("Recovered. Save to keep it."), 8000);
+                return true;
+            } catch (const std::exception& e) {
+                QMessageBox::warning(this, tr("Recovery failed"), QString::fromStdString(e.what()));
+                continue;
+            }
+        }
+        Autosave::discard(s);
+    }
+    return false;
+}
+
+QImage MainWindow::renderScreenshot(int frames) {
+    pushSceneNow(true);
+    if (frames > 0) controller_->runFramesBlocking(frames);
+    // Let the viewport draw the latest frame and the layouts settle.
+    viewport_->update();
+    for (int i = 0; i < 5; ++i) {
+        QApplication::processEvents();
+        QThread::msleep(20);
+    }
+    QImage shot = grab().toImage().convertToFormat(QImage::Format_ARGB32);
+    if (viewport_->isVisible()) {
+        const QImage gl = viewport_->grabFramebuffer();
+        if (!gl.isNull()) {
+            QPainter p(&shot);
+            const QPoint at = viewport_->mapTo(this, QPoint(0, 0));
+            p.drawImage(QRect(at, viewport_->size()), gl);
+        }
+    }
+    return shot;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (!maybeSave()) {
+        e->ignore();
+        return;
+    }
+    controller_->pause();
+    if (options_.autosave) QSettings().setValue("windowGeometry", saveGeometry());
+    if (autosave_) autosave_->finishCleanly();
+    e->accept();
+}
+
+}  // namespace pyro::editor

@@ -1,0 +1,97 @@
+// The editor's main window: viewport and node canvas in a splitter, inspector and presets in
+// docks, transport controls, the File menu (new/open/save/recent/export/bake/flipbook),
+// autosave with crash recovery, and the --screenshot renderer.
+#pragma once
+
+#include <QMainWindow>
+#include <QPointer>
+#include <optional>
+
+#include "pyrograph/nodes/compile.h"
+
+class QLabel;
+class QAction;
+class QMenu;
+class QSplitter;
+
+namespace pyro::app {
+class ViewportWidget;
+class SimulationController;
+}  // namespace pyro::app
+
+namespace pyro::editor {
+
+class Document;
+class NodeCanvasView;
+class Inspector;
+class PresetsBrowser;
+class Autosave;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    struct Options {
+        bool autosave = true;          // off for --screenshot
+        int autosaveSeconds = 60;
+        QString recoveryRoot;          // empty: app_paths recoveryRoot()
+    };
+    explicit MainWindow(const Options& options, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    Document* document() const { return doc_; }
+    NodeCanvasView* canvas() const { return canvas_; }
+    Inspector* inspector() const { return inspector_; }
+    app::ViewportWidget* viewport() const { return viewport_; }
+    app::SimulationController* controller() const { return controller_; }
+
+    bool openFile(const QString& path);  // shows a dialog and keeps the graph on failure
+    // After a crash: offers the stale autosave (if any). Returns true if one was recovered.
+    bool offerRecovery();
+    // Steps `frames` frames, then renders the whole window (GL viewport composited in).
+    QImage renderScreenshot(int frames);
+    // Compiles the graph now and sends it to the simulation.
+    void pushSceneNow(bool reset);
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+
+private:
+    void buildActions();
+    void buildMenus();
+    void updateTitle();
+    void updateRecentMenu();
+    void addRecent(const QString& path);
+    bool maybeSave();
+    bool save();
+    bool saveAs(const QString& suggestedDir = {});
+    void newFile();
+    void openDialog();
+    void exportRuntime();
+    void bakeVdb();
+    void exportFlipbook();
+    void saveAsUserPreset();
+    void captureThumbnail();
+    void schedulePush(bool reset);
+    std::optional<nodes::CompiledScene> compileOrExplain(const QString& what);
+
+    Options options_;
+    Document* doc_;
+    NodeCanvasView* canvas_;
+    Inspector* inspector_;
+    PresetsBrowser* presets_;
+    app::SimulationController* controller_;
+    app::ViewportWidget* viewport_;
+    Autosave* autosave_ = nullptr;
+    QSplitter* splitter_;
+    QLabel* frameLabel_;
+    QLabel* issuesLabel_;
+    QMenu* recentMenu_ = nullptr;
+    bool pushPending_ = false, pushReset_ = false;
+    bool thumbnailTaken_ = false;
+
+    QAction *newAct_, *openAct_, *saveAct_, *saveAsAct_, *exportAct_, *bakeAct_, *flipbookAct_, *quitAct_;
+    QAction *undoAct_, *redoAct_, *cutAct_, *copyAct_, *pasteAct_, *dupAct_, *delAct_, *muteAct_, *addAct_;
+    QAction *frameAllAct_, *frameSelAct_, *playAct_, *stepAct_, *resetAct_;
+};
+
+}  // namespace pyro::editor

@@ -1,0 +1,322 @@
+// GUI tests of the node canvas and inspector, driving real widgets under offscreen Qt.
+#include <QApplication>
+#include <map>
+#include <QClipboard>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QSlider>
+#include <QTest>
+#include <QTreeWidget>
+
+#include "add_node_popup.h"
+#include "document.h"
+#include "editor_test_util.h"
+#include "inspector.h"
+#include "node_canvas.h"
+#include "pyrograph/nodes/compile.h"
+#include "pyrograph/nodes/declaration.h"
+#include "pyrograph/nodes/preset.h"
+#include "pyrograph/nodes/runtime.h"
+
+using namespace pyro;
+using namespace pyro::editor;
+
+class CanvasTests : public QObject {
+    Q_OBJECT
+private:
+    std::unique_ptr<Document> doc;
+    std::unique_ptr<NodeCanvasView> view;
+
+    PortItem* port(const QString& node, const std::string& portId, bool output) {
+        NodeItem* n = view->nodeScene()->nodeItem(node.toStdString());
+        return n ? n->port(portId, output) : nullptr;
+    }
+    bool hasWire(const nodes::Connection& c) const {
+        const auto& all = doc->graph().connections();
+        return std::find(all.begin(), all.end(), c) != all.end();
+    }
+
+private Q_SLOTS:
+    void init() {
+        doc = std::make_unique<Document>();
+        view = std::make_unique<NodeCanvasView>(doc.get());
+        view->resize(1200, 800);
+        view->show();
+        QVERIFY(QTest::qWaitForWindowExposed(view.get()));
+        view->resetTransform();
+        view->centerOn(QPointF(300, 100));
+        view->setFocus();
+    }
+    void cleanup() {
+        view.reset();
+        doc.reset();
+    }
+
+    void aNodeIsAddedFromTheMenu() {
+        QTest::keyClick(view.get(), Qt::Key_Tab);
+        AddNodePopup* popup = view->addNodePopup();
+        QVERIFY(popup->isVisible());
+        // Every declared type is offered before filtering.
+        QCOMPARE(popup->visibleTypes().size(), qsizetype(nodes::nodeTypes().size()));
+        QTest::keyClicks(popup->searchField(), "emitter");
+        QVERIFY(popup->visibleTypes().contains("emitter"));
+        QVERIFY(!popup->visibleTypes().contains("solver"));
+        QTest::keyClick(popup->searchField(), Qt::Key_Return);
+        QVERIFY(!popup->isVisible());
+        QCOMPARE(doc->graph().nodes().size(), std::size_t(1));
+        QCOMPARE(doc->graph().nodes().front().type, std::string("emitter"));
+        // The canvas shows it, selected, and the add is one undo step.
+        NodeItem* item = view->nodeScene()->nodeItem(doc->graph().nodes().front().id);
+        QVERIFY(item);
+        QVERIFY(item->isSelected());
+        QCOMPARE(doc->undoStack()->count(), 1);
+        doc->undoStack()->undo();
+        QVERIFY(doc->graph().nodes().empty());
+        QVERIFY(view->nodeScene()->items().isEmpty());
+    }
+
+    void twoCompatiblePortsConnect() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        const QString s = doc->addNode("solver", {400, 0});
+        PortItem* from = port(e, "source", true);
+        PortItem* to = port(s, "sources", false);
+        PortItem* bodies = port(s, "bodies", false);
+        QVERIFY(from && to && bodies);
+        // Mid-drag: the compatible input lights up, an input of another type is dimmed.
+        testutil::drag(view.get(), from->anchor(), to->anchor() + QPointF(0, 40), 6, false);
+        QVERIFY(view->nodeScene()->isDraggingWire());
+        QCOMPARE(to->feedback(), PortItem::Feedback::Compatible);
+        QCOMPARE(bodies->feedback(), PortItem::Feedback::Incompatible);
+        testutil::release(view.get(), to->anchor());
+        QVERIFY(!view->nodeScene()->isDraggingWire());
+        const nodes::Connection c{e.toStdString(), "source", s.toStdString(), "sources"};
+        QVERIFY(hasWire(c));
+        QVERIFY(view->nodeScene()->wireItem(c));
+        QCOMPARE(to->feedback(), PortItem::Feedback::None);
+    }
+
+    void anInvalidConnectionIsRefused() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        const QString s = doc->addNode("solver", {400, 0});
+        const int before = doc->undoStack()->count();
+        PortItem* from = port(e, "source", true);
+        PortItem* bodies = port(s, "bodies", false);
+        testutil::drag(view.get(), from->anchor(), bodies->anchor());
+        QVERIFY(doc->graph().connections().empty());
+        QCOMPARE(doc->undoStack()->count(), before);
+        // The refusal says why, in the graph's own words.
+        const nodes::ConnectCheck check =
+            doc->graph().canConnect({e.toStdString(), "source", s.toStdString(), "bodies"});
+        QVERIFY(!check.ok);
+        QCOMPARE(view->nodeScene()->lastRefusal(), QString::fromStdString(check.reason));
+        QVERIFY(!view->nodeScene()->lastRefusal().isEmpty());
+        // Output to output is refused too.
+        const QString s2 = doc->addNode("emitter", {0, 300});
+        testutil::drag(view.get(), from->anchor(), port(s2, "source", true)->anchor());
+        QVERIFY(doc->graph().connections().empty());
+        QVERIFY(view->nodeScene()->lastRefusal().contains("output"));
+    }
+
+    void aWireDroppedOnEmptyCanvasOffersOnlyCompatibleNodes() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        PortItem* from = port(e, "source", true);
+        testutil::drag(view.get(), from->anchor(), from->anchor() + QPointF(300, 150));
+        AddNodePopup* popup = view->addNodePopup();
+        QVERIFY(popup->isVisible());
+        const QStringList types = popup->visibleTypes();
+        QVERIFY(types.contains("solver"));
+        QVERIFY(!types.contains("emitter"));  // no Source input
+        QTest::keyClicks(popup->searchField(), "solver");
+        QTest::keyClick(popup->searchField(), Qt::Key_Return);
+        QCOMPARE(doc->graph().nodes().size(), std::size_t(2));
+        const std::string solver = doc->graph().nodes().back().id;
+        QVERIFY(hasWire({e.toStdString(), "source", solver, "sources"}));
+        // Adding and connecting was a single undo step.
+        doc->undoStack()->undo();
+        QCOMPARE(doc->graph().nodes().size(), std::size_t(1));
+        QVERIFY(doc->graph().connections().empty());
+    }
+
+    void undoAndRedoOfEachKindOfEdit() {
+        QUndoStack* u = doc->undoStack();
+        auto check = [&](const char* what, const std::function<void()>& edit, int expectedSteps = 1) {
+            const std::string before = testutil::canonical(doc->graph());
+            const int count = u->count();
+            edit();
+            const std::string after = testutil::canonical(doc->graph());
+            QVERIFY2(after != before, what);
+            QVERIFY2(u->count() == count + expectedSteps, what);
+            for (int i = 0; i < expectedSteps; ++i) u->undo();
+            QVERIFY2(testutil::canonical(doc->graph()) == before, what);
+            for (int i = 0; i < expectedSteps; ++i) u->redo();
+            QVERIFY2(testutil::canonical(doc->graph()) == after, what);
+        };
+        QString e, s, o;
+        check("add", [&] { e = doc->addNode("emitter", {0, 0}); });
+        check("add solver", [&] { s = doc->addNode("solver", {400, 0}); });
+        check("add output", [&] { o = doc->addNode("output", {800, 0}); });
+        const nodes::Connection es{e.toStdString(), "source", s.toStdString(), "sources"};
+        check("connect", [&] { testutil::drag(view.get(), port(e, "source", true)->anchor(), port(s, "sources", false)->anchor()); });
+        QVERIFY(hasWire(es));
+        check("connect 2", [&] { QVERIFY(doc->connectPorts({s.toStdString(), "simulation", o.toStdString(), "simulation"})); });
+        // Disconnect: select the wire on the canvas and delete it.
+        check("disconnect", [&] {
+            view->nodeScene()->clearSelection();
+            view->nodeScene()->wireItem(es)->setSelected(true);
+            QTest::keyClick(view.get(), Qt::Key_Delete);
+        });
+        QVERIFY(!hasWire(es));
+        check("disconnect via API", [&] { QVERIFY(doc->disconnectPorts({s.toStdString(), "simulation", o.toStdString(), "simulation"})); });
+        // A drag of a node through many mouse moves is one undo step.
+        check("move merged", [&] {
+            NodeItem* item = view->nodeScene()->nodeItem(e.toStdString());
+            const QPointF grip = item->scenePos() + QPointF(60, 10);  // header
+            testutil::drag(view.get(), grip, grip + QPointF(-120, 90), 10);
+        });
+        QCOMPARE(doc->graph().findNode(e.toStdString())->meta.x, -120.0);
+        QCOMPARE(doc->graph().findNode(e.toStdString())->meta.y, 90.0);
+        // A slider drag in the inspector is one undo step.
+        Inspector insp(doc.get());
+        insp.show();
+        insp.setNode(e);
+        auto* slider = insp.findChild<QSlider*>("slider_temperature");
+        QVERIFY(slider);
+        check("param edit merged", [&] {
+            slider->setSliderDown(true);
+            for (int v : {100, 300, 600, 900}) slider->setValue(v);
+            slider->setSliderDown(false);
+        });
+        const auto* decl = nodes::findNodeType("emitter")->param("temperature");
+        QVERIFY(std::abs(doc->graph().findNode(e.toStdString())->getFloat("temperature") -
+                         Inspector::valueFromSlider(*decl, 900)) < 1e-9);
+        check("param via spin box", [&] {
+            insp.findChild<QDoubleSpinBox*>("param_temperature")->setValue(1234.5);
+        });
+        check("mute", [&] {
+            view->nodeScene()->selectNodes({e});
+            QTest::keyClick(view.get(), Qt::Key_M);
+        });
+        QVERIFY(doc->graph().findNode(e.toStdString())->muted);
+        check("remove", [&] {
+            view->nodeScene()->selectNodes({s});
+            QTest::keyClick(view.get(), Qt::Key_Delete);
+        });
+        QVERIFY(!doc->graph().findNode(s.toStdString()));
+        check("paste", [&] {
+            view->nodeScene()->selectNodes({e, o});
+            view->copySelection();
+            view->pasteClipboard();
+        });
+        QCOMPARE(doc->graph().nodes().size(), std::size_t(4));
+        check("duplicate", [&] {
+            view->nodeScene()->selectNodes({e});
+            view->duplicateSelection();
+        });
+        check("rename", [&] { doc->renameGraph("my fire"); });
+        QCOMPARE(doc->graph().name, std::string("my fire"));
+    }
+
+    void aPasteKeepsTheWiresBetweenCopiedNodes() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        const QString s = doc->addNode("solver", {400, 0});
+        QVERIFY(doc->connectPorts({e.toStdString(), "source", s.toStdString(), "sources"}));
+        doc->setParam(e, "temperature", nodes::ParamValue(777.0));
+        view->nodeScene()->selectNodes({e, s});
+        view->copySelection();
+        view->pasteClipboard();
+        QCOMPARE(doc->graph().nodes().size(), std::size_t(4));
+        QCOMPARE(doc->graph().connections().size(), std::size_t(2));
+        const QStringList pasted = view->nodeScene()->selectedNodeIds();
+        QCOMPARE(pasted.size(), 2);
+        QVERIFY(!pasted.contains(e) && !pasted.contains(s));
+        const nodes::Node* pe = doc->graph().findNode(pasted.front().toStdString());
+        QCOMPARE(pe->getFloat("temperature"), 777.0);
+    }
+
+    void theInspectorShowsTheDeclaredRangeAndUnit() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        Inspector insp(doc.get());
+        insp.show();
+        insp.setNode(e);
+        const nodes::ParamDecl* d = nodes::findNodeType("emitter")->param("temperature");
+        QVERIFY(d);
+        auto* spin = insp.findChild<QDoubleSpinBox*>("param_temperature");
+        QVERIFY(spin);
+        QCOMPARE(spin->minimum(), d->min);
+        QCOMPARE(spin->maximum(), d->max);
+        QVERIFY(spin->suffix().contains(QString::fromStdString(d->unit)));
+        QCOMPARE(spin->value(), std::get<double>(d->defaultValue));
+        QVERIFY(spin->toolTip().contains(QString::number(d->max, 'g', 12)));
+        // The slider spans the soft range: its ends set exactly softMin and softMax.
+        auto* slider = insp.findChild<QSlider*>("slider_temperature");
+        slider->setValue(slider->maximum());
+        QCOMPARE(doc->graph().findNode(e.toStdString())->getFloat("temperature"), d->softMax);
+        slider->setValue(slider->minimum());
+        QCOMPARE(doc->graph().findNode(e.toStdString())->getFloat("temperature"), d->softMin);
+        QCOMPARE(spin->value(), d->softMin);  // the spin box follows the model
+        // The row label names the unit.
+        bool labelled = false;
+        for (auto* l : insp.findChildren<QLabel*>())
+            labelled = labelled || l->text() == QStringLiteral("%1 (%2)").arg(QString::fromStdString(d->label),
+                                                                           QString::fromStdString(d->unit));
+        QVERIFY(labelled);
+        // An undo elsewhere updates the inspector.
+        doc->undoStack()->undo();
+        QCOMPARE(spin->value(), d->softMax);
+    }
+
+    void theSeedSceneCanBeBuiltFromAnEmptyGraph() {
+        // Rebuild presets/seed-ball.json with the editor's own edits (add, set, connect),
+        // as an artist would in the canvas and inspector, and check it compiles to the same scene.
+        const nodes::Graph target = nodes::loadPresetFile(PYROGRAPH_SOURCE_DIR "/presets/seed-ball.json");
+        std::map<std::string, std::string> ids;
+        doc->renameGraph(QString::fromStdString(target.name));
+        for (const auto& n : target.nodes()) {
+            const QString id = doc->addNode(QString::fromStdString(n.type), {n.meta.x, n.meta.y});
+            QVERIFY(!id.isEmpty());
+            ids[n.id] = id.toStdString();
+            for (const auto& [param, value] : n.params)
+                doc->setParam(id, QString::fromStdString(param), value);
+            if (n.muted) doc->setMuted({id}, true);
+        }
+        for (const auto& c : target.connections()) {
+            QString reason;
+            QVERIFY2(doc->connectPorts({ids[c.fromNode], c.fromPort, ids[c.toNode], c.toPort}, &reason),
+                     qPrintable(reason));
+        }
+        const nodes::CompileResult built = nodes::compile(doc->graph());
+        const nodes::CompileResult want = nodes::compile(target);
+        QVERIFY(want.scene.has_value());
+        QVERIFY(built.scene.has_value());
+        const std::string a = nodes::exportRuntime(*built.scene), b = nodes::exportRuntime(*want.scene);
+        if (a != b) {
+            std::size_t i = 0;
+            while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+            qWarning("differs at %zu: built '%s' want '%s'", i, a.substr(i > 80 ? i - 80 : 0, 200).c_str(),
+                     b.substr(i > 80 ? i - 80 : 0, 200).c_str());
+        }
+        QVERIFY(a == b);
+        QVERIFY(!nodes::hasErrors(doc->issues()));
+        QCOMPARE(view->nodeScene()->wireItems().size(), target.connections().size());
+    }
+
+    void errorBadgesShowTheValidationMessage() {
+        const QString s = doc->addNode("solver", {0, 0});  // required Sources input unconnected
+        NodeItem* item = view->nodeScene()->nodeItem(s.toStdString());
+        const auto issues = doc->issuesFor(s.toStdString());
+        QVERIFY(!issues.empty());
+        QVERIFY(item->hasErrorBadge());
+        QVERIFY(item->badgeToolTip().contains(QString::fromStdString(issues.front().message)));
+        const std::size_t before = issues.size();
+        const QString e = doc->addNode("emitter", {-400, 0});
+        QVERIFY(doc->connectPorts({e.toStdString(), "source", s.toStdString(), "sources"}));
+        // Connecting the required input removes that problem, and the badge follows.
+        const auto now = doc->issuesFor(s.toStdString());
+        QVERIFY(now.size() < before);
+        QCOMPARE(item->hasErrorBadge(), !now.empty());
+    }
+};
+
+QTEST_MAIN(CanvasTests)
+#include "canvas_tests.moc"
