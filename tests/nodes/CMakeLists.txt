@@ -7,3 +7,20 @@ pyrograph_add_test(NAME nodes_graph_refuses_illegal_wires SOURCES graph_test.cpp
                    LIBS pyrograph::nodes LABELS nodes)
 pyrograph_add_test(NAME nodes_presets_round_trip_migrate_and_refuse_bad_input SOURCES preset_test.cpp helpers.h
                    LIBS pyrograph::nodes LABELS nodes)
+pyrograph_add_test(NAME nodes_docs_are_up_to_date SOURCES docs_test.cpp
+                   LIBS pyrograph::nodes LABELS nodes)
+
+# docs/runtime.md's code example is compiled from the document itself.
+set(_runtime_md ${PROJECT_SOURCE_DIR}/docs/runtime.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_runtime_md})
+file(READ ${_runtime_md} _runtime_text)
+string(REGEX MATCH "```cpp\n([^`]*)```" _runtime_block "${_runtime_text}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "docs/runtime.md has no ```cpp example")
+endif()
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/runtime_example.cpp CONTENT "${CMAKE_MATCH_1}")
+pyrograph_add_test(NAME nodes_runtime_export_matches_the_preset
+                   SOURCES runtime_test.cpp helpers.h presets_list.h ${CMAKE_CURRENT_BINARY_DIR}/runtime_example.cpp
+                   LIBS pyrograph::nodes LABELS nodes)
+pyrograph_add_test(NAME nodes_every_shipped_preset_runs_300_frames SOURCES shipped_presets_test.cpp presets_list.h
+                   LIBS pyrograph::nodes LABELS nodes)
