@@ -230,9 +230,10 @@ int runBench(int argc, char** argv) {
         "milliseconds per step and per stage; or compare the velocity solvers; or measure memory\n"
         "bandwidth with a STREAM-style triad.",
         "Filling: the caps are raised to V and M and emitter rates scaled so the caps would fill in\n"
-        "about a second of simulated time; the scene runs until both counts are reached (at most\n"
-        "--max-fill frames or until they stop growing), then any shortfall is placed directly by\n"
-        "copying existing particles (vorton volumes scaled to keep total circulation).\n"
+        "about a second of simulated time (0.8 of the lifetime when that is shorter); the scene runs\n"
+        "until both counts are reached (at most --max-fill frames or until they stop growing), then\n"
+        "any shortfall is placed directly by copying existing particles (vorton volumes scaled to\n"
+        "keep the total circulation).\n"
         "Then --warmup frames run untimed and N frames are timed.\n"
         "--json prints {\"ms_per_step\":..,\"vortons\":..,\"tracers\":..,\"threads\":..,\"stages\":{..},..}.\n"
         "With FILE, --bandwidth also measures the triad in the same run and reports the tracer\n"
@@ -321,9 +322,11 @@ int runBench(int argc, char** argv) {
         sumV += e.vortonRate;
         sumT += e.tracerRate;
     }
-    const double fillSeconds = 1.0;
-    const double kV = sumV > 0 ? std::max(1.0, double(targetV) / (sumV * fillSeconds)) : 1.0;
-    const double kT = sumT > 0 ? std::max(1.0, double(targetT) / (sumT * fillSeconds)) : 1.0;
+    // With a lifetime L the steady count is rate * L, so fill within 0.8 L to reach the cap.
+    auto fillSeconds = [](float maxAge) { return maxAge > 0.0f ? std::min(1.0, 0.8 * double(maxAge)) : 1.0; };
+    const double fillV = fillSeconds(desc.lifetime.vortonMaxAge), fillT = fillSeconds(desc.lifetime.tracerMaxAge);
+    const double kV = sumV > 0 ? std::max(1.0, double(targetV) / (sumV * fillV)) : 1.0;
+    const double kT = sumT > 0 ? std::max(1.0, double(targetT) / (sumT * fillT)) : 1.0;
     for (auto& e : desc.emitters) {
         e.vortonRate = float(e.vortonRate * kV);
         e.tracerRate = float(e.tracerRate * kT);

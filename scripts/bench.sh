@@ -1,0 +1,176 @@
+#!/usr/bin/env bash
+# Runs the performance measurements of issue 5 with pyrograph-cli and prints them as markdown
+# tables (the body of docs/performance.md). Every comparison is measured in this one run.
+#
+#   scripts/bench.sh                 # build build-release if needed, print markdown
+#   scripts/bench.sh -o docs/performance.md
+#   FRAMES=30 scripts/bench.sh       # fewer timed steps (quicker, noisier)
+#
+# Needs: cmake, ninja, jq. Uses 2 threads unless THREADS is set.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${BUILD:-$ROOT/build-release}"
+FRAMES="${FRAMES:-100}"
+THREADS="${THREADS:-2}"
+OUT=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    -o|--output) OUT="$2"; shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    *) echo "bench.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+command -v jq >/dev/null || { echo "bench.sh: jq is required (apt-get install jq)" >&2; exit 1; }
+
+if [[ ! -f "$BUILD/build.ninja" ]]; then
+  (cd "$ROOT" && cmake --preset release >&2)
+fi
+cmake --build "$BUILD" --target pyrograph-cli >&2
+CLI="$BUILD/app/cli/pyrograph-cli"
+CAMPFIRE="$ROOT/presets/campfire.json"
+
+log() { echo "bench.sh: $*" >&2; }
+# bench PRESET VORTONS TRACERS THREADS [extra args]: JSON of one scene benchmark
+bench() {
+  local preset="$1" v="$2" t="$3" th="$4"; shift 4
+  log "bench $(basename "$preset") vortons=$v tracers=$t threads=$th $*"
+  "$CLI" bench "$preset" --vortons "$v" --tracers "$t" --threads "$th" --frames "$FRAMES" --json "$@"
+}
+f2() { printf "%.2f" "$1"; }
+f3() { printf "%.3f" "$1"; }
+
+{
+echo "## Machine"
+echo
+echo "| | |"
+echo "|---|---|"
+echo "| CPU | $(lscpu | sed -n 's/^Model name: *//p' | head -1) |"
+echo "| Cores used | $THREADS of $(nproc) |"
+echo "| Memory | $(free -g | awk '/^Mem:/{print $2}') GiB |"
+echo "| Compiler | $(c++ --version | head -1) |"
+echo "| Build | Release (\`cmake --preset release\`), commit $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown) |"
+echo "| Date | $(date -u '+%Y-%m-%d %H:%M UTC') |"
+echo "| Timed steps per measurement | $FRAMES (after filling and 10 warm-up steps) |"
+echo
+
+# ---- memory bandwidth ----
+log "triad bandwidth"
+BW=$("$CLI" bench --bandwidth --threads "$THREADS" --json)
+BW_GBS=$(jq '.bandwidth.triad_gb_per_s' <<<"$BW")
+echo "## Memory bandwidth (STREAM-style triad, $THREADS threads)"
+echo
+echo "| GB/s | arrays | best of |"
+echo "|---:|---|---:|"
+echo "| $(f2 "$BW_GBS") | 3 x $(jq '.bandwidth.array_mib' <<<"$BW") MiB | $(jq '.bandwidth.repeats' <<<"$BW") |"
+echo
+
+# ---- targets ----
+echo "## Targets ($THREADS threads, steady state)"
+echo
+echo "| scene | vortons | tracers | ms per step | target ms | met | substeps |"
+echo "|---|---:|---:|---:|---:|---|---:|"
+declare -A RESULT
+for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 12"; do
+  read -r name v t target <<<"$row"
+  j=$(bench "$CAMPFIRE" "$v" "$t" "$THREADS" --bandwidth)
+  RESULT[$name]="$j"
+  ms=$(jq '.ms_per_step' <<<"$j")
+  met=$(awk -v a="$ms" -v b="$target" 'BEGIN{print (a<=b)?"yes":"no"}')
+  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") |"
+done
+echo
+
+# ---- per-stage breakdown ----
+echo "## Per-stage milliseconds ($THREADS threads)"
+echo
+echo "| stage | small | large | campfire |"
+echo "|---|---:|---:|---:|"
+for stage in $(jq -r '.stages|keys_unsorted[]' <<<"${RESULT[campfire]}"); do
+  echo "| $stage | $(f3 "$(jq ".stages[\"$stage\"]" <<<"${RESULT[small]}")") | $(f3 "$(jq ".stages[\"$stage\"]" <<<"${RESULT[large]}")") | $(f3 "$(jq ".stages[\"$stage\"]" <<<"${RESULT[campfire]}")") |"
+done
+echo "| **step** | **$(f3 "$(jq .ms_per_step <<<"${RESULT[small]}")")** | **$(f3 "$(jq .ms_per_step <<<"${RESULT[large]}")")** | **$(f3 "$(jq .ms_per_step <<<"${RESULT[campfire]}")")** |"
+echo
+
+# ---- tracer passes against the bandwidth bound ----
+echo "## Tracer passes against the memory-bandwidth bound"
+echo
+echo "Bound: every tracer field read and written once per step at the triad bandwidth measured in the"
+echo "same run (bytes per tracer = the size of all tracer fields)."
+echo
+echo "| scene | tracers | bytes per tracer | advect + transfer ms | bound ms | ratio | triad GB/s |"
+echo "|---|---:|---:|---:|---:|---:|---:|"
+for name in small large campfire; do
+  j="${RESULT[$name]}"
+  echo "| $name | $(jq '.tracers|round' <<<"$j") | $(jq .bytes_per_tracer <<<"$j") | $(f3 "$(jq .tracer_pass_ms <<<"$j")") | $(f3 "$(jq .tracer_bound_ms <<<"$j")") | $(f2 "$(jq .tracer_pass_vs_bound <<<"$j")") | $(f2 "$(jq .bandwidth.triad_gb_per_s <<<"$j")") |"
+done
+echo
+
+# ---- threads ----
+echo "## Threads (campfire counts: 4096 vortons, 262144 tracers)"
+echo
+echo "| threads | ms per step | speed-up |"
+echo "|---:|---:|---:|"
+one=$(bench "$CAMPFIRE" 4096 262144 1 | jq .ms_per_step)
+two=$(bench "$CAMPFIRE" 4096 262144 2 | jq .ms_per_step)
+echo "| 1 | $(f2 "$one") | 1.00 |"
+echo "| 2 | $(f2 "$two") | $(f2 "$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')") |"
+echo
+
+# ---- velocity solvers ----
+log "velocity solvers at 16384 vortons"
+VJ=$("$CLI" bench --velocity --vortons 16384 --threads "$THREADS" --json)
+echo "## Velocity solve at 16384 vortons ($THREADS threads; ball of random vorticity)"
+echo
+echo "| method | ms (build + evaluate at every vorton) | build ms | relative L2 error vs direct | speed-up vs direct |"
+echo "|---|---:|---:|---:|---:|"
+for m in direct treecode poisson; do
+  echo "| $m | $(f2 "$(jq ".velocity.methods.$m.ms" <<<"$VJ")") | $(f2 "$(jq ".velocity.methods.$m.update_ms" <<<"$VJ")") | $(printf "%.2e" "$(jq ".velocity.methods.$m.rel_l2_error" <<<"$VJ")") | $(f2 "$(jq ".velocity.methods.$m.speedup_vs_direct" <<<"$VJ")") |"
+done
+echo
+
+# ---- scaling ----
+echo "## Scaling with tracers (2048 vortons, $THREADS threads)"
+echo
+echo "Linear cost means a constant time per tracer."
+echo
+echo "| tracers | ms per step | ns per tracer (advect + transfer) |"
+echo "|---:|---:|---:|"
+for t in 65536 131072 262144 524288 1048576; do
+  j=$(bench "$CAMPFIRE" 2048 "$t" "$THREADS")
+  echo "| $t | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq '.tracer_pass_ms * 1e6 / .tracers' <<<"$j")") |"
+done
+echo
+echo "## Scaling with vortons (65536 tracers, $THREADS threads)"
+echo
+echo "N log N cost means a constant velocity time / (N log2 N)."
+echo
+echo "| vortons | ms per step | velocity ms | velocity ns / (N log2 N) |"
+echo "|---:|---:|---:|---:|"
+for v in 1024 2048 4096 8192 16384 32768; do
+  j=$(bench "$CAMPFIRE" "$v" 65536 "$THREADS")
+  echo "| $v | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq .stages.velocity <<<"$j")") | $(f3 "$(jq '.stages.velocity * 1e6 / (.vortons * (.vortons|log2))' <<<"$j")") |"
+done
+echo
+
+# ---- memory ----
+echo "## Memory (peak resident set, 300 frames of each preset at its own caps, $THREADS threads)"
+echo
+echo "| preset | peak RSS MiB | vortons | tracers |"
+echo "|---|---:|---:|---:|"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+for p in "$ROOT"/presets/*.json; do
+  log "memory $(basename "$p")"
+  /usr/bin/time -f "%M" -o "$TMP/rss" "$CLI" simulate "$p" --frames 300 --threads "$THREADS" --stats-json "$TMP/stats.json" >/dev/null
+  last=$(jq '.frames[-1]' "$TMP/stats.json")
+  echo "| $(basename "$p" .json) | $(awk '{printf "%.1f", $1/1024}' "$TMP/rss") | $(jq .vortons <<<"$last") | $(jq .tracers <<<"$last") |"
+done
+echo
+j="${RESULT[campfire]}"
+echo "Particle state: $(jq .bytes_per_vorton <<<"$j") bytes per vorton, $(jq .bytes_per_tracer <<<"$j") bytes per tracer"
+echo "(sum of the structure-of-arrays fields; the velocity grid and octree come on top)."
+echo
+echo "Reproduce: \`scripts/bench.sh\` (or \`make bench\`); single rows with"
+echo "\`build-release/app/cli/pyrograph-cli bench presets/campfire.json --vortons 4096 --tracers 262144 --threads 2\`."
+} > "${OUT:-/dev/stdout}"

@@ -1,0 +1,135 @@
+// "a cancelled bake leaves only whole frames": whether the bake is cancelled between frames,
+// in the middle of writing a frame, or the CLI is sent SIGTERM, the directory holds exactly
+// the frames reported as written, each a complete file, and no temporary file.
+#include <QtTest>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/io/File.h>
+
+#include "cli_run.h"
+#include "pyrograph/bake/vdb_bake.h"
+#include "pyrograph/nodes/compile.h"
+#include "pyrograph/nodes/preset.h"
+
+using namespace clitest;
+namespace fs = std::filesystem;
+
+namespace {
+
+pyro::nodes::CompiledScene campfire() {
+    const auto g = pyro::nodes::loadPresetFile(sourceDir() / "presets" / "campfire.json");
+    auto r = pyro::nodes::compile(g);
+    if (!r.scene) throw std::runtime_error("campfire does not compile");
+    return *r.scene;
+}
+
+std::vector<std::string> listDir(const fs::path& d) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(d, ec)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// Empty when `path` is a whole bake frame: it opens and holds the five grids.
+std::string wholeFrame(const fs::path& path) {
+    try {
+        openvdb::io::File f(path.string());
+        f.open();
+        auto grids = f.getGrids();
+        f.close();
+        std::set<std::string> names;
+        for (const auto& g : *grids) names.insert(g->getName());
+        if (names != std::set<std::string>{"density", "flame", "fuel", "temperature", "vel"})
+            return path.string() + ": wrong grids";
+        return {};
+    } catch (const std::exception& e) {
+        return path.string() + ": " + e.what();
+    }
+}
+
+std::string joined(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += x + " ";
+    return s;
+}
+
+}  // namespace
+
+class CancelledBake : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() { openvdb::initialize(); }
+
+    void aCancelledBakeLeavesOnlyWholeFrames_data() {
+        QTest::addColumn<int>("cancelFrame");
+        QTest::addColumn<int>("cancelCall");  // which callback call at that frame cancels
+        QTest::newRow("between frames") << 4 << 1;
+        QTest::newRow("while writing a frame") << 4 << 2;
+        QTest::newRow("late in writing a frame") << 4 << 3;
+    }
+    void aCancelledBakeLeavesOnlyWholeFrames() {
+        QFETCH(int, cancelFrame);
+        QFETCH(int, cancelCall);
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = tmp.path().toStdString();
+        pyro::bake::BakeSettings s;
+        s.voxelSize = 0.04f;
+        int calls = 0;
+        const auto result = pyro::bake::bakeScene(campfire(), 2, 10, dir, s, [&](const pyro::bake::BakeProgress& p) {
+            if (p.frame == cancelFrame) ++calls;
+            return !(p.frame == cancelFrame && calls >= cancelCall);
+        });
+        QVERIFY(result.cancelled);
+        // Frames 2 and 3 were finished before frame 4; frame 4 was never whole.
+        QCOMPARE(result.frames, (std::vector<int>{2, 3}));
+        const std::vector<std::string> expected{"campfire.0002.vdb", "campfire.0003.vdb"};
+        QVERIFY2(listDir(dir) == expected, joined(listDir(dir)).c_str());
+        for (const auto& f : expected) {
+            const std::string e = wholeFrame(dir / f);
+            QVERIFY2(e.empty(), e.c_str());
+        }
+    }
+
+    void aTerminatedCliBakeLeavesOnlyWholeFrames() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = fs::path(tmp.path().toStdString()) / "bake";
+        QProcess p;
+        p.start(cliPath(), {"bake", q(sourceDir() / "presets" / "campfire.json"), "--frames", "1-5000", "--out",
+                            q(dir), "--voxel-size", "0.03"});
+        QVERIFY(p.waitForStarted(30000));
+        // Wait for two whole frames, then interrupt, whatever it is doing at that moment.
+        bool two = false;
+        for (int i = 0; i < 6000 && !two; ++i) {
+            QTest::qWait(50);
+            int n = 0;
+            for (const auto& f : listDir(dir)) n += f.size() > 4 && f.substr(f.size() - 4) == ".vdb";
+            two = n >= 2;
+            if (p.state() == QProcess::NotRunning) break;
+        }
+        QVERIFY2(two, "the bake wrote fewer than two frames");
+        p.terminate();
+        if (!p.waitForFinished(120000)) {
+            p.kill();
+            p.waitForFinished();
+            QFAIL("the bake did not stop after SIGTERM");
+        }
+        QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+        QCOMPARE(p.exitCode(), 130);
+        const auto names = listDir(dir);
+        QVERIFY(names.size() >= 2);
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            char want[32];
+            std::snprintf(want, sizeof want, "campfire.%04d.vdb", int(i) + 1);
+            QVERIFY2(names[i] == want, ("unexpected file " + names[i] + " among " + joined(names)).c_str());
+            const std::string e = wholeFrame(dir / names[i]);
+            QVERIFY2(e.empty(), e.c_str());
+        }
+        QVERIFY2(QString::fromLocal8Bit(p.readAllStandardError()).contains("interrupted"), "no message");
+    }
+};
+
+QTEST_GUILESS_MAIN(CancelledBake)
+#include "cancelled_bake_test.moc"
