@@ -1,0 +1,134 @@
+// Killing the process in the middle of a save leaves the previous file intact: a helper
+// process saves two big graphs over one file in a loop; it is SIGKILLed at random moments,
+// many times, and after every kill the file must parse and equal one of the two graphs.
+#include <QtTest>
+
+#include <chrono>
+#include <csignal>
+#include <random>
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "big_graph.h"
+#include "budget.h"
+#include "corpus.h"
+#include "pyrograph/nodes/preset.h"
+
+using namespace pyro::reliability;
+namespace nodes = pyro::nodes;
+
+namespace {
+
+constexpr int kNodesPerType = 400;
+
+struct Child {
+    pid_t pid = -1;
+    int out = -1;  // read end of the child's stdout
+};
+
+Child spawnSaver(const fs::path& file) {
+    int fds[2];
+    if (pipe(fds) != 0) return {};
+    const std::string helper = PYROGRAPH_SAVE_LOOP_PATH;
+    const std::string perType = std::to_string(kNodesPerType);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fds[1], STDOUT_FILENO);
+        close(fds[0]);
+        close(fds[1]);
+        execl(helper.c_str(), helper.c_str(), file.c_str(), perType.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    close(fds[1]);
+    return {pid, fds[0]};
+}
+
+// Waits (up to a minute: beyond that the helper is hung) for the helper's "ready" line.
+bool waitReady(int fd) {
+    std::string got;
+    while (got.find("ready\n") == std::string::npos) {
+        pollfd p{fd, POLLIN, 0};
+        if (poll(&p, 1, 60000) <= 0) return false;
+        char buf[64];
+        const ssize_t n = read(fd, buf, sizeof buf);
+        if (n <= 0) return false;
+        got.append(buf, std::size_t(n));
+    }
+    return true;
+}
+
+std::vector<fs::path> strayFiles(const fs::path& dir, const fs::path& keep) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path() != keep) out.push_back(e.path());
+    return out;
+}
+
+}  // namespace
+
+class AtomicSaveTest : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void killingTheProcessInTheMiddleOfASaveLeavesThePreviousFileIntact() {
+        const fs::path dir = binaryDir() / "reliability-kill-save";
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const fs::path file = dir / "graph.json";
+
+        const nodes::Graph oldGraph = bigGraph(kNodesPerType, 0);
+        const nodes::Graph newGraph = bigGraph(kNodesPerType, 1);
+        QVERIFY(!(oldGraph == newGraph));
+
+        // One save's duration sets the range of kill delays (a distribution, not an assertion).
+        const auto t0 = std::chrono::steady_clock::now();
+        nodes::savePresetFile(oldGraph, file);
+        const auto saveUs = std::chrono::duration_cast<std::chrono::microseconds>(
+                                std::chrono::steady_clock::now() - t0).count();
+        const auto bytes = fs::file_size(file);
+        qInfo("one save writes %llu bytes in about %lld us", static_cast<unsigned long long>(bytes),
+              static_cast<long long>(saveUs));
+        QVERIFY2(bytes > 1000000, "the graph is too small for a kill to land inside a save");
+
+        const int kills = budget(12, 60, 300);
+        std::mt19937_64 rng(6);
+        std::uniform_int_distribution<long long> delay(0, 3 * std::max<long long>(saveUs, 1000));
+        int sawOld = 0, sawNew = 0, strays = 0;
+        for (int k = 0; k < kills; ++k) {
+            const Child child = spawnSaver(file);
+            QVERIFY2(child.pid > 0, "fork failed");
+            const bool ready = waitReady(child.out);
+            if (ready) usleep(useconds_t(delay(rng)));
+            kill(child.pid, SIGKILL);
+            int status = 0;
+            waitpid(child.pid, &status, 0);
+            close(child.out);
+            QVERIFY2(ready, "the save helper did not start");
+            QVERIFY2(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL,
+                     "the save helper ended before it was killed (did a save fail?)");
+
+            nodes::Graph loaded;
+            try {
+                loaded = nodes::loadPresetFile(file);
+            } catch (const std::exception& e) {
+                QFAIL(("after kill " + std::to_string(k) + " the file does not load: " + e.what()).c_str());
+            }
+            const bool isOld = loaded == oldGraph, isNew = loaded == newGraph;
+            QVERIFY2(isOld || isNew, ("after kill " + std::to_string(k) + " the file is neither graph").c_str());
+            (isOld ? sawOld : sawNew)++;
+            // A kill between writing and renaming may leave the temporary file; it must not
+            // be the user's file, and it is cleaned here so each round starts alike.
+            for (const auto& p : strayFiles(dir, file)) {
+                ++strays;
+                fs::remove_all(p);
+            }
+        }
+        qInfo("%d kills: file held the old graph %d times, the new graph %d times; %d temporary files "
+              "left behind by kills inside a save",
+              kills, sawOld, sawNew, strays);
+    }
+};
+
+QTEST_GUILESS_MAIN(AtomicSaveTest)
+#include "atomic_save_test.moc"
