@@ -71,8 +71,8 @@ float PackedVortons::maxSigma() const {
 void validate(const VelocitySettings& s) {
     if (!std::isfinite(s.theta) || s.theta < 0.0f || s.theta > 2.0f)
         throw InvalidDescriptionError("velocity.theta", "opening angle must be finite and in [0, 2]");
-    if (s.gridResolution < 5 || s.gridResolution > 1025)
-        throw InvalidDescriptionError("velocity.gridResolution", "must be in [5, 1025] points per axis");
+    if (s.gridResolution < 4 || s.gridResolution > 1025)
+        throw InvalidDescriptionError("velocity.gridResolution", "must be in [4, 1025] points per axis");
     switch (s.kernel) {
         case KernelKind::Gaussian:
         case KernelKind::WinckelmansLeonard:

@@ -62,6 +62,17 @@ float kernelFactor(KernelKind kind, float rho) {
     return dispatchKernel(kind, [rho](auto k) { return k.q(rho * rho) * rho * rho * rho; });
 }
 
+float kernelFactorDerivative(KernelKind kind, float rho) {
+    if (!(rho > 0.0f)) return 0.0f;
+    const double r = rho, r2 = r * r;
+    switch (kind) {
+        case KernelKind::WinckelmansLeonard: return float(7.5 * r2 / std::pow(r2 + 1.0, 3.5));
+        case KernelKind::TopHat: return r < 1.0 ? float(3.0 * r2) : 0.0f;
+        case KernelKind::Gaussian:
+        default: return float(std::sqrt(2.0 / kPi) * r2 * std::exp(-0.5 * r2));
+    }
+}
+
 Vec3 kernelVelocity(KernelKind kind, Vec3 r, Vec3 alpha, float sigma) {
     sigma = std::max(sigma, kMinSigma);
     const float inv = 1.0f / sigma;

@@ -79,6 +79,22 @@ private Q_SLOTS:
         QVERIFY(length(kernelVelocity(KernelKind::TopHat, rin, alpha, sigma) - solid) <= 1e-5 * length(solid));
     }
 
+    // K(rho) is the fraction of strength within rho, so dK/drho = 4 pi rho^2 zeta >= 0; the
+    // closed-form derivative must match a centred difference of K (error O(d^2) ~ 1e-6).
+    void theKernelFactorDerivativeIsTheSlopeOfTheFactor() {
+        for (KernelKind k : {KernelKind::Gaussian, KernelKind::WinckelmansLeonard}) {
+            for (float rho : {0.3f, 0.9f, 1.7f, 3.0f}) {
+                const float d = 1e-2f;
+                const double slope = (double(kernelFactor(k, rho + d)) - kernelFactor(k, rho - d)) / (2.0 * d);
+                QVERIFY2(std::abs(kernelFactorDerivative(k, rho) - slope) <= 2e-4,
+                         qPrintable(QString("%1 at rho=%2").arg(kernelName(k)).arg(rho)));
+                QVERIFY(kernelFactorDerivative(k, rho) >= 0.0f);
+            }
+        }
+        QCOMPARE(kernelFactorDerivative(KernelKind::TopHat, 0.5f), 0.75f);
+        QCOMPARE(kernelFactorDerivative(KernelKind::TopHat, 1.5f), 0.0f);
+    }
+
     void theSmoothKernelsAreFiniteAndVanishAtTheCentre() {
         const Vec3 alpha{1, 2, 3};
         for (KernelKind k : kAllKernels) {

@@ -185,7 +185,7 @@ private Q_SLOTS:
         s.theta = -1.0f;
         QVERIFY_THROWS_EXCEPTION(InvalidDescriptionError, makeVelocitySolver(s));
         s.theta = 0.5f;
-        s.gridResolution = 2;
+        s.gridResolution = 3;
         QVERIFY_THROWS_EXCEPTION(InvalidDescriptionError, makeVelocitySolver(s));
         s.gridResolution = 32;
         // Spans of different lengths are misuse.

@@ -28,6 +28,8 @@ struct VortonSource {
 Vec3 kernelVelocity(KernelKind kind, Vec3 r, Vec3 alpha, float sigma);
 // The kernel's smoothing factor K(rho) for rho = |r|/sigma.
 float kernelFactor(KernelKind kind, float rho);
+// dK/drho = 4 pi rho^2 zeta(rho): the derivative of the smoothing factor (exact, closed form).
+float kernelFactorDerivative(KernelKind kind, float rho);
 // Constant C in the thin-ring speed U = Gamma/(4 pi R) (ln(8R/sigma) - C) for this kernel.
 double kernelRingConstant(KernelKind kind);
 
