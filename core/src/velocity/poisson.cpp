@@ -5,7 +5,7 @@
 // variance, normalised), the
 // boundary values of psi come from the treecode (regularised vector-potential kernel
 // psi = sum alpha g(rho) / (4 pi sigma)), the interior from multigrid, and u from central
-// differences of psi. On the grid's boundary, and for points outside the grid, velocity is
+// differences of psi (one-sided on the boundary). For points outside the grid, velocity is
 // taken from the treecode directly.
 #include <algorithm>
 #include <cmath>
@@ -59,26 +59,35 @@ public:
         forBoundary(shape, [&](int i, int j, int k) { psi.at(i, j, k) = tree_.potential(shape.position(i, j, k)); });
         report_ = solvePoissonMultigrid(psi, omega, 12, 1e-4);
 
-        // u = curl psi by central differences inside; the treecode on the boundary.
+        // u = curl psi: central differences inside, second-order one-sided differences
+        // (-3 psi_0 + 4 psi_1 - psi_2) / 2h across the boundary.
         velocity_.reset(shape);
         const float inv2h = 0.5f / h;
-        const std::size_t sx = 1, sy = std::size_t(shape.nx), sz = std::size_t(shape.nx) * std::size_t(shape.ny);
-        parallelFor(std::size_t(shape.nz - 2), [&](std::size_t b, std::size_t e) {
+        const int n[3] = {shape.nx, shape.ny, shape.nz};
+        const std::size_t stride[3] = {1, std::size_t(shape.nx), std::size_t(shape.nx) * std::size_t(shape.ny)};
+        parallelFor(std::size_t(shape.nz), [&](std::size_t b, std::size_t e) {
             const Vec3* p = psi.data();
             Vec3* u = velocity_.data();
             for (std::size_t kk = b; kk < e; ++kk) {
-                const int k = int(kk) + 1;
-                for (int j = 1; j < shape.ny - 1; ++j)
-                    for (int i = 1; i < shape.nx - 1; ++i) {
+                const int k = int(kk);
+                for (int j = 0; j < shape.ny; ++j)
+                    for (int i = 0; i < shape.nx; ++i) {
                         const std::size_t q = shape.index(i, j, k);
-                        const Vec3 dx = (p[q + sx] - p[q - sx]) * inv2h;
-                        const Vec3 dy = (p[q + sy] - p[q - sy]) * inv2h;
-                        const Vec3 dz = (p[q + sz] - p[q - sz]) * inv2h;
-                        u[q] = {dy.z - dz.y, dz.x - dx.z, dx.y - dy.x};
+                        const int c[3] = {i, j, k};
+                        Vec3 d[3];
+                        for (int a = 0; a < 3; ++a) {
+                            const std::size_t st = stride[a];
+                            if (c[a] == 0)
+                                d[a] = (p[q + st] * 4.0f - p[q] * 3.0f - p[q + 2 * st]) * inv2h;
+                            else if (c[a] == n[a] - 1)
+                                d[a] = (p[q] * 3.0f - p[q - st] * 4.0f + p[q - 2 * st]) * inv2h;
+                            else
+                                d[a] = (p[q + st] - p[q - st]) * inv2h;
+                        }
+                        u[q] = {d[1].z - d[2].y, d[2].x - d[0].z, d[0].y - d[1].x};
                     }
             }
         }, 1);
-        forBoundary(shape, [&](int i, int j, int k) { velocity_.at(i, j, k) = tree_.velocity(shape.position(i, j, k)); });
     }
 
     void velocityAt(std::span<const Vec3> points, std::span<Vec3> out) const override {
