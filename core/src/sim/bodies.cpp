@@ -2,9 +2,10 @@
 //
 // For each sphere, every vorton that has entered it is pushed back out and its vorticity is
 // reassigned so that the velocity it induces at the contact point cancels the flow relative to
-// the body surface (no-through and no-slip at that point). The change of the fluid's linear and
-// angular impulse, rho0 (1/2 x cross alpha) and rho0 (1/3 x cross (x cross alpha)) with x
-// relative to the body centre, is given to the body with opposite sign (momentum exchange).
+// the body surface (no-through and no-slip at that point). The collision is inelastic (part 4):
+// the parcel (mass rho0 V) takes the body's surface velocity and the body takes its momentum,
+// v' = (M v + sum m_p u_p)/(M + sum m_p), solved for all colliding parcels at once (stable at
+// any mass ratio); the spin likewise from the parcels' moment sum m_p r x (u_p - v').
 // Vortons touching the sphere exchange heat with it through h A (T_b - T_v), solved implicitly
 // for the body and all its contact vortons together (energy is conserved and no temperature
 // overshoots). A free body feels gravity minus the buoyancy of the fluid it displaces (fluid
@@ -23,13 +24,19 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 
 struct Exchange {
-    Vec3d impulse;         // change of the fluid's linear impulse, m^4/s (times rho0 later)
-    Vec3d angularImpulse;  // change of the fluid's angular impulse, m^5/s
+    double mass = 0.0;     // kg of colliding fluid parcels
+    Vec3d momentum;        // their momentum sum m_p u_p, kg m/s
+    Vec3d moment;          // sum m_p r x u_p, kg m^2/s (r from the body centre)
+    double spinInertia = 0.0;  // sum 2/3 m_p |r|^2, kg m^2
+    Vec3d firstMoment;     // sum m_p r, kg m
     double weight = 0.0;   // sum of w_p (J/K) for the implicit heat exchange
     double weightedT = 0.0;
     Exchange& operator+=(const Exchange& o) {
-        impulse += o.impulse;
-        angularImpulse += o.angularImpulse;
+        mass += o.mass;
+        momentum += o.momentum;
+        moment += o.moment;
+        spinInertia += o.spinInertia;
+        firstMoment += o.firstMoment;
         weight += o.weight;
         weightedT += o.weightedT;
         return *this;
@@ -117,10 +124,14 @@ void bodiesStage(State& s, float dt) {
                             alphaNew = alpha;
                             xNew = P + nrm * (0.5f * sigma);
                         }
-                        const Vec3 r0 = v.position[p] - c, r1 = xNew - c;
-                        acc.impulse += toD(cross(r1, alphaNew) * 0.5f - cross(r0, alpha) * 0.5f);
-                        acc.angularImpulse += toD(cross(r1, cross(r1, alphaNew)) * (1.0f / 3.0f) -
-                                                  cross(r0, cross(r0, alpha)) * (1.0f / 3.0f));
+                        // The parcel's momentum goes into the (inelastic) collision with the body.
+                        const float mp = rho0 * v.volume[p];
+                        const Vec3 r1 = xNew - c;
+                        acc.mass += mp;
+                        acc.momentum += toD(v.velocity[p] * mp);
+                        acc.moment += toD(cross(r1, v.velocity[p]) * mp);
+                        acc.spinInertia += (2.0 / 3.0) * mp * lengthSquared(r1);
+                        acc.firstMoment += toD(r1 * mp);
                         v.position[p] = xNew;
                         v.vorticity[p] = alphaNew / std::max(v.volume[p], 1e-30f);
                         v.velocity[p] = vb + cross(wb, xNew - c);
@@ -165,7 +176,13 @@ void bodiesStage(State& s, float dt) {
         const float inertia = m + 0.5f * mDisp;
         Vec3 vel = body.velocity;
         vel += fl.gravity * ((m - mDisp) * dt / inertia);
-        vel -= Vec3{float(ex.impulse.x), float(ex.impulse.y), float(ex.impulse.z)} * (rho0 / inertia);
+        // Perfectly inelastic collision with the parcels that hit it (momentum conserved):
+        // v' = (M v + sum m_p u_p) / (M + sum m_p), the spin likewise with the parcels' moment.
+        const Vec3 moment = Vec3{float(ex.moment.x), float(ex.moment.y), float(ex.moment.z)};
+        if (ex.mass > 0.0) {
+            const Vec3 mom{float(ex.momentum.x), float(ex.momentum.y), float(ex.momentum.z)};
+            vel = (vel * inertia + mom) / float(inertia + ex.mass);
+        }
         // Quadratic drag (C_d = 0.47) against the local flow, integrated implicitly.
         const Vec3 uf = (haveGrid ? s.velocityGrid.sample(body.position) : Vec3{}) + wind;
         Vec3 rel = vel - uf;
@@ -173,9 +190,12 @@ void bodiesStage(State& s, float dt) {
         rel = rel / (1.0f + dt * kd * length(rel));
         vel = uf + rel;
         const float I = 0.4f * m * R * R;
-        Vec3 omega = body.angularVelocity -
-                     Vec3{float(ex.angularImpulse.x), float(ex.angularImpulse.y), float(ex.angularImpulse.z)} *
-                         (rho0 / std::max(I, 1e-30f));
+        Vec3 omega = body.angularVelocity;
+        if (ex.mass > 0.0) {
+            // sum m_p r x (u_p - v'): the parcels' moment relative to the body's new velocity.
+            const Vec3 first{float(ex.firstMoment.x), float(ex.firstMoment.y), float(ex.firstMoment.z)};
+            omega = (omega * I + moment - cross(first, vel)) / float(I + ex.spinInertia);
+        }
         if (isFinite(vel)) body.velocity = vel;
         if (isFinite(omega)) body.angularVelocity = omega;
         body.position += body.velocity * dt;

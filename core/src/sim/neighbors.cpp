@@ -9,14 +9,10 @@ namespace pyro::sim {
 
 void CellList::build(std::span<const Vec3> points, float cutoff) {
     const std::size_t n = points.size();
-    order_.resize(n);
-    cellOf_.resize(n);
     cutoff_ = cutoff;
-    if (n == 0 || !(cutoff > 0.0f) || !std::isfinite(cutoff)) {
-        order_.clear();
-        nx_ = ny_ = nz_ = 0;
-        return;
-    }
+    order_.clear();
+    keys_.clear();
+    if (n == 0 || !(cutoff > 0.0f) || !std::isfinite(cutoff)) return;
     Box box = parallelReduce(
         n, Box{},
         [&](std::size_t b, std::size_t e) {
@@ -28,36 +24,27 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
         [](Box a, const Box& b) { a.include(b); return a; });
     if (box.empty()) box.include(Vec3{});
     const Vec3 ext = box.extent();
-    float cell = 0.5f * cutoff;
-    // Keep the number of cells proportional to the number of points.
-    const double maxCells = std::max<double>(64.0, 8.0 * double(n));
-    for (;;) {
-        const double cx = std::floor(ext.x / cell) + 1, cy = std::floor(ext.y / cell) + 1,
-                     cz = std::floor(ext.z / cell) + 1;
-        if (cx * cy * cz <= maxCells) break;
-        cell *= 1.25f;
-    }
+    const float longest = std::max({ext.x, ext.y, ext.z});
+    // Cells of half the cutoff, but never more than 2^21 per axis.
+    const float cell = std::max(0.5f * cutoff, longest / float(kMask - 1));
     origin_ = box.min;
     inv_ = 1.0f / cell;
-    nx_ = int(std::floor(ext.x / cell)) + 1;
-    ny_ = int(std::floor(ext.y / cell)) + 1;
-    nz_ = int(std::floor(ext.z / cell)) + 1;
     reach_ = std::max(1, int(std::ceil(cutoff / cell)));
-    const std::size_t cells = std::size_t(nx_) * std::size_t(ny_) * std::size_t(nz_);
+    pointKey_.resize(n);
+    order_.resize(n);
     parallelFor(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3 p = points[i];
-            const int ci = cellCoord(p.x, origin_.x, nx_), cj = cellCoord(p.y, origin_.y, ny_),
-                      ck = cellCoord(p.z, origin_.z, nz_);
-            cellOf_[i] = std::uint32_t((std::size_t(ck) * std::size_t(ny_) + std::size_t(cj)) * std::size_t(nx_) +
-                                       std::size_t(ci));
+            pointKey_[i] = key(coord(p.x, origin_.x), coord(p.y, origin_.y), coord(p.z, origin_.z));
+            order_[i] = std::uint32_t(i);
         }
     });
-    start_.assign(cells + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++start_[cellOf_[i] + 1];
-    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-      fill_.assign(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill_[cellOf_[i]]++] = std::uint32_t(i);
+    // Sort by (key, index): a strict total order, so the result is unique.
+    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return pointKey_[a] < pointKey_[b] || (pointKey_[a] == pointKey_[b] && a < b);
+    });
+    keys_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) keys_[s] = pointKey_[order_[s]];
 }
 
 namespace {

@@ -15,43 +15,46 @@ namespace pyro::sim {
 
 class CellList {
 public:
-    // Bins `points` into cubic cells of at least cutoff/2 (larger if the box would need too
-    // many cells). Afterwards forEachCandidate visits every point within `cutoff` of a query.
+    // Bins `points` into cubic cells of cutoff/2. Cells are keyed by their integer coordinates
+    // and only occupied cells exist (points sorted by key), so sparse, spread-out particles cost
+    // no more than dense ones. Afterwards forEachCandidate visits every point within `cutoff`.
     void build(std::span<const Vec3> points, float cutoff);
 
     // Calls f(index) for every binned point in the cells around p that may lie within the
-    // cutoff (callers test the distance). Visits rows of cells as contiguous index ranges.
+    // cutoff (callers test the distance). Each row of cells is one contiguous index range.
     template <class F>
     void forEachCandidate(Vec3 p, F&& f) const {
         if (order_.empty()) return;
-        int ci = cellCoord(p.x, origin_.x, nx_), cj = cellCoord(p.y, origin_.y, ny_),
-            ck = cellCoord(p.z, origin_.z, nz_);
-        const int i0 = std::max(ci - reach_, 0), i1 = std::min(ci + reach_, nx_ - 1);
-        const int j0 = std::max(cj - reach_, 0), j1 = std::min(cj + reach_, ny_ - 1);
-        const int k0 = std::max(ck - reach_, 0), k1 = std::min(ck + reach_, nz_ - 1);
-        for (int k = k0; k <= k1; ++k)
-            for (int j = j0; j <= j1; ++j) {
-                const std::size_t row = (std::size_t(k) * std::size_t(ny_) + std::size_t(j)) * std::size_t(nx_);
-                const std::uint32_t b = start_[row + std::size_t(i0)], e = start_[row + std::size_t(i1) + 1];
-                for (std::uint32_t s = b; s < e; ++s) f(order_[s]);
+        const std::int64_t ci = coord(p.x, origin_.x), cj = coord(p.y, origin_.y), ck = coord(p.z, origin_.z);
+        const std::int64_t i0 = std::max<std::int64_t>(ci - reach_, 0), i1 = std::min<std::int64_t>(ci + reach_, kMask);
+        for (std::int64_t k = std::max<std::int64_t>(ck - reach_, 0); k <= std::min<std::int64_t>(ck + reach_, kMask); ++k)
+            for (std::int64_t j = std::max<std::int64_t>(cj - reach_, 0); j <= std::min<std::int64_t>(cj + reach_, kMask);
+                 ++j) {
+                const std::uint64_t lo = key(i0, j, k), hi = key(i1, j, k);
+                const auto b = std::lower_bound(keys_.begin(), keys_.end(), lo);
+                const auto e = std::upper_bound(b, keys_.end(), hi);
+                for (auto it = b; it != e; ++it) f(order_[std::size_t(it - keys_.begin())]);
             }
     }
     float cutoff() const { return cutoff_; }
 
 private:
-    int cellCoord(float v, float o, int n) const {
-        float u = (v - o) * inv_;
+    static constexpr std::int64_t kMask = (std::int64_t(1) << 21) - 1;
+    static std::uint64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
+        return (std::uint64_t(k) << 42) | (std::uint64_t(j) << 21) | std::uint64_t(i);
+    }
+    std::int64_t coord(float v, float o) const {
+        const float u = (v - o) * inv_;
         if (!(u >= 0.0f)) return 0;  // also NaN
-        if (u >= float(n - 1)) return n - 1;
-        return int(u);
+        if (u >= float(kMask)) return kMask;
+        return std::int64_t(u);
     }
     Vec3 origin_;
     float inv_ = 1.0f, cutoff_ = 0.0f;
-    int nx_ = 0, ny_ = 0, nz_ = 0, reach_ = 1;
-    std::vector<std::uint32_t> start_;   // per cell, first slot in order_ (size cells+1)
-    std::vector<std::uint32_t> order_;   // point indices sorted by cell
-    std::vector<std::uint32_t> cellOf_;  // cell of each point
-    std::vector<std::uint32_t> fill_;    // counting-sort cursors
+    int reach_ = 2;
+    std::vector<std::uint64_t> keys_;    // sorted cell keys, one per point
+    std::vector<std::uint32_t> order_;   // point indices in key order (ties: by index)
+    std::vector<std::uint64_t> pointKey_;
 };
 
 // Particle-strength-exchange kernel: eta_eps(r) = C / eps^3 * exp(-r^2/eps^2), truncated at

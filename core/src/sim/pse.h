@@ -44,32 +44,20 @@ void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float di
         s.warn(std::string(what) + ": diffusion limited to " + std::to_string(D) + " m^2/s for stability");
     }
     const float h = dt / float(iters);
-    const float C = pseNormalisation();
-    const float cut2 = kPseCutoff * kPseCutoff;
+    s.ensurePseWeights();
     delta.resize(n);
+    const std::uint32_t* start = s.pseStart.data();
+    const std::uint32_t* index = s.pseIndex.data();
+    const float* weight = s.pseWeight.data();
     for (int it = 0; it < iters; ++it) {
-        parallelFor(
-            n,
-            [&](std::size_t b, std::size_t e) {
-                for (std::size_t p = b; p < e; ++p) {
-                    const Vec3 xp = v.position[p];
-                    const float hp = s.spacing[p];
-                    const T fp = field[p];
-                    T acc{};
-                    s.cells.forEachCandidate(xp, [&](std::uint32_t q) {
-                        if (q == p) return;
-                        const Vec3 d = v.position[q] - xp;
-                        const float r2 = lengthSquared(d);
-                        const float eps = 0.5f * (hp + s.spacing[q]);
-                        const float e2 = eps * eps;
-                        if (r2 >= cut2 * e2) return;
-                        const float w = v.volume[q] * C * std::exp(-r2 / e2) / (e2 * e2 * eps);
-                        acc += (field[q] - fp) * w;
-                    });
-                    delta[p] = acc * (D * h);
-                }
-            },
-            256);
+        parallelFor(n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t p = b; p < e; ++p) {
+                const T fp = field[p];
+                T acc{};
+                for (std::uint32_t k = start[p]; k < start[p + 1]; ++k) acc += (field[index[k]] - fp) * weight[k];
+                delta[p] = acc * (D * h);
+            }
+        });
         parallelFor(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t p = b; p < e; ++p) field[p] += delta[p];
         });

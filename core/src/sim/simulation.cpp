@@ -36,6 +36,51 @@ void State::ensureCells() {
     cellsValid = true;
 }
 
+void State::ensurePseWeights() {
+    if (pseValid && cellsValid) return;
+    ensureCells();
+    const std::size_t n = vortons.size();
+    const float C = pseNormalisation();
+    const float cut2 = kPseCutoff * kPseCutoff;
+    const std::vector<Vec3>& x = vortons.position;
+    const std::vector<float>& vol = vortons.volume;
+    // Pass 1: neighbour counts; pass 2: fill rows. Both gather per vorton, in parallel.
+    pseStart.assign(n + 1, 0);
+    auto visit = [&](std::size_t p, auto&& out) {
+        const Vec3 xp = x[p];
+        const float hp = spacing[p];
+        cells.forEachCandidate(xp, [&](std::uint32_t q) {
+            if (q == p) return;
+            const float r2 = lengthSquared(x[q] - xp);
+            const float eps = 0.5f * (hp + spacing[q]);
+            const float e2 = eps * eps;
+            if (r2 >= cut2 * e2) return;
+            out(q, vol[q] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+        });
+    };
+    parallelFor(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            std::uint32_t c = 0;
+            visit(p, [&](std::uint32_t, float) { ++c; });
+            pseStart[p + 1] = c;
+        }
+    }, 256);
+    for (std::size_t p = 0; p < n; ++p) pseStart[p + 1] += pseStart[p];
+    pseIndex.resize(pseStart[n]);
+    pseWeight.resize(pseStart[n]);
+    parallelFor(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            std::uint32_t k = pseStart[p];
+            visit(p, [&](std::uint32_t q, float w) {
+                pseIndex[k] = q;
+                pseWeight[k] = w;
+                ++k;
+            });
+        }
+    }, 256);
+    pseValid = true;
+}
+
 Vec3 State::windAt(double t) const {
     Vec3 w;
     for (const WindDesc& wd : desc.winds) {

@@ -50,6 +50,11 @@ struct State {
     CellList cells;
     bool cellsValid = false;
     std::vector<float> spacing;   // m, V^(1/3) per vorton, filled with the cell list
+    // PSE neighbour weights in compressed rows: for vorton p, entries pseStart[p]..pseStart[p+1]
+    // hold q and V_q C exp(-r^2/eps^2) / eps^5 (1/m^2); valid while positions are unchanged.
+    std::vector<std::uint32_t> pseStart, pseIndex;
+    std::vector<float> pseWeight;
+    bool pseValid = false;
 
     // Scratch buffers reused between steps (no allocation once warmed up).
     std::vector<Vec3> scratchVec;
@@ -62,9 +67,11 @@ struct State {
     Tracers spareTracers;
 
     void warn(const std::string& w);
-    void positionsChanged() { cellsValid = false; }
+    void positionsChanged() { cellsValid = false; pseValid = false; }
     // Make `cells` and `spacing` current for the vortons' positions.
     void ensureCells();
+    // Make the PSE neighbour weights current (builds the cell list if needed).
+    void ensurePseWeights();
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };

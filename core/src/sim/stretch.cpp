@@ -6,7 +6,8 @@
 // kernel: each pair's contributions to the two vortons are exact negatives, so the total
 // strength sum(omega V) changes only by round-off. With the treecode and Poisson methods the
 // gradient comes from central differences on the velocity grid (fast; conserves the total
-// only to the grid's truncation error).
+// only to the grid's truncation error), and each substep applies the exponential
+// omega' = exp(dt (grad u)^T) omega (stable for compressive strain at any dt).
 #include <algorithm>
 #include <cmath>
 
@@ -34,6 +35,45 @@ Mat3 sampleGradient(const UniformGrid<Mat3>& g, Vec3 p) {
     }
     return out;
 }
+
+// exp(A) for a 3x3 matrix by scaling and squaring of a degree-6 Taylor polynomial.
+Mat3 expm(const Mat3& A) {
+    float norm = 0.0f;
+    for (int i = 0; i < 3; ++i)
+        norm = std::max(norm, std::fabs(A.m[i][0]) + std::fabs(A.m[i][1]) + std::fabs(A.m[i][2]));
+    int sq = 0;
+    while (norm > 0.5f && sq < 40) {
+        norm *= 0.5f;
+        ++sq;
+    }
+    const float scale = std::ldexp(1.0f, -sq);
+    Mat3 B, E, term;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            B.m[i][j] = A.m[i][j] * scale;
+            E.m[i][j] = term.m[i][j] = (i == j) ? 1.0f : 0.0f;
+        }
+    auto mul = [](const Mat3& a, const Mat3& b) {
+        Mat3 c;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) c.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
+        return c;
+    };
+    for (int k = 1; k <= 6; ++k) {
+        term = mul(term, B);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                term.m[i][j] /= float(k);
+                E.m[i][j] += term.m[i][j];
+            }
+    }
+    for (int k = 0; k < sq; ++k) E = mul(E, E);
+    return E;
+}
+
+// Largest growth of |omega| one substep of grid stretching may cause (an under-resolved strain
+// would otherwise amplify vorticity without bound); a warning says when it acts.
+constexpr float kMaxStretchGrowth = 2.0f;
 
 // d/ds of the kernel factor K(s/sigma), by a central difference of the velocity module's K.
 float kernelSlope(KernelKind kind, float rho) {
@@ -101,13 +141,36 @@ void stretchStage(State& s, float dt) {
         s.gradientValid = true;
     }
     const UniformGrid<Mat3>& grad = s.gradientGrid;
-    parallelFor(v.size(), [&](std::size_t b, std::size_t e) {
-        for (std::size_t p = b; p < e; ++p) {
-            const Mat3 G = sampleGradient(grad, v.position[p]);
-            const Vec3 w = v.vorticity[p] + G.transposeTimes(v.vorticity[p]) * dt;
-            if (isFinite(w)) v.vorticity[p] = w;
-        }
-    });
+    // The fastest flow a frame can carry stably is U = maxSubsteps cfl h_grid / timeStep; a
+    // vorton of core sigma whose |omega| sigma exceeds U could not be advected, so stretching
+    // may not take |omega| beyond U / sigma (nor more than double it in one substep).
+    const SolverSettings& so = s.desc.solver;
+    const float uLimit = float(so.maxSubsteps) * so.cfl * std::max(s.gridSpacing, 1e-6f) / so.timeStep;
+    // Exponential integrator with the gradient frozen over the substep:
+    // omega' = exp(dt (grad u)^T) omega, exact for the linear ODE and stable at any dt.
+    const std::size_t limited = parallelReduce(
+        v.size(), std::size_t{0},
+        [&](std::size_t b, std::size_t e) {
+            std::size_t count = 0;
+            for (std::size_t p = b; p < e; ++p) {
+                const Mat3 G = sampleGradient(grad, v.position[p]);
+                Mat3 A;
+                for (int i = 0; i < 3; ++i)
+                    for (int j = 0; j < 3; ++j) A.m[i][j] = G.m[j][i] * dt;
+                const Vec3 w0 = v.vorticity[p];
+                Vec3 w = expm(A) * w0;
+                const float l0 = length(w0), l1 = length(w);
+                const float cap = std::max(l0, std::min(kMaxStretchGrowth * l0, uLimit / std::max(v.radius[p], 1e-6f)));
+                if (l1 > cap) {
+                    w *= cap / l1;
+                    ++count;
+                }
+                if (isFinite(w)) v.vorticity[p] = w;
+            }
+            return count;
+        },
+        [](std::size_t a, std::size_t b) { return a + b; });
+    if (limited > 0) s.warn("stretch: vorticity growth limited (under-resolved strain)");
 }
 
 }  // namespace pyro::sim

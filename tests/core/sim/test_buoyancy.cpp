@@ -66,11 +66,11 @@ private Q_SLOTS:
     void aHeatedFreeSphereRises() {
         // The seed's scene: fuel-laden fluid from a lower region ignites, burns and heats a
         // free, initially neutrally buoyant ball above it, which then floats away.
-        auto scene = [](bool fire) {
+        auto scene = [](bool fire, bool expands) {
             SimulationDesc d;
             d.fluid.ambientTemperature = 300.0f;
             d.fluid.thermalDiffusivity = 0.0005f;
-            d.combustion.enabled = fire;
+            d.combustion.enabled = fire;  // without fire the emitted fuel is also cold
             d.combustion.rateFactor = 20.0f;
             d.combustion.activationTemperature = 600.0f;
             d.combustion.heatRelease = 5.0e5f;
@@ -81,7 +81,7 @@ private Q_SLOTS:
             e.halfExtents = {0.25f, 0.05f, 0.25f};
             e.velocity = {0, 0.5f, 0};
             e.fuel = 0.6f;
-            e.temperature = 900.0f;
+            e.temperature = fire ? 900.0f : 300.0f;  // the fire is lit by hot fuel
             e.vortonRate = 300.0f;
             e.tracerRate = 2000.0f;
             e.vortonRadius = 0.05f;
@@ -94,7 +94,7 @@ private Q_SLOTS:
             ball.heatCapacity = 1000.0f;
             ball.heatTransfer = 200.0f;
             ball.free = true;
-            ball.thermalExpansion = true;
+            ball.thermalExpansion = expands;
             d.bodies = {ball};
             d.lifetime.vortonMaxAge = 4.0f;
             d.lifetime.tracerMaxAge = 4.0f;
@@ -102,20 +102,27 @@ private Q_SLOTS:
             return d;
         };
         const float seconds = simtest::reducedSize() ? 2.0f : 3.0f;
-        double rise[2], heat[2];
-        for (int fire = 0; fire < 2; ++fire) {
-            Simulation sim(scene(fire == 1));
+        struct Case {
+            const char* what;
+            bool fire, expands;
+            double rise = 0, heat = 0;
+        } cases[] = {{"fire, expanding ball", true, true}, {"no fire", false, true}, {"fire, rigid ball", true, false}};
+        for (Case& c : cases) {
+            Simulation sim(scene(c.fire, c.expands));
             const int steps = int(seconds * 60);
             for (int i = 0; i < steps; ++i) sim.step();
             const BodyState& b = sim.bodies()[0];
-            rise[fire] = b.position.y - 0.9;
-            heat[fire] = b.temperature - 300.0;
-            qInfo("fire %d: ball rose %.3f m, warmed %.1f K, density %.3f kg/m^3, max fluid T %.0f K", fire, rise[fire],
-                  heat[fire], b.density, sim.diagnostics().maxTemperature);
+            c.rise = b.position.y - 0.9;
+            c.heat = b.temperature - 300.0;
+            qInfo("%s: ball rose %.3f m, warmed %.1f K, density %.3f kg/m^3, max fluid T %.0f K", c.what, c.rise, c.heat,
+                  b.density, sim.diagnostics().maxTemperature);
         }
-        QVERIFY2(heat[1] > 50.0, "the fire did not heat the ball");
-        QVERIFY2(rise[1] > 0.3, "the heated ball did not float away");
-        QVERIFY2(rise[1] > rise[0] + 0.25, "the ball rose as much without the fire");
+        QVERIFY2(cases[0].heat > 50.0, "the fire did not heat the ball");
+        QVERIFY2(cases[0].rise > 1.0, "the heated ball did not float away");
+        // Without the fire the jet alone barely lifts it; a ball that does not expand is only
+        // pushed by the plume: buoyancy from its own heating is what carries it away.
+        QVERIFY2(cases[0].rise > cases[1].rise + 1.0, "the ball rose about as much without the fire");
+        QVERIFY2(cases[0].rise > 2.0 * cases[2].rise, "the ball rose as much without thermal expansion");
     }
 };
 

@@ -102,6 +102,10 @@ private Q_SLOTS:
         Simulation sim(d);
         for (int i = 0; i < 5; ++i) {
             sim.step();
+            QString times;
+            for (int st = 0; st < kStageCount; ++st)
+                times += QString(" %1=%2ms").arg(stageName(StageId(st))).arg(sim.diagnostics().stageMs[st], 0, 'f', 1);
+            qInfo("%zu vortons, %zu tracers:%s", sim.vortons().size(), sim.tracers().size(), qPrintable(times));
             const Vortons& v = sim.vortons();
             for (std::size_t p = 0; p < v.size(); ++p) {
                 QVERIFY(isFinite(v.position[p]) && isFinite(v.vorticity[p]));
