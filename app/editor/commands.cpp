@@ -235,6 +235,38 @@ void SetMutedCommand::undo() { apply(false); }
 
 // ---- Rename ------------------------------------------------------------------------------
 
+RenameNodeCommand::RenameNodeCommand(Document* doc, std::string from, std::string to)
+    : doc_(doc), from_(std::move(from)), to_(std::move(to)) {
+    setText(QObject::tr("Rename %1 to %2").arg(q(from_), q(to_)));
+}
+
+void RenameNodeCommand::rename(const std::string& from, const std::string& to) {
+    auto& g = doc_->mutableGraph();
+    const std::size_t index = g.indexOf(from);
+    if (index == std::size_t(-1)) return;
+    nodes::Node node = *g.findNode(from);
+    // Wires in their graph order, so single inputs get the same wire back.
+    std::vector<nodes::Connection> wires;
+    for (const auto& c : g.connections())
+        if (c.fromNode == from || c.toNode == from) wires.push_back(c);
+    for (const auto& w : g.removeNode(from)) doc_->notifyConnectionRemoved(w);
+    doc_->notifyNodeRemoved(from);
+    node.id = to;
+    g.insertNode(node, index);
+    doc_->notifyNodeAdded(to);
+    for (auto c : wires) {
+        if (c.fromNode == from) c.fromNode = to;
+        if (c.toNode == from) c.toNode = to;
+        if (g.canConnect(c).ok) {
+            g.connect(c);
+            doc_->notifyConnectionAdded(c);
+        }
+    }
+}
+
+void RenameNodeCommand::redo() { rename(from_, to_); }
+void RenameNodeCommand::undo() { rename(to_, from_); }
+
 RenameGraphCommand::RenameGraphCommand(Document* doc, std::string from, std::string to)
     : doc_(doc), from_(std::move(from)), to_(std::move(to)) {
     setText(QObject::tr("Rename to %1").arg(q(to_)));

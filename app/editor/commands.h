@@ -118,6 +118,20 @@ private:
     std::map<std::string, std::pair<bool, bool>> states_;  // id -> (before, after)
 };
 
+// Gives a node a new id (its name on the canvas, in layer names and in bake files). Done through
+// the Graph API: remove, re-insert at the same index with the new id, re-attach its wires.
+class RenameNodeCommand : public QUndoCommand {
+public:
+    RenameNodeCommand(Document* doc, std::string from, std::string to);
+    void redo() override;
+    void undo() override;
+
+private:
+    void rename(const std::string& from, const std::string& to);
+    Document* doc_;
+    std::string from_, to_;
+};
+
 class RenameGraphCommand : public QUndoCommand {
 public:
     RenameGraphCommand(Document* doc, std::string from, std::string to);

@@ -1,6 +1,7 @@
 #include "document.h"
 
 #include <atomic>
+#include <cctype>
 #include <set>
 
 #include "clipboard.h"
@@ -208,6 +209,23 @@ void Document::renameGraph(const QString& name) {
     const std::string to = name.toStdString();
     if (to == graph_.name) return;
     undo_.push(new RenameGraphCommand(this, graph_.name, to));
+}
+
+bool Document::renameNode(const QString& id, const QString& newId, QString* reason) {
+    auto fail = [&](const QString& why) {
+        if (reason) *reason = why;
+        return false;
+    };
+    const std::string from = id.toStdString(), to = newId.trimmed().toStdString();
+    if (!graph_.findNode(from)) return fail(tr("no node '%1'").arg(id));
+    if (to == from) return true;
+    if (to.empty()) return fail(tr("a name cannot be empty"));
+    for (char ch : to)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+            return fail(tr("use letters, digits, '_' and '-' only"));
+    if (graph_.findNode(to)) return fail(tr("'%1' is already taken").arg(newId.trimmed()));
+    undo_.push(new RenameNodeCommand(this, from, to));
+    return true;
 }
 
 QStringList Document::paste(const QString& clipboardJson, QPointF offset, QString* error) {

@@ -62,6 +62,8 @@ public:
     void setMuted(const QStringList& ids, bool muted);
     void toggleMuted(const QStringList& ids);
     void renameGraph(const QString& name);
+    // Renames a node (its id). Refuses empty, malformed or taken ids with a reason.
+    bool renameNode(const QString& id, const QString& newId, QString* reason = nullptr);
     // Pastes clipboard JSON (see clipboard.h) with positions shifted by offset. Returns new ids.
     QStringList paste(const QString& clipboardJson, QPointF offset, QString* error = nullptr);
     QStringList duplicate(const QStringList& ids, QPointF offset = {40, 40});

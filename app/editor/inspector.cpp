@@ -11,6 +11,7 @@
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSlider>
+#include <QTimer>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <cmath>
@@ -58,7 +59,8 @@ double Inspector::valueFromSlider(const nodes::ParamDecl& d, int s) {
 Inspector::Inspector(Document* doc, QWidget* parent) : QScrollArea(parent), doc_(doc) {
     setObjectName("inspector");
     setWidgetResizable(true);
-    setMinimumWidth(300);
+    setMinimumWidth(420);
+    setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     connect(doc_, &Document::paramChanged, this, [this](const QString& id, const QString& param) {
         if (id == node_) refreshParam(param.toStdString());
     });
@@ -105,8 +107,10 @@ void Inspector::rebuild() {
     refreshers_.clear();
     mute_ = nullptr;
     graphName_ = nullptr;
+    // The old page may be the sender of the signal that got us here: delete it later.
+    if (QWidget* old = takeWidget()) old->deleteLater();
     page_ = new QWidget;
-    setWidget(page_);  // deletes the previous page
+    setWidget(page_);
     const nodes::Node* n = node_.isEmpty() ? nullptr : doc_->graph().findNode(node_.toStdString());
     if (!n) {
         node_.clear();
@@ -124,6 +128,24 @@ void Inspector::rebuild() {
         desc->setStyleSheet("color: #a0a0a8;");
         outer->addWidget(desc);
     }
+    auto* nameRow = new QFormLayout;
+    auto* nameEdit = new QLineEdit(node_);
+    nameEdit->setObjectName("nodeName");
+    nameEdit->setToolTip(tr("The node's name: shown on the canvas, used for render layer names and bake files"));
+    connect(nameEdit, &QLineEdit::editingFinished, this, [this, nameEdit] {
+        const QString newId = nameEdit->text().trimmed();
+        if (newId == node_) return;
+        QString reason;
+        const QString old = node_;
+        if (!doc_->renameNode(old, newId, &reason)) {
+            nameEdit->setText(old);
+            nameEdit->setToolTip(tr("Not renamed: %1").arg(reason));
+            return;
+        }
+        QTimer::singleShot(0, this, [this, newId] { setNode(newId); });
+    });
+    nameRow->addRow(tr("Name"), nameEdit);
+    outer->addLayout(nameRow);
     mute_ = new QCheckBox(tr("Muted (bypassed)"));
     mute_->setObjectName("mute");
     mute_->setChecked(n->muted);
@@ -223,7 +245,7 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
         }
         spinBase->setObjectName("param_" + pid);
         spinBase->setKeyboardTracking(false);
-        spinBase->setMinimumWidth(90);
+        spinBase->setMinimumWidth(96);
         h->addWidget(slider, 1);
         h->addWidget(spinBase);
         auto refresh = [=] {

@@ -81,6 +81,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     addDockWidget(Qt::RightDockWidgetArea, presetDock);
     tabifyDockWidget(presetDock, inspDock);
     inspDock->raise();
+    resizeDocks({inspDock}, {470}, Qt::Horizontal);
 
     frameLabel_ = new QLabel(tr("Frame 0"));
     frameLabel_->setObjectName("frameLabel");
@@ -94,6 +95,13 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     connect(canvas_->nodeScene(), &QGraphicsScene::selectionChanged, this, [this] {
         const QStringList ids = canvas_->nodeScene()->selectedNodeIds();
         inspector_->setNode(ids.size() == 1 ? ids.front() : QString());
+    });
+    connect(canvas_->nodeScene(), &NodeScene::nodeDoubleClicked, this, [this](const QString& id) {
+        bool ok = false;
+        const QString n = QInputDialog::getText(this, tr("Rename node"), tr("Name"), QLineEdit::Normal, id, &ok);
+        QString reason;
+        if (ok && !doc_->renameNode(id, n, &reason))
+            QMessageBox::warning(this, tr("Rename node"), tr("Not renamed: %1").arg(reason));
     });
     connect(canvas_, &NodeCanvasView::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m, 6000); });
     connect(doc_, &Document::graphChanged, this, [this](bool reset) { schedulePush(reset); });
@@ -158,7 +166,12 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     Q_EMIT doc_->issuesChanged();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+    // Children die in creation order; keep the half-destroyed views from talking to each other.
+    canvas_->nodeScene()->blockSignals(true);
+    doc_->blockSignals(true);
+    controller_->pause();
+}
 
 void MainWindow::buildActions() {
     auto make = [this](const QString& text, const QKeySequence& key, auto slot) {
@@ -595,7 +608,12 @@ bool MainWindow::offerRecovery() {
 QImage MainWindow::renderScreenshot(int frames) {
     pushSceneNow(true);
     if (frames > 0) controller_->runFramesBlocking(frames);
-    // Let the viewport draw the latest frame and the layouts settle.
+    // Let the viewport take the latest frame, fit the camera to it, and the layouts settle.
+    for (int i = 0; i < 5; ++i) {
+        QApplication::processEvents();
+        QThread::msleep(10);
+    }
+    viewport_->frameScene();
     viewport_->update();
     for (int i = 0; i < 5; ++i) {
         QApplication::processEvents();

@@ -383,6 +383,11 @@ NodeScene::NodeScene(Document* doc, QObject* parent) : QGraphicsScene(parent), d
     rebuild();
 }
 
+NodeScene::~NodeScene() {
+    blockSignals(true);  // no selectionChanged while the items go
+    clear();
+}
+
 void NodeScene::rebuild() {
     dragFrom_ = nullptr;
     dragWire_ = nullptr;

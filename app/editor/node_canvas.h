@@ -118,6 +118,7 @@ class NodeScene : public QGraphicsScene {
     Q_OBJECT
 public:
     explicit NodeScene(Document* doc, QObject* parent = nullptr);
+    ~NodeScene() override;
     Document* document() const { return doc_; }
 
     NodeItem* nodeItem(const std::string& id) const;

@@ -213,8 +213,22 @@ private Q_SLOTS:
             view->nodeScene()->selectNodes({e});
             view->duplicateSelection();
         });
-        check("rename", [&] { doc->renameGraph("my fire"); });
+        check("rename graph", [&] { doc->renameGraph("my fire"); });
         QCOMPARE(doc->graph().name, std::string("my fire"));
+        check("rename node", [&] {
+            Inspector ins(doc.get());
+            ins.setNode(e);
+            auto* name = ins.findChild<QLineEdit*>("nodeName");
+            QVERIFY(name);
+            name->setText("logs");
+            Q_EMIT name->editingFinished();
+        });
+        QVERIFY(doc->graph().findNode("logs"));
+        QVERIFY(!doc->graph().findNode(e.toStdString()));
+        QVERIFY(view->nodeScene()->nodeItem("logs"));
+        QString reason;
+        QVERIFY(!doc->renameNode("logs", QString::fromStdString(doc->graph().nodes().back().id), &reason));
+        QVERIFY(reason.contains("taken"));
     }
 
     void aPasteKeepsTheWiresBetweenCopiedNodes() {
@@ -273,8 +287,14 @@ private Q_SLOTS:
         std::map<std::string, std::string> ids;
         doc->renameGraph(QString::fromStdString(target.name));
         for (const auto& n : target.nodes()) {
-            const QString id = doc->addNode(QString::fromStdString(n.type), {n.meta.x, n.meta.y});
+            QString id = doc->addNode(QString::fromStdString(n.type), {n.meta.x, n.meta.y});
             QVERIFY(!id.isEmpty());
+            // Names matter (layer names come from them): rename like the artist would.
+            if (doc->graph().findNode(n.id) == nullptr) {
+                QString reason;
+                QVERIFY2(doc->renameNode(id, QString::fromStdString(n.id), &reason), qPrintable(reason));
+                id = QString::fromStdString(n.id);
+            }
             ids[n.id] = id.toStdString();
             for (const auto& [param, value] : n.params)
                 doc->setParam(id, QString::fromStdString(param), value);
