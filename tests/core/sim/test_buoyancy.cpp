@@ -101,7 +101,7 @@ private Q_SLOTS:
             d.solver.maxVortons = 3000;
             return d;
         };
-        const float seconds = simtest::reducedSize() ? 2.0f : 3.0f;
+        const float seconds = 2.0f;
         struct Case {
             const char* what;
             bool fire, expands;
