@@ -85,9 +85,17 @@ struct GaussianKernel {
             singularQd(y, q0, q1, q2);
             return;
         }
-        q0 = q(y);
-        q1 = dq(y);
-        q2 = d2q(y);
+        const float u = y * (1.0f / GaussianTable::step);
+        const int i = int(u);
+        const float t = u - float(i);
+        const float t2 = t * t, t3 = t2 * t;
+        const float a0 = table->q[i], a1 = table->dq[i], b0 = table->q[i + 1], b1 = table->dq[i + 1];
+        constexpr float inv = 1.0f / GaussianTable::step;
+        q0 = (2.0f * t3 - 3.0f * t2 + 1.0f) * a0 + (t3 - 2.0f * t2 + t) * a1 + (3.0f * t2 - 2.0f * t3) * b0 +
+             (t3 - t2) * b1;
+        q1 = ((6.0f * t2 - 6.0f * t) * (a0 - b0) + (3.0f * t2 - 4.0f * t + 1.0f) * a1 + (3.0f * t2 - 2.0f * t) * b1) *
+             inv;
+        q2 = ((12.0f * t - 6.0f) * (a0 - b0) + (6.0f * t - 4.0f) * a1 + (6.0f * t - 2.0f) * b1) * (inv * inv);
     }
     // g(rho) = erf(rho / sqrt2) / rho.
     float g(float y) const {
