@@ -26,33 +26,24 @@ void buoyancyStage(State& s, float dt) {
         for (std::size_t p = b; p < e; ++p)
             dev[p] = rho0 * T0 / std::max(v.temperature[p], kMinTemperature) - rho0;
     });
-    const float CW = smoothingNormalisation();
-    const float cut2 = kPseCutoff * kPseCutoff;
+    // The PSE rows already hold V_q C exp(-r^2/eps^2)/eps^5 for every neighbour pair, and
+    // V_q grad W = V_q (2 C_W / eps^5) exp(-r^2/eps^2) d, so each term is d * weight * 2 C_W / C.
+    s.ensurePseWeights();
+    const float toGradient = 2.0f * smoothingNormalisation() / pseNormalisation();
     const Vec3 gain = f.gravity * (f.buoyancyScale * dt / rho0);
     std::vector<Vec3>& dOmega = s.scratchVec;
     dOmega.resize(n);
-    parallelFor(
-        n,
-        [&](std::size_t b, std::size_t e) {
-            for (std::size_t p = b; p < e; ++p) {
-                const Vec3 xp = v.position[p];
-                const float hp = s.spacing[p];
-                Vec3 grad;
-                s.cells.forEachCandidate(xp, [&](std::uint32_t q) {
-                    if (q == p || dev[q] == 0.0f) return;
-                    const Vec3 d = v.position[q] - xp;  // x_q - x_p
-                    const float r2 = lengthSquared(d);
-                    const float eps = 0.5f * (hp + s.spacing[q]);
-                    const float e2 = eps * eps;
-                    if (r2 >= cut2 * e2) return;
-                    // grad_x W(x_p - x_q) = -2 (x_p - x_q)/eps^2 W = 2 d / eps^2 W
-                    const float W = CW * std::exp(-r2 / e2) / (e2 * eps);
-                    grad += d * (v.volume[q] * dev[q] * 2.0f * W / e2);
-                });
-                dOmega[p] = cross(grad, gain);
+    parallelFor(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            const Vec3 xp = v.position[p];
+            Vec3 grad;
+            for (std::uint32_t k = s.pseStart[p]; k < s.pseStart[p + 1]; ++k) {
+                const std::uint32_t q = s.pseIndex[k];
+                grad += (v.position[q] - xp) * (dev[q] * s.pseWeight[k]);
             }
-        },
-        256);
+            dOmega[p] = cross(grad * toGradient, gain);
+        }
+    });
     parallelFor(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t p = b; p < e; ++p) {
             const Vec3 w = v.vorticity[p] + dOmega[p];
