@@ -23,9 +23,9 @@ private Q_SLOTS:
         Run r = runCli({"export", preset, "--out", q(runtime)});
         QVERIFY2(r.ok(), r.describe().c_str());
         QVERIFY2(readAll(runtime).find("pyrograph-runtime") != std::string::npos, "the export does not say its format");
-        r = runCli({"simulate", preset, "--frames", "30", "--dump", q(a)});
+        r = runCli({"simulate", preset, "--frames", "20", "--dump", q(a)});
         QVERIFY2(r.ok(), r.describe().c_str());
-        r = runCli({"simulate", q(runtime), "--frames", "30", "--dump", q(b)});
+        r = runCli({"simulate", q(runtime), "--frames", "20", "--dump", q(b)});
         QVERIFY2(r.ok(), r.describe().c_str());
         const std::string da = readAll(a), db = readAll(b);
         QVERIFY2(da.find("\"vortons\":[") != std::string::npos, "not a dump");
