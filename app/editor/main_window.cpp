@@ -81,7 +81,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     addDockWidget(Qt::RightDockWidgetArea, presetDock);
     tabifyDockWidget(presetDock, inspDock);
     inspDock->raise();
-    resizeDocks({inspDock}, {470}, Qt::Horizontal);
+    resizeDocks({inspDock}, {520}, Qt::Horizontal);
 
     frameLabel_ = new QLabel(tr("Frame 0"));
     frameLabel_->setObjectName("frameLabel");
