@@ -147,7 +147,7 @@ void main() {
     float att = uLightIntensity / (1.0 + dist2 / (uLightRange * uLightRange));
     vec3 v = normalize(uEye - vWorld);
     vec3 h = normalize(l + v);
-    vec3 fire = uLightColor * att * (2.2 * max(dot(n, l), 0.0));
+    vec3 fire = uLightColor * att * (4.0 * max(dot(n, l), 0.0));
     vec3 spec = uLightColor * att * 0.35 * pow(max(dot(n, h), 0.0), 32.0);
     vec3 glow = vec3(1.0, 0.3, 0.05) * clamp((vTemperature - 800.0) / 1500.0, 0.0, 1.0);
     fragColor = vec4(albedo * (ambient + key + fire) + spec + glow, 1.0);
@@ -194,7 +194,7 @@ void main() {
     float dist2 = dot(d, d);
     float att = uLightIntensity / (1.0 + dist2 / (uLightRange * uLightRange));
     float lambert = max(d.y, 0.0) * inversesqrt(max(dist2, 1e-8));
-    c *= vec3(0.75) + 3.0 * att * lambert * uLightColor;
+    c *= vec3(0.75) + 6.0 * att * lambert * uLightColor;
     float r = length(vWorld.xz - uCenter.xz) / uHalfSize;
     fragColor = vec4(c * (1.0 - smoothstep(0.6, 1.0, r)), 1.0);
 }

@@ -29,7 +29,7 @@ std::vector<pyro::nodes::RenderLayer> seedLayers(std::size_t tracers) {
     RenderLayer fuel{"Fuel", Species::Fuel, BlendMode::Alpha, ColorMode::Constant, {0.25f, 0.4f, 1.0f},
                      0.25f / density, 0.05f};
     RenderLayer flame{"Flame", Species::Flame, BlendMode::Additive, ColorMode::TemperatureRamp,
-                      {1.0f, 0.5f, 0.15f}, 0.16f / density, 0.09f};
+                      {1.0f, 0.5f, 0.15f}, 0.07f / density, 0.09f};
     flame.rampLow = 600.0f;
     flame.rampHigh = 1800.0f;
     flame.blueCore = true;

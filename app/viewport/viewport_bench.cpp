@@ -14,6 +14,8 @@
 #include <QTest>
 
 #include <chrono>
+#include <ctime>
+#include <thread>
 #include <cstdio>
 #include <vector>
 
@@ -27,24 +29,35 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
+// CPU time of the whole process (GUI, preparer and llvmpipe's raster threads), ms. On a shared,
+// loaded machine this is the honest cost; wall time there mostly measures other people's work.
+double processCpuMs() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 void finish(ViewportWidget& w) {
     w.makeCurrent();
     w.context()->functions()->glFinish();
     w.doneCurrent();
 }
 
+// Waits for the worker's sort, then paints once so the result is uploaded.
 bool waitPrepared(ViewportWidget& w) {
-    for (int i = 0; i < 20000 && !w.preparationIdle(); ++i) {
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 1);
-        if (w.preparationIdle()) break;
-        w.repaint();
+    for (int i = 0; i < 100000 && w.preparing(); ++i) {
+        QCoreApplication::processEvents();
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));  // do not spin: CPU time is measured
     }
+    QCoreApplication::processEvents();
+    (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
     return w.preparationIdle();
 }
 }  // namespace
 
 int main(int argc, char** argv) {
     QApplication app(argc, argv);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::size_t tracers = 262144;
     QSize size(1280, 720);
     int frames = 60;
@@ -73,7 +86,7 @@ int main(int argc, char** argv) {
     w.setSnapshot(snaps[0]);
     w.frameScene();
     waitPrepared(w);
-    w.repaint();
+    (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
     finish(w);
 
     std::printf("renderer: %s\n", qPrintable(w.stats().glRenderer));
@@ -84,45 +97,56 @@ int main(int argc, char** argv) {
     double gpuSum = 0.0;
     int gpuN = 0;
     auto t0 = Clock::now();
+    double repaintMs = 0.0, paintGlMs = 0.0;
+    double c0 = processCpuMs();
     for (int f = 0; f < frames; ++f) {
-        w.repaint();
+        const auto a = Clock::now();
+        (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
+        repaintMs += ms(a, Clock::now());
+        paintGlMs += w.stats().cpuMs;
         finish(w);
         if (w.stats().gpuMs > 0) { gpuSum += w.stats().gpuMs; ++gpuN; }
     }
+    std::printf("         paint+readback %.2f ms of which paintGL %.2f ms\n", repaintMs / frames, paintGlMs / frames);
     auto t1 = Clock::now();
     const double drawMs = ms(t0, t1) / frames;
-    std::printf("draw   : %7.2f ms/frame  %6.2f fps   (GL timer %.2f ms)\n", drawMs, 1000.0 / drawMs,
-                gpuN ? gpuSum / gpuN : -1.0);
+    double cpu = (processCpuMs() - c0) / frames;
+    std::printf("draw   : %7.2f ms/frame wall  %6.2f fps wall | %7.2f ms CPU/frame (all threads)\n", drawMs,
+                1000.0 / drawMs, cpu);
 
     // stream: a new snapshot each frame, the sort waited for (serial upper bound on cost).
     double prepSum = 0.0, uploadSum = 0.0;
     t0 = Clock::now();
+    c0 = processCpuMs();
     for (int f = 0; f < frames; ++f) {
         w.setSnapshot(snaps[std::size_t(f + 1) % snaps.size()]);
-        waitPrepared(w);
-        w.repaint();
+        waitPrepared(w);  // sorts on the worker, then paints (upload + draw)
         finish(w);
         prepSum += w.stats().prepMs;
         uploadSum += w.stats().uploadMs;
     }
     t1 = Clock::now();
     const double streamMs = ms(t0, t1) / frames;
-    std::printf("stream : %7.2f ms/frame  %6.2f fps   (worker sort+cull %.2f ms, GUI upload %.2f ms)\n", streamMs,
-                1000.0 / streamMs, prepSum / frames, uploadSum / frames);
+    cpu = (processCpuMs() - c0) / frames;
+    std::printf("stream : %7.2f ms/frame wall  %6.2f fps wall | %7.2f ms CPU/frame (worker sort+cull %.2f ms wall, GUI upload %.2f ms)\n",
+                streamMs, 1000.0 / streamMs, cpu, prepSum / frames, uploadSum / frames);
 
     // orbit: the camera turns 2 degrees a frame; the GUI never waits for the re-sort.
     t0 = Clock::now();
+    c0 = processCpuMs();
     const QVector3D target = w.cameraTarget();
     const float dist = w.cameraDistance();
     for (int f = 0; f < frames; ++f) {
         w.setCamera(target, dist, 25.0f + 2.0f * float(f), 12.0f);
         QCoreApplication::processEvents();
-        w.repaint();
+        (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
         finish(w);
     }
     t1 = Clock::now();
     const double orbitMs = ms(t0, t1) / frames;
-    std::printf("orbit  : %7.2f ms/frame  %6.2f fps   (sort on the worker, overlapped)\n", orbitMs, 1000.0 / orbitMs);
+    cpu = (processCpuMs() - c0) / frames;
+    std::printf("orbit  : %7.2f ms/frame wall  %6.2f fps wall | %7.2f ms CPU/frame (re-sort on the worker)\n", orbitMs,
+                1000.0 / orbitMs, cpu);
 
     if (!png.isEmpty()) {
         w.setCamera(target, dist, 25.0f, 12.0f);

@@ -309,7 +309,7 @@ LightParams ViewportWidget::Impl::light() const {
     const pyro::Vec3 p = uploaded->lightPosition + wander(t) * (0.15f * spread);
     L.position = QVector3D(p.x, p.y, p.z);
     L.intensity = uploaded->lightStrength * flicker(t);
-    L.range = std::max(0.35f, 2.5f * spread);
+    L.range = std::max(0.35f, 4.0f * spread);
     return L;
 }
 
@@ -618,6 +618,8 @@ bool ViewportWidget::preparationIdle() const {
     return !d_->preparer->busy() && !(d_->requestPending && d_->snapshot &&
                                       (!d_->uploaded || d_->uploaded->snapshot != d_->snapshot));
 }
+
+bool ViewportWidget::preparing() const { return d_->preparer->busy(); }
 
 void ViewportWidget::initializeGL() {
     if (!d_->initGL()) qWarning("pyrograph viewport: %s", qPrintable(d_->glError));

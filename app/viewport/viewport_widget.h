@@ -71,6 +71,8 @@ public:
     RenderStats stats() const;
     // True when every requested preparation has been uploaded (tools that need a settled frame).
     bool preparationIdle() const;
+    // True while the worker is culling/sorting a frame.
+    bool preparing() const;
 
 Q_SIGNALS:
     void statsUpdated();
