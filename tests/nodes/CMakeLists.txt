@@ -24,3 +24,12 @@ pyrograph_add_test(NAME nodes_runtime_export_matches_the_preset
                    LIBS pyrograph::nodes LABELS nodes)
 pyrograph_add_test(NAME nodes_every_shipped_preset_runs_300_frames SOURCES shipped_presets_test.cpp presets_list.h
                    LIBS pyrograph::nodes LABELS nodes)
+# One ctest entry per preset (a data row each), so each stays short and they run in parallel;
+# the all-presets entry above is kept for a plain run of the executable but not run by ctest.
+set_tests_properties(nodes_every_shipped_preset_runs_300_frames PROPERTIES DISABLED TRUE)
+foreach(_preset seed-ball candle campfire torch fireball smoke-plume blue-magic)
+  add_test(NAME nodes_shipped_preset_${_preset}_runs_300_frames
+           COMMAND nodes_every_shipped_preset_runs_300_frames loadsCompilesAndRuns300Frames:${_preset})
+  set_tests_properties(nodes_shipped_preset_${_preset}_runs_300_frames PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS nodes)
+endforeach()

@@ -34,12 +34,14 @@ inline bool slowBuild() {
 #endif
 }
 
-// Fewer particles in Debug and sanitizer builds unless PYROGRAPH_SLOW_TESTS is set.
+// Smaller particle caps for ctest (the shipped caps run under PYROGRAPH_SLOW_TESTS=1):
+// 256 vortons / 4096 tracers, and 128 / 1024 in Debug and sanitizer builds. The presets'
+// own caps are exercised by the CLI tests and the soak.
 inline void capForTestBuild(pyro::nodes::CompiledScene& scene) {
-    if (!slowBuild() || std::getenv("PYROGRAPH_SLOW_TESTS")) return;
+    if (std::getenv("PYROGRAPH_SLOW_TESTS")) return;
     auto& s = scene.simulation.solver;
-    s.maxVortons = std::min<std::uint32_t>(s.maxVortons, 512);
-    s.maxTracers = std::min<std::uint32_t>(s.maxTracers, 4096);
+    s.maxVortons = std::min<std::uint32_t>(s.maxVortons, slowBuild() ? 128 : 256);
+    s.maxTracers = std::min<std::uint32_t>(s.maxTracers, slowBuild() ? 1024 : 4096);
 }
 
 }  // namespace testing
