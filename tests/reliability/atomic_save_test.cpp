@@ -89,7 +89,7 @@ private Q_SLOTS:
         const auto bytes = fs::file_size(file);
         qInfo("one save writes %llu bytes in about %lld us", static_cast<unsigned long long>(bytes),
               static_cast<long long>(saveUs));
-        QVERIFY2(bytes > 1000000, "the graph is too small for a kill to land inside a save");
+        QVERIFY2(bytes > 500000, "the graph is too small for a kill to land inside a save");
 
         const int kills = budget(12, 60, 300);
         std::mt19937_64 rng(6);

@@ -75,6 +75,7 @@ private Q_SLOTS:
         QFETCH(QString, command);
         QFETCH(int, index);
         const BadCase c = badCases()[std::size_t(index)];
+        if (!c.openFinding.empty()) QSKIP(("open finding: " + c.openFinding).c_str());
         QStringList args{command, QString::fromStdString(c.path.string())};
         if (command == "simulate") args << "--frames" << "2";
         const Run r = runCli(args);

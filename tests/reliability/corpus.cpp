@@ -110,6 +110,7 @@ std::vector<BadCase> badCases() {
         BadCase c;
         c.name = item.at("file").get<std::string>();
         c.covers = item.value("covers", std::string());
+        c.openFinding = item.value("open_finding", std::string());
         for (const auto& part : item.at("expect")) {
             Alternatives alts;
             if (part.is_array())

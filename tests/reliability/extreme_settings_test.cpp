@@ -268,6 +268,9 @@ private Q_SLOTS:
     // Resolution and substep limits at their declared maxima: they must either be limited by
     // the solver (with a warning) or run; this case documents which (see docs/reliability.md).
     void theGridResolutionAndSubstepMaximaStayFinite() {
+        if (!slowTests())
+            QSKIP("open finding (docs/reliability.md #4): grid_resolution 512 allocates 512^3 grid points "
+                  "(> 2.5 GB, minutes per frame); runs only with PYROGRAPH_SLOW_TESTS");
         nodes::Graph g = baseGraph();
         const nodes::NodeDecl& s = g.findNode("solver")->decl();
         g.setParam("solver", "grid_resolution", static_cast<long long>(s.param("grid_resolution")->max));

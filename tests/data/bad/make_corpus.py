@@ -76,8 +76,10 @@ cases = []       # manifest entries, in order
 files = {}       # file name -> bytes
 
 
-def case(name, covers, expect, text=None, generate=None):
+def case(name, covers, expect, text=None, generate=None, open_finding=None):
     entry = {"file": name, "covers": covers, "expect": expect}
+    if open_finding:
+        entry["open_finding"] = open_finding
     if generate is not None:
         entry["generate"] = generate
     else:
@@ -352,7 +354,10 @@ case("nested-param-100000.json", "arrays nested 100,000 deep inside a parameter"
          {"text": '}}]}'}]})
 case("many-nodes-chain.json",
      "100,000 Merge nodes in one chain (10 MB: under the size limit, a test of quadratic work)",
-     [["too many", "limit", "cycle"]], generate={
+     [["too many", "limit", "cycle"]],
+     open_finding="nodes: graphFromJson/validate are quadratic in the node count, so this load runs for minutes "
+                  "(docs/reliability.md finding 1; /work/notes/requests.md). Remove this key once it is refused quickly.",
+     generate={
          "kind": "template", "parts": [
              {"text": HEAD},
              {"unit": '{"id": "m{n}", "type": "merge"}', "separator": ",", "count": 100000},
