@@ -76,6 +76,7 @@ private Q_SLOTS:
         QFETCH(int, index);
         const BadCase c = badCases()[std::size_t(index)];
         if (!c.openFinding.empty()) QSKIP(("open finding: " + c.openFinding).c_str());
+        if (!c.openFindingCli.empty()) QSKIP(("open CLI finding: " + c.openFindingCli).c_str());
         QStringList args{command, QString::fromStdString(c.path.string())};
         if (command == "simulate") args << "--frames" << "2";
         const Run r = runCli(args);

@@ -111,6 +111,7 @@ std::vector<BadCase> badCases() {
         c.name = item.at("file").get<std::string>();
         c.covers = item.value("covers", std::string());
         c.openFinding = item.value("open_finding", std::string());
+        c.openFindingCli = item.value("open_finding_cli", std::string());
         for (const auto& part : item.at("expect")) {
             Alternatives alts;
             if (part.is_array())

@@ -24,6 +24,7 @@ struct BadCase {
     std::string generate;    // "" for committed files; else the generator kind
     std::vector<Alternatives> expect;  // every part must appear in the message
     fs::path path;           // where it is (generated files live in the build directory)
+    std::string openFindingCli;  // the same, for the CLI test only
     std::string openFinding; // non-empty: a known, reported defect makes this case fail; the tests skip it, saying so
 };
 

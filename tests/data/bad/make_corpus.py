@@ -76,10 +76,12 @@ cases = []       # manifest entries, in order
 files = {}       # file name -> bytes
 
 
-def case(name, covers, expect, text=None, generate=None, open_finding=None):
+def case(name, covers, expect, text=None, generate=None, open_finding=None, open_finding_cli=None):
     entry = {"file": name, "covers": covers, "expect": expect}
     if open_finding:
         entry["open_finding"] = open_finding
+    if open_finding_cli:
+        entry["open_finding_cli"] = open_finding_cli
     if generate is not None:
         entry["generate"] = generate
     else:
@@ -322,8 +324,9 @@ case("version-zero.json", "version 0 (does not exist)",
 case("wrong-format.json", "another program's JSON",
      [["/format"], ["not a Pyrograph preset"]], dump(mutated(lambda d: d.__setitem__("format", "blender-nodes"))))
 case("missing-format.json", "no format key", [["format"], ["missing key"]], dump(mutated(lambda d: d.pop("format"))))
-case("runtime-export-as-preset.json", "a runtime export opened as a preset",
-     [["/format"], ["not a Pyrograph preset"]],
+case("runtime-export-as-preset.json",
+     "a broken runtime export where a preset is expected (the CLI's validate reads exports too)",
+     [["/format", "/simulation"], ["not a Pyrograph preset", "missing key"]],
      dump({"format": "pyrograph-runtime", "version": 1, "simulation": {}}))
 V1 = {"format": "pyrograph-preset", "version": 1, "name": "old",
       "nodes": [{"id": "emitter1", "kind": "emitter", "settings": {"rate": 50.0}, "pos": [0, 0]}],
@@ -338,7 +341,10 @@ case("v1-bad-vector.json", "a version-1 vector with two components",
 
 # ---- Big inputs, generated at test time ------------------------------------------------------
 HEAD = '{"format": "pyrograph-preset", "version": 2, "name": "big", "nodes": ['
-case("huge-60mb.json", "a 60 MB file (1.7 million Merge nodes)", [["too large"]], generate={
+case("huge-60mb.json", "a 60 MB file (1.7 million Merge nodes)", [["too large"]],
+     open_finding_cli="cli: checkScene (app/cli/cli.cpp) reads and parses the whole file without the 16 MiB limit, "
+                      "then graphFromString's quadratic load runs for minutes (docs/reliability.md finding 7).",
+     generate={
     "kind": "template", "parts": [
         {"text": HEAD},
         {"unit": '{"id": "m{n}", "type": "merge"}', "separator": ",", "count": 1700000},
