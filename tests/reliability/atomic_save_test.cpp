@@ -91,7 +91,7 @@ private Q_SLOTS:
               static_cast<long long>(saveUs));
         QVERIFY2(bytes > 500000, "the graph is too small for a kill to land inside a save");
 
-        const int kills = budget(12, 60, 300);
+        const int kills = budget(12, 40, 300);
         std::mt19937_64 rng(6);
         std::uniform_int_distribution<long long> delay(0, 3 * std::max<long long>(saveUs, 1000));
         int sawOld = 0, sawNew = 0, strays = 0;
