@@ -90,7 +90,8 @@ LoadedScene loadScene(const std::string& file);
 bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::string>& errors);
 
 // Reads a whole file (at most maxBytes). Throws Failure naming the file.
-std::string readFile(const std::filesystem::path& path, std::uintmax_t maxBytes = 256ull << 20);
+// The limit matches the preset loader's (16 MiB): larger scene files are refused before parsing.
+std::string readFile(const std::filesystem::path& path, std::uintmax_t maxBytes = 16ull << 20);
 // Writes atomically (temp + rename); "-" writes to stdout. Throws Failure.
 void writeOutput(const std::string& path, const std::string& contents);
 

@@ -278,6 +278,9 @@ Graph graphFromJson(const json& input, const std::string& file) {
     if (const json* d = r.find(doc, "description")) g.description = r.string(*d, "/description");
 
     const json& nodes = r.array(r.require(doc, "", "nodes"), "/nodes");
+    if (nodes.size() > kMaxPresetNodes)
+        r.fail("/nodes", "too many nodes (" + std::to_string(nodes.size()) + "; the limit is " +
+                             std::to_string(kMaxPresetNodes) + ")");
     for (std::size_t i = 0; i < nodes.size(); ++i) {
         const std::string path = "/nodes/" + std::to_string(i);
         const json& jn = r.object(nodes[i], path);
@@ -305,6 +308,9 @@ Graph graphFromJson(const json& input, const std::string& file) {
 
     if (const json* cs = r.find(doc, "connections")) {
         r.array(*cs, "/connections");
+        if (cs->size() > kMaxPresetConnections)
+            r.fail("/connections", "too many connections (" + std::to_string(cs->size()) + "; the limit is " +
+                                       std::to_string(kMaxPresetConnections) + ")");
         for (std::size_t i = 0; i < cs->size(); ++i) {
             const std::string path = "/connections/" + std::to_string(i);
             const json& jc = r.object((*cs)[i], path);

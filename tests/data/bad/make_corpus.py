@@ -342,8 +342,6 @@ case("v1-bad-vector.json", "a version-1 vector with two components",
 # ---- Big inputs, generated at test time ------------------------------------------------------
 HEAD = '{"format": "pyrograph-preset", "version": 2, "name": "big", "nodes": ['
 case("huge-60mb.json", "a 60 MB file (1.7 million Merge nodes)", [["too large"]],
-     open_finding_cli="cli: checkScene (app/cli/cli.cpp) reads and parses the whole file without the 16 MiB limit, "
-                      "then graphFromString's quadratic load runs for minutes (docs/reliability.md finding 7).",
      generate={
     "kind": "template", "parts": [
         {"text": HEAD},
@@ -361,8 +359,6 @@ case("nested-param-100000.json", "arrays nested 100,000 deep inside a parameter"
 case("many-nodes-chain.json",
      "100,000 Merge nodes in one chain (10 MB: under the size limit, a test of quadratic work)",
      [["too many", "limit", "cycle"]],
-     open_finding="nodes: graphFromJson/validate are quadratic in the node count, so this load runs for minutes "
-                  "(docs/reliability.md finding 1; /work/notes/requests.md). Remove this key once it is refused quickly.",
      generate={
          "kind": "template", "parts": [
              {"text": HEAD},

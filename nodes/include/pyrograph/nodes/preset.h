@@ -13,6 +13,10 @@ namespace pyro::nodes {
 
 inline constexpr const char* kPresetFormat = "pyrograph-preset";
 inline constexpr int kPresetVersion = 2;
+// Size limits of a preset, far above any hand-built graph: larger documents are refused at
+// load with a PresetError at "/nodes" or "/connections" (validation is not linear in them).
+inline constexpr std::size_t kMaxPresetNodes = 10000;
+inline constexpr std::size_t kMaxPresetConnections = 50000;
 
 // A preset could not be read. Names the file, the JSON pointer and the problem.
 class PresetError : public std::runtime_error {
