@@ -8,7 +8,11 @@
 //     u = q * (alpha x r) / (4 pi sigma^3).
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include "pyrograph/core/description.h"
 
@@ -19,7 +23,7 @@ inline constexpr double kPi = 3.14159265358979323846;
 
 // The singular law's q = y^(-3/2) and its first two derivatives, with one square root and
 // one division.
-inline void singularQd(float y, float& q0, float& q1, float& q2) {
+[[gnu::always_inline]] inline void singularQd(float y, float& q0, float& q1, float& q2) {
     const float inv = 1.0f / y;
     q0 = inv * std::sqrt(inv);
     q1 = -1.5f * q0 * inv;
@@ -42,8 +46,95 @@ struct GaussianTable {
 };
 const GaussianTable& gaussianTable();
 
+
+// ---- Branch-free forms for target-blocked loops (evaluated lane by lane; GCC vectorises them).
+// They avoid tables and data-dependent branches: every select is a plain conditional
+// expression on values computed for both sides.
+
+// e^x for x <= 0 (relative error < 2e-7; returns 0 below -87): Cody-Waite reduction
+// x = n ln2 + r, |r| <= ln2/2, degree-7 Taylor polynomial for e^r, 2^n by exponent bits.
+[[gnu::always_inline]] inline float lanesExpNeg(float x0) {
+    // Clamp to -87 on the bit pattern: for x <= 0 a more negative float has a larger signed
+    // integer pattern, so min() of the patterns is max() of the values. (A float compare here
+    // stops GCC from vectorising the loops that call this.)
+    const float x = std::bit_cast<float>(std::min(std::bit_cast<int>(x0), std::bit_cast<int>(-87.0f)));
+    constexpr float kMagic = 12582912.0f;  // 1.5 * 2^23: adding it rounds to an integer
+    const float n = (x * 1.44269504088896341f + kMagic) - kMagic;
+    const float r = (x - n * 0.693145751953125f) - n * 1.42860682030941723e-6f;
+    float p = 1.0f / 5040.0f;
+    p = p * r + 1.0f / 720.0f;
+    p = p * r + 1.0f / 120.0f;
+    p = p * r + 1.0f / 24.0f;
+    p = p * r + 1.0f / 6.0f;
+    p = p * r + 0.5f;
+    p = p * r + 1.0f;
+    p = p * r + 1.0f;
+    const int e = (int(n) + 127) << 23;
+    return p * std::bit_cast<float>(e);
+}
+
+// Gaussian q(y), dq/dy, d2q/dy2 (y = rho^2) without the table:
+//  y < 2: Taylor series q = sqrt(2/pi) sum_n (-1)^n y^n / (2^n n! (2n+3)) (14 terms, error < 1e-9);
+//  y >= 2: K = 1 - e^(-y/2) (t P(t) + sqrt(2/pi) rho), the erfc form of Abramowitz & Stegun
+//  7.1.26 (|error in K| < 1.5e-7, i.e. relative < 4e-7 here, since K > 0.42), q = K / rho^3,
+//  and from dK/drho = sqrt(2/pi) rho^2 e^(-y/2):  dq = (sqrt(2/pi) e^(-y/2) - 3q) / (2y),
+//  d2q = (-sqrt(2/pi) e^(-y/2) / 2 - 5 dq) / (2y).
+constexpr int kGaussianSeriesTerms = 14;
+constexpr float gaussianSeriesCoefficient(int n) {
+    double v = 0.797884560802865356 / (2.0 * n + 3.0);
+    for (int k = 1; k <= n; ++k) v *= -0.5 / k;
+    return float(v);
+}
+// One Horner step for the polynomial (s0) and its first (s1) and second (s2) derivatives,
+// unrolled at compile time so the lane loops stay straight-line code.
+template <std::size_t... I>
+[[gnu::always_inline]] inline void gaussianSeriesHorner(float y, float& s0, float& s1, float& s2, std::index_sequence<I...>) {
+    ((s2 = s2 * y + 2.0f * s1, s1 = s1 * y + s0,
+      s0 = s0 * y + gaussianSeriesCoefficient(kGaussianSeriesTerms - 2 - int(I))),
+     ...);
+}
+
+// min / max of two floats >= 0 on their bit patterns (same order as the values there); a
+// float compare-and-select feeding further arithmetic stops GCC from vectorising.
+inline float lanesMinNonNeg(float a, float b) {
+    return std::bit_cast<float>(std::min(std::bit_cast<int>(a), std::bit_cast<int>(b)));
+}
+inline float lanesMaxNonNeg(float a, float b) {
+    return std::bit_cast<float>(std::max(std::bit_cast<int>(a), std::bit_cast<int>(b)));
+}
+
+[[gnu::always_inline]] inline void lanesGaussianQd(float y, float& q0, float& q1, float& q2) {
+    constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)
+    // Series branch (Horner for the polynomial and its first two derivatives).
+    const float ys = lanesMinNonNeg(y, 2.0f);
+    float s0 = gaussianSeriesCoefficient(kGaussianSeriesTerms - 1), s1 = 0.0f, s2 = 0.0f;
+    gaussianSeriesHorner(ys, s0, s1, s2, std::make_index_sequence<kGaussianSeriesTerms - 1>{});
+    // Closed-form branch.
+    const float yl = lanesMaxNonNeg(y, 2.0f);
+    const float rho = std::sqrt(yl);
+    const float E = lanesExpNeg(-0.5f * yl);
+    const float t = 1.0f / (1.0f + 0.3275911f * 0.707106781186547524f * rho);
+    const float P = t * (0.254829592f + t * (-0.284496736f + t * (1.421413741f + t * (-1.453152027f + t * 1.061405429f))));
+    const float K = 1.0f - E * (P + c * rho);
+    const float inv2y = 0.5f / yl;
+    const float l0 = K / (yl * rho);
+    const float l1 = (c * E - 3.0f * l0) * inv2y;
+    const float l2 = (-0.5f * c * E - 5.0f * l1) * inv2y;
+    // Select by an integer mask (all ones where y < 2), for the same reason.
+    const int m = -int(std::bit_cast<int>(y) < std::bit_cast<int>(2.0f));
+    auto pick = [m](float a, float b) {
+        return std::bit_cast<float>((std::bit_cast<int>(a) & m) | (std::bit_cast<int>(b) & ~m));
+    };
+    q0 = pick(s0, l0);
+    q1 = pick(s1, l1);
+    q2 = pick(s2, l2);
+}
+
 struct GaussianKernel {
     static constexpr KernelKind kind = KernelKind::Gaussian;
+    // Beyond this y = rho^2 the kernel is the singular law (to float precision; q() switches
+    // to it there too).
+    static constexpr float singularBeyond = GaussianTable::farRho2;
     const GaussianTable* table;
     GaussianKernel() : table(&gaussianTable()) {}
     float q(float y) const {
@@ -97,6 +188,13 @@ struct GaussianKernel {
              inv;
         q2 = ((12.0f * t - 6.0f) * (a0 - b0) + (6.0f * t - 4.0f) * a1 + (6.0f * t - 2.0f) * b1) * (inv * inv);
     }
+    // Branch-free q and its derivatives for lane loops (see lanesGaussianQd).
+    [[gnu::always_inline]] static void lanesQd(float y, float& q0, float& q1, float& q2) { lanesGaussianQd(y, q0, q1, q2); }
+    [[gnu::always_inline]] static float lanesQ(float y) {
+        float q0, q1, q2;
+        lanesGaussianQd(y, q0, q1, q2);
+        return q0;
+    }
     // g(rho) = erf(rho / sqrt2) / rho.
     float g(float y) const {
         constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)
@@ -114,6 +212,7 @@ struct GaussianKernel {
 // K = rho^3 (rho^2 + 5/2) / (rho^2 + 1)^(5/2);  g = (rho^2 + 3/2) / (rho^2 + 1)^(3/2).
 struct WinckelmansLeonardKernel {
     static constexpr KernelKind kind = KernelKind::WinckelmansLeonard;
+    static constexpr float singularBeyond = std::numeric_limits<float>::infinity();  // never
     float q(float y) const {
         const float t = 1.0f / (y + 1.0f);
         return (y + 2.5f) * t * t * std::sqrt(t);
@@ -137,6 +236,17 @@ struct WinckelmansLeonardKernel {
         const float t = 1.0f / (y + 1.0f);
         return (y + 1.5f) * t * std::sqrt(t);
     }
+    [[gnu::always_inline]] static void lanesQd(float y, float& q0, float& q1, float& q2) {
+        const float t = 1.0f / (y + 1.0f);
+        const float t52 = t * t * std::sqrt(t), t72 = t52 * t, t92 = t72 * t;
+        q0 = (y + 2.5f) * t52;
+        q1 = -1.5f * (y + 3.5f) * t72;
+        q2 = 3.75f * (y + 4.5f) * t92;
+    }
+    [[gnu::always_inline]] static float lanesQ(float y) {
+        const float t = 1.0f / (y + 1.0f);
+        return (y + 2.5f) * t * t * std::sqrt(t);
+    }
 };
 
 // The seed's top-hat (Gourlay part 3): a uniform ball of vorticity, zeta = 3/(4 pi) for rho < 1.
@@ -144,6 +254,7 @@ struct WinckelmansLeonardKernel {
 // g = (3 - rho^2)/2 inside, 1/rho outside.
 struct TopHatKernel {
     static constexpr KernelKind kind = KernelKind::TopHat;
+    static constexpr float singularBeyond = 1.0f;
     float q(float y) const { return y < 1.0f ? 1.0f : 1.0f / (y * std::sqrt(y)); }
     float dq(float y) const { return y < 1.0f ? 0.0f : -1.5f / (y * y * std::sqrt(y)); }
     float d2q(float y) const { return y < 1.0f ? 0.0f : 3.75f / (y * y * y * std::sqrt(y)); }
@@ -156,6 +267,27 @@ struct TopHatKernel {
         }
     }
     float g(float y) const { return y < 1.0f ? 0.5f * (3.0f - y) : 1.0f / std::sqrt(y); }
+    [[gnu::always_inline]] static void lanesQd(float y, float& q0, float& q1, float& q2) {
+        const bool inside = y < 1.0f;
+        const float inv = 1.0f / (inside ? 1.0f : y);
+        const float s0 = inv * std::sqrt(inv), s1 = -1.5f * s0 * inv, s2 = -2.5f * s1 * inv;
+        q0 = s0;  // 1 inside the core
+        q1 = inside ? 0.0f : s1;
+        q2 = inside ? 0.0f : s2;
+    }
+    [[gnu::always_inline]] static float lanesQ(float y) {
+        const float inv = 1.0f / (y < 1.0f ? 1.0f : y);
+        return inv * std::sqrt(inv);
+    }
+};
+
+// The singular law q = y^(-3/2) in lane form (for interactions known to lie outside every core).
+struct SingularLanes {
+    [[gnu::always_inline]] static void lanesQd(float y, float& q0, float& q1, float& q2) { singularQd(y, q0, q1, q2); }
+    [[gnu::always_inline]] static float lanesQ(float y) {
+        const float inv = 1.0f / y;
+        return inv * std::sqrt(inv);
+    }
 };
 
 // Calls f(kernel) with the kernel type chosen at run time.

@@ -99,6 +99,9 @@ public:
     Vec3 velocity(Vec3 x) const;
     Vec3 potential(Vec3 x) const;
     void velocities(std::span<const Vec3> points, std::span<Vec3> out) const;
+    // Velocity at every point of `shape`, evaluated in blocks of 4x4x4 points that share one
+    // tree walk (see treecode.cpp).
+    void fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const;
     const PackedVortons& vortons() const { return sorted_; }
     const std::vector<Node>& nodes() const { return nodes_; }
     KernelKind kernel() const { return kernel_; }

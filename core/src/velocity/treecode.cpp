@@ -312,6 +312,260 @@ Vec3 Treecode::potential(Vec3 x) const {
     return dispatchKernel(kernel_, [&](auto k) { return potentialT(k, x); });
 }
 
+
+// ---------------------------------------------------------------------------------------
+// Target-blocked evaluation. Nearby targets share most of their tree walk, so a block of
+// targets (a few grid cells, or a run of Morton-ordered points) walks the tree once with a
+// block-vs-node test: a node's expansion is used for the whole block when even the block
+// point nearest to the node's centre passes the node's opening test, which implies the test
+// for every point of the block (so the accuracy is at least that of the per-point walk).
+// The walk yields an interaction list, far nodes and near vortons gathered into flat,
+// zero-padded arrays, and every point of the block then sums the list with straight-line
+// lane loops (kLanes independent partial sums, combined in a fixed order) that the compiler
+// turns into SIMD code. The results depend only on the block, never on the thread count.
+namespace {
+
+constexpr std::size_t kLanes = 8;
+
+// Far-field node data, one array per field (structure of arrays), padded to kLanes with
+// all-zero entries (zero moments and coefficients contribute exactly zero).
+enum FarField : int {
+    fCx, fCy, fCz, fAx, fAy, fAz, fIs2, fCoef, fCoef2, fCoef3,
+    fM0, fV0 = fM0 + 9, fQ0 = fV0 + 3, fT0 = fQ0 + 18, fFarCount = fT0 + 3
+};
+// Near-field vorton data, likewise padded with zero-strength vortons.
+enum NearField : int { nPx, nPy, nPz, nAx, nAy, nAz, nIs2, nCoef, nNearCount };
+
+// One list of interactions, evaluated with one form of the kernel.
+struct ListPart {
+    std::vector<float> far[fFarCount];
+    std::vector<float> near[nNearCount];
+    std::size_t farCount = 0, nearCount = 0;  // padded lengths
+
+    void clear() {
+        for (auto& f : far) f.clear();
+        for (auto& f : near) f.clear();
+        farCount = nearCount = 0;
+    }
+    void addFar(const Treecode::Node& nd) {
+        const float values[fFarCount] = {
+            nd.cx, nd.cy, nd.cz, nd.ax, nd.ay, nd.az, nd.invSigma2, nd.coef, nd.coef2, nd.coef3,
+            nd.m[0], nd.m[1], nd.m[2], nd.m[3], nd.m[4], nd.m[5], nd.m[6], nd.m[7], nd.m[8],
+            nd.vx, nd.vy, nd.vz,
+            nd.q[0], nd.q[1], nd.q[2], nd.q[3], nd.q[4], nd.q[5], nd.q[6], nd.q[7], nd.q[8],
+            nd.q[9], nd.q[10], nd.q[11], nd.q[12], nd.q[13], nd.q[14], nd.q[15], nd.q[16], nd.q[17],
+            nd.tx, nd.ty, nd.tz};
+        for (int f = 0; f < fFarCount; ++f) far[f].push_back(values[f]);
+    }
+    void addNear(const PackedVortons& v, std::uint32_t i) {
+        near[nPx].push_back(v.px[i]);
+        near[nPy].push_back(v.py[i]);
+        near[nPz].push_back(v.pz[i]);
+        near[nAx].push_back(v.ax[i]);
+        near[nAy].push_back(v.ay[i]);
+        near[nAz].push_back(v.az[i]);
+        near[nIs2].push_back(v.invSigma2[i]);
+        near[nCoef].push_back(v.coef[i]);
+    }
+    // Pads to a multiple of kLanes with entries that contribute exactly zero: zero strengths
+    // and coefficients at a far-away point with unit 1/sigma^2, so every kernel value stays
+    // finite (the singular law included).
+    void pad() {
+        constexpr float kFarAway = 1e18f;  // m
+        farCount = (far[0].size() + kLanes - 1) / kLanes * kLanes;
+        for (int f = 0; f < fFarCount; ++f)
+            far[f].resize(farCount, f <= fCz ? kFarAway : f == fIs2 ? 1.0f : 0.0f);
+        nearCount = (near[0].size() + kLanes - 1) / kLanes * kLanes;
+        for (int f = 0; f < nNearCount; ++f)
+            near[f].resize(nearCount, f <= nPz ? kFarAway : f == nIs2 ? 1.0f : 0.0f);
+    }
+};
+
+// Interactions of a target block: `core` with the regularised kernel, `outside` with the
+// singular law, for interactions that stay beyond the kernel's singular range from every
+// point of the block (where the regularised kernel equals the singular law).
+struct InteractionList {
+    ListPart core, outside;
+};
+
+// Squared distance from (x, y, z) to the nearest point of the box.
+inline float distance2ToBox(const Box& b, float x, float y, float z) {
+    const float dx = std::max({b.min.x - x, 0.0f, x - b.max.x});
+    const float dy = std::max({b.min.y - y, 0.0f, y - b.max.y});
+    const float dz = std::max({b.min.z - z, 0.0f, z - b.max.z});
+    return dx * dx + dy * dy + dz * dz;
+}
+
+// Walks the tree once for all targets inside the box.
+template <class Kern>
+void buildInteractionList(const Treecode& tree, const Box& targets, InteractionList& list) {
+    list.core.clear();
+    list.outside.clear();
+    const auto& nodes = tree.nodes();
+    const PackedVortons& v = tree.vortons();
+    const std::uint32_t count = std::uint32_t(nodes.size());
+    std::uint32_t i = 0;
+    while (i < count) {
+        const Treecode::Node& nd = nodes[i];
+        const float d2 = distance2ToBox(targets, nd.cx, nd.cy, nd.cz);
+        if (d2 > nd.accept2) {
+            (d2 * nd.invSigma2 >= Kern::singularBeyond ? list.outside : list.core).addFar(nd);
+            i = nd.next;
+        } else if (nd.leaf) {
+            for (std::uint32_t j = nd.begin; j < nd.end; ++j) {
+                const float dj = distance2ToBox(targets, v.px[j], v.py[j], v.pz[j]);
+                (dj * v.invSigma2[j] >= Kern::singularBeyond ? list.outside : list.core).addNear(v, j);
+            }
+            i = nd.next;
+        } else {
+            ++i;
+        }
+    }
+    list.core.pad();
+    list.outside.pad();
+}
+
+// Adds the velocity at x from one list part, evaluated with kernel form Kern, to the lane sums.
+template <class Kern>
+void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, float* uzOut) {
+    // Local lane sums (no aliasing with the list arrays), copied back at the end.
+    float ux[kLanes], uy[kLanes], uz[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+        ux[l] = uxOut[l];
+        uy[l] = uyOut[l];
+        uz[l] = uzOut[l];
+    }
+    {
+        const float* cx = list.far[fCx].data();
+        const float* cy = list.far[fCy].data();
+        const float* cz = list.far[fCz].data();
+        const float* Ax = list.far[fAx].data();
+        const float* Ay = list.far[fAy].data();
+        const float* Az = list.far[fAz].data();
+        const float* is2 = list.far[fIs2].data();
+        const float* c1 = list.far[fCoef].data();
+        const float* c2 = list.far[fCoef2].data();
+        const float* c3 = list.far[fCoef3].data();
+        const float* M[9];
+        for (int j = 0; j < 9; ++j) M[j] = list.far[fM0 + j].data();
+        const float* Vx = list.far[fV0].data();
+        const float* Vy = list.far[fV0 + 1].data();
+        const float* Vz = list.far[fV0 + 2].data();
+        const float* Q[18];
+        for (int j = 0; j < 18; ++j) Q[j] = list.far[fQ0 + j].data();
+        const float* Tx = list.far[fT0].data();
+        const float* Ty = list.far[fT0 + 1].data();
+        const float* Tz = list.far[fT0 + 2].data();
+        for (std::size_t base = 0; base < list.farCount; base += kLanes) {
+            for (std::size_t l = 0; l < kLanes; ++l) {
+                const std::size_t j = base + l;
+                const float rx = x.x - cx[j], ry = x.y - cy[j], rz = x.z - cz[j];
+                const float r2 = rx * rx + ry * ry + rz * rz;
+                float q0, q1, q2;
+                Kern::lanesQd(r2 * is2[j], q0, q1, q2);
+                // Same expansion as addFarVelocity: F = K/(4 pi r^3), F' = dF/d(r^2).
+                const float f = q0 * c1[j];
+                const float f1 = q1 * c2[j];
+                const float f3 = 2.0f * q2 * c3[j];
+                const float wx = M[0][j] * rx + M[3][j] * ry + M[6][j] * rz;
+                const float wy = M[1][j] * rx + M[4][j] * ry + M[7][j] * rz;
+                const float wz = M[2][j] * rx + M[5][j] * ry + M[8][j] * rz;
+                float P[9];
+                for (int k = 0; k < 3; ++k) {
+                    P[0 + k] = Q[0 + k][j] * rx + Q[3 + k][j] * ry + Q[6 + k][j] * rz;
+                    P[3 + k] = Q[3 + k][j] * rx + Q[9 + k][j] * ry + Q[12 + k][j] * rz;
+                    P[6 + k] = Q[6 + k][j] * rx + Q[12 + k][j] * ry + Q[15 + k][j] * rz;
+                }
+                const float Sx = rx * P[0] + ry * P[3] + rz * P[6];
+                const float Sy = rx * P[1] + ry * P[4] + rz * P[7];
+                const float Sz = rx * P[2] + ry * P[5] + rz * P[8];
+                const float px = P[5] - P[7], py = P[6] - P[2], pz = P[1] - P[3];
+                const float g = 2.0f * f1;
+                ux[l] += f * (Ay[j] * rz - Az[j] * ry + Vx[j]) + g * (ry * wz - rz * wy) - g * px -
+                         f1 * (ry * Tz[j] - rz * Ty[j]) - f3 * (ry * Sz - rz * Sy);
+                uy[l] += f * (Az[j] * rx - Ax[j] * rz + Vy[j]) + g * (rz * wx - rx * wz) - g * py -
+                         f1 * (rz * Tx[j] - rx * Tz[j]) - f3 * (rz * Sx - rx * Sz);
+                uz[l] += f * (Ax[j] * ry - Ay[j] * rx + Vz[j]) + g * (rx * wy - ry * wx) - g * pz -
+                         f1 * (rx * Ty[j] - ry * Tx[j]) - f3 * (rx * Sy - ry * Sx);
+            }
+        }
+    }
+    {
+        const float* px = list.near[nPx].data();
+        const float* py = list.near[nPy].data();
+        const float* pz = list.near[nPz].data();
+        const float* ax = list.near[nAx].data();
+        const float* ay = list.near[nAy].data();
+        const float* az = list.near[nAz].data();
+        const float* is2 = list.near[nIs2].data();
+        const float* cf = list.near[nCoef].data();
+        for (std::size_t base = 0; base < list.nearCount; base += kLanes) {
+            for (std::size_t l = 0; l < kLanes; ++l) {
+                const std::size_t j = base + l;
+                const float rx = x.x - px[j], ry = x.y - py[j], rz = x.z - pz[j];
+                const float r2 = rx * rx + ry * ry + rz * rz;
+                const float s = Kern::lanesQ(r2 * is2[j]) * cf[j];
+                ux[l] += s * (ay[j] * rz - az[j] * ry);
+                uy[l] += s * (az[j] * rx - ax[j] * rz);
+                uz[l] += s * (ax[j] * ry - ay[j] * rx);
+            }
+        }
+    }
+    for (std::size_t l = 0; l < kLanes; ++l) {
+        uxOut[l] = ux[l];
+        uyOut[l] = uy[l];
+        uzOut[l] = uz[l];
+    }
+}
+
+// Velocity at x from an interaction list (m/s).
+template <class Kern>
+Vec3 evaluateList(const InteractionList& list, Vec3 x) {
+    float ux[kLanes] = {}, uy[kLanes] = {}, uz[kLanes] = {};
+    accumulatePart<Kern>(list.core, x, ux, uy, uz);
+    accumulatePart<SingularLanes>(list.outside, x, ux, uy, uz);
+    auto total = [](const float* a) {
+        return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+    };
+    static_assert(kLanes == 8);
+    return {total(ux), total(uy), total(uz)};
+}
+
+}  // namespace
+
+void Treecode::fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const {
+    out.reset(shape);
+    if (shape.pointCount() == 0) return;
+    std::span<Vec3> values(out.values());
+    if (nodes_.empty()) {
+        std::fill(values.begin(), values.end(), Vec3{});
+        return;
+    }
+    constexpr int B = 4;  // block edge, grid points
+    const int bx = (shape.nx + B - 1) / B, by = (shape.ny + B - 1) / B, bz = (shape.nz + B - 1) / B;
+    const std::size_t blocks = std::size_t(bx) * std::size_t(by) * std::size_t(bz);
+    dispatchKernel(kernel_, [&](auto kern) {
+        using Kern = decltype(kern);
+        parallelFor(blocks, [&](std::size_t b, std::size_t e) {
+            InteractionList list;
+            for (std::size_t blk = b; blk < e; ++blk) {
+                const int i0 = int(blk % std::size_t(bx)) * B;
+                const int j0 = int(blk / std::size_t(bx) % std::size_t(by)) * B;
+                const int k0 = int(blk / (std::size_t(bx) * std::size_t(by))) * B;
+                const int i1 = std::min(i0 + B, shape.nx), j1 = std::min(j0 + B, shape.ny), k1 = std::min(k0 + B, shape.nz);
+                Box box;
+                box.include(shape.position(i0, j0, k0));
+                box.include(shape.position(i1 - 1, j1 - 1, k1 - 1));
+                buildInteractionList<Kern>(*this, box, list);
+                for (int k = k0; k < k1; ++k)
+                    for (int j = j0; j < j1; ++j)
+                        for (int i = i0; i < i1; ++i)
+                            values[shape.index(i, j, k)] = evaluateList<Kern>(list, shape.position(i, j, k));
+            }
+        }, 4);
+    });
+}
+
 void Treecode::velocities(std::span<const Vec3> points, std::span<Vec3> out) const {
     if (out.size() != points.size()) throw Error("velocityAt: output size differs from point count");
     if (nodes_.empty()) {
@@ -334,9 +588,7 @@ public:
     void velocityAt(std::span<const Vec3> points, std::span<Vec3> out) const override {
         tree_.velocities(points, out);
     }
-    void fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const override {
-        fillGridByPoints(*this, shape, out);
-    }
+    void fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const override { tree_.fillGrid(shape, out); }
     const char* name() const override { return "treecode"; }
 
 private:
