@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pyrograph/core/velocity.h"
+#include "velocity/kernels.h"  // internal: the lane (SIMD-friendly) kernel forms
 #include "vorton_sets.h"
 
 using namespace pyro;
@@ -48,6 +49,30 @@ double farFieldBound(KernelKind k, double rho) {
 class KernelTest : public QObject {
     Q_OBJECT
 private Q_SLOTS:
+    // The treecode's branch-free Gaussian (series below rho^2 = 2, erfc form of Abramowitz &
+    // Stegun 7.1.26 above, |error in K| <= 1.5e-7 with K > 0.42 there) against the closed form
+    // K = erf(rho/sqrt2) - sqrt(2/pi) rho e^(-rho^2/2) in double. q must hold to 1.5e-7/0.42
+    // plus float round-off (2e-6); dq and d2q (used only in far-field correction terms, whose
+    // own truncation error is ~1e-3) to 1e-4.
+    void theBranchFreeGaussianKernelMatchesTheClosedForm() {
+        const double c = std::sqrt(2.0 / M_PI);
+        double worst0 = 0, worst1 = 0, worst2 = 0;
+        for (double y = 0.01; y < 400.0; y *= 1.01) {
+            const double rho = std::sqrt(y), E = std::exp(-0.5 * y);
+            const double q = (std::erf(rho / std::sqrt(2.0)) - c * rho * E) / (y * rho);
+            const double dq = (c * E - 3.0 * q) / (2.0 * y);
+            const double d2q = (-0.5 * c * E - 5.0 * dq) / (2.0 * y);
+            float q0, q1, q2;
+            pyro::velocity_detail::lanesGaussianQd(float(y), q0, q1, q2);
+            worst0 = std::max(worst0, std::abs(q0 - q) / q);
+            worst1 = std::max(worst1, std::abs(q1 - dq) / std::abs(dq));
+            worst2 = std::max(worst2, std::abs(q2 - d2q) / std::abs(d2q));
+        }
+        QVERIFY2(worst0 < 2e-6, qPrintable(QString("q relative error %1").arg(worst0)));
+        QVERIFY2(worst1 < 1e-4, qPrintable(QString("dq relative error %1").arg(worst1)));
+        QVERIFY2(worst2 < 1e-4, qPrintable(QString("d2q relative error %1").arg(worst2)));
+    }
+
     void theKernelFarFieldEqualsTheSingularBiotSavartLaw() {
         const float sigma = 0.05f;
         const Vec3 alpha{0.3f, -1.2f, 0.7f};
