@@ -15,7 +15,7 @@ target_link_libraries(pyrograph_viewport PUBLIC pyrograph::nodes Qt6::Widgets Qt
                                          PRIVATE TBB::tbb)
 target_compile_options(pyrograph_viewport PRIVATE ${PYROGRAPH_WARNINGS})
 
-# Frames per second drawing the campfire tracer count in three layers (docs/performance-viewport.md).
+# Frames per second drawing the campfire tracer count in three layers (docs/performance.md).
 add_executable(pyrograph-viewport-bench viewport_bench.cpp)
 target_link_libraries(pyrograph-viewport-bench PRIVATE pyrograph_viewport Qt6::Test)
 target_compile_options(pyrograph-viewport-bench PRIVATE ${PYROGRAPH_WARNINGS})
