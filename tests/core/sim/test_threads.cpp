@@ -31,7 +31,7 @@ SimulationDesc everything(VelocityMethod method) {
     InitialShapeDesc noise;
     noise.kind = InitialShapeKind::Noise;
     noise.center = {0, 0.5f, 0};
-    noise.vortons = simtest::reducedSize() ? 1200 : 2500;
+    noise.vortons = simtest::reducedSize() ? 2100 : 2500;  // > 2048 vortons: more than one chunk
     noise.tracers = simtest::reducedSize() ? 5000 : 20000;
     d.initialShapes = {noise};
     SphereBodyDesc ball;
