@@ -37,6 +37,10 @@ const Names<KernelKind>& names(KernelKind*) {
                                         {KernelKind::TopHat, "top_hat"}};
     return n;
 }
+const Names<GridSizing>& names(GridSizing*) {
+    static const Names<GridSizing> n = {{GridSizing::Fixed, "fixed"}, {GridSizing::PerVorton, "per_vorton"}};
+    return n;
+}
 const Names<AdvectionScheme>& names(AdvectionScheme*) {
     static const Names<AdvectionScheme> n = {{AdvectionScheme::Euler, "euler"}, {AdvectionScheme::Midpoint, "midpoint"}};
     return n;
@@ -68,11 +72,17 @@ const Names<ColorMode>& names(ColorMode*) {
     return n;
 }
 
+// A key the reader accepts as missing (the field keeps its default): keys added to format 1.
+struct Optional {};
+inline constexpr Optional kOptional{};
+
 // ---- Field lists ----------------------------------------------------------------------------
 
 template <class V> void describe(V& v, SolverSettings& s) {
     v("velocity_method", s.velocityMethod); v("kernel", s.kernel); v("theta", s.theta);
     v("grid_resolution", s.gridResolution); v("viscosity", s.viscosity); v("time_step", s.timeStep);
+    // Added after the first runtime exports: a file without them keeps core's defaults.
+    v("grid_sizing", s.gridSizing, kOptional); v("grid_points_per_vorton", s.gridPointsPerVorton, kOptional);
     v("substeps", s.substeps); v("max_substeps", s.maxSubsteps); v("cfl", s.cfl);
     v("max_vortons", s.maxVortons); v("max_tracers", s.maxTracers); v("seed", s.seed);
     v("escape_radius", s.escapeRadius); v("advection", s.advection);
@@ -134,7 +144,10 @@ template <class V> void describe(V& v, CompiledScene& s) {
 }
 
 template <class T, class = void> struct IsStruct : std::false_type {};
-struct Probe { template <class U> void operator()(const char*, U&) {} };
+struct Probe {
+    template <class U> void operator()(const char*, U&) {}
+    template <class U> void operator()(const char*, U&, Optional) {}
+};
 template <class T>
 struct IsStruct<T, std::void_t<decltype(describe(std::declval<Probe&>(), std::declval<T&>()))>> : std::true_type {};
 
@@ -148,6 +161,8 @@ struct Writer {
     json& j;
     template <class T>
     void operator()(const char* key, T& value) { j[key] = toJson(value); }
+    template <class T>
+    void operator()(const char* key, T& value, Optional) { j[key] = toJson(value); }
 
     template <class T>
     static json toJson(T& v) {
@@ -197,6 +212,10 @@ struct ReaderV {
         auto it = j.find(key);
         if (it == j.end()) throw Failure{path, std::string("missing key '") + key + "'"};
         fromJson(*it, p, value);
+    }
+    template <class T>
+    void operator()(const char* key, T& value, Optional) {
+        if (j.contains(key)) (*this)(key, value);
     }
 
     static void finish(const ReaderV& r) {

@@ -267,12 +267,15 @@ private Q_SLOTS:
 
     // Resolution and substep limits at their declared maxima: they must either be limited by
     // the solver (with a warning) or run; this case documents which (see docs/reliability.md).
+    // Sized per vorton, grid_resolution 512 is only a cap. A fixed 512^3 grid is lowered to the
+    // 128^3 budget with a warning (finding #4); at 64 substeps that is minutes per frame, so the
+    // fixed case runs only with PYROGRAPH_SLOW_TESTS (core's own test checks the budget quickly).
     void theGridResolutionAndSubstepMaximaStayFinite() {
-        if (!slowTests())
-            QSKIP("open finding (docs/reliability.md #4): grid_resolution 512 allocates 512^3 grid points "
-                  "(> 2.5 GB, minutes per frame); runs only with PYROGRAPH_SLOW_TESTS");
+        QFETCH(QString, sizing);
+        if (sizing == "fixed" && !slowTests()) QSKIP("a fixed 128^3 grid at 64 substeps: runs only with PYROGRAPH_SLOW_TESTS");
         nodes::Graph g = baseGraph();
         const nodes::NodeDecl& s = g.findNode("solver")->decl();
+        g.setParam("solver", "grid_sizing", sizing.toStdString());
         g.setParam("solver", "grid_resolution", static_cast<long long>(s.param("grid_resolution")->max));
         g.setParam("solver", "substeps", static_cast<long long>(s.param("substeps")->max));
         g.setParam("solver", "max_substeps", static_cast<long long>(s.param("max_substeps")->max));
@@ -280,6 +283,11 @@ private Q_SLOTS:
         QVERIFY2(r.compiled, r.problem.c_str());
         QVERIFY2(r.problem.empty(), r.problem.c_str());
         qInfo("substeps %d; warnings: %s", r.last.substeps, joined(r.warnings).c_str());
+    }
+    void theGridResolutionAndSubstepMaximaStayFinite_data() {
+        QTest::addColumn<QString>("sizing");
+        QTest::newRow("per_vorton") << QString("per_vorton");
+        QTest::newRow("fixed") << QString("fixed");
     }
 };
 

@@ -13,7 +13,9 @@ void advectStage(State& s, float dt) {
     const bool haveGrid = !grid.empty();
     const bool midpoint = s.desc.solver.advection == AdvectionScheme::Midpoint;
     const Vec3 wind0 = s.windAt(s.time), windHalf = s.windAt(s.time + 0.5 * dt);
-    auto field = [&](Vec3 p, Vec3 wind) { return haveGrid ? grid.sample(p) + wind : wind; };
+    const UniformGrid<Vec3> none(GridShape{Vec3{}, Vec3{1, 1, 1}, 2, 2, 2});
+    const GridSampler<Vec3> velocity(haveGrid ? grid : none);
+    auto field = [&](Vec3 p, Vec3 wind) { return haveGrid ? velocity(p) + wind : wind; };
     auto move = [&](Vec3 x, Vec3 u0) {
         if (!midpoint) return x + u0 * dt;
         const Vec3 xm = x + u0 * (0.5f * dt);

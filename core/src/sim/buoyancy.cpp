@@ -26,24 +26,39 @@ void buoyancyStage(State& s, float dt) {
         for (std::size_t p = b; p < e; ++p)
             dev[p] = rho0 * T0 / std::max(v.temperature[p], kMinTemperature) - rho0;
     });
-    // The PSE rows already hold V_q C exp(-r^2/eps^2)/eps^5 for every neighbour pair, and
-    // V_q grad W = V_q (2 C_W / eps^5) exp(-r^2/eps^2) d, so each term is d * weight * 2 C_W / C.
-    s.ensurePseWeights();
+    // V_q grad W = V_q (2 C_W / eps^5) exp(-r^2/eps^2) d, and the PSE row weight of the pair is
+    // V_q C exp(-r^2/eps^2)/eps^5, so each term is d * weight * 2 C_W / C.
     const float toGradient = 2.0f * smoothingNormalisation() / pseNormalisation();
     const Vec3 gain = f.gravity * (f.buoyancyScale * dt / rho0);
     std::vector<Vec3>& dOmega = s.scratchVec;
     dOmega.resize(n);
-    parallelFor(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t p = b; p < e; ++p) {
-            const Vec3 xp = v.position[p];
-            Vec3 grad;
-            for (std::uint32_t k = s.pseStart[p]; k < s.pseStart[p + 1]; ++k) {
-                const std::uint32_t q = s.pseIndex[k];
-                grad += (v.position[q] - xp) * (dev[q] * s.pseWeight[k]);
+    if (s.pseValid || s.pseRowsWanted()) {
+        // Heat diffusion needs the rows in this substep anyway: build them once and read them.
+        s.ensurePseWeights();
+        parallelFor(n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t p = b; p < e; ++p) {
+                const Vec3 xp = v.position[p];
+                Vec3 grad;
+                for (std::uint32_t k = s.pseStart[p]; k < s.pseStart[p + 1]; ++k) {
+                    const std::uint32_t q = s.pseIndex[k];
+                    grad += (v.position[q] - xp) * (dev[q] * s.pseWeight[k]);
+                }
+                dOmega[p] = cross(grad * toGradient, gain);
             }
-            dOmega[p] = cross(grad * toGradient, gain);
-        }
-    });
+        });
+    } else {
+        // Buoyancy is the only neighbour sum of this substep: one pass over the neighbours, the
+        // same weights in the same order as the rows would hold, nothing stored.
+        s.ensureCells();
+        parallelFor(n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t p = b; p < e; ++p) {
+                const Vec3 xp = v.position[p];
+                Vec3 grad;
+                s.forEachPseNeighbour(p, [&](std::uint32_t q, float w) { grad += (v.position[q] - xp) * (dev[q] * w); });
+                dOmega[p] = cross(grad * toGradient, gain);
+            }
+        }, 256);
+    }
     parallelFor(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t p = b; p < e; ++p) {
             const Vec3 w = v.vorticity[p] + dOmega[p];

@@ -79,6 +79,10 @@ void validateDescription(const SimulationDesc& d) {
         refuse("solver.advection", "unknown scheme");
     range("solver.theta", s.theta, 0.0f, 2.0f);
     if (s.gridResolution < 4 || s.gridResolution > 512) refuse("solver.gridResolution", "must lie in [4, 512]");
+    if (int(s.gridSizing) < 0 || int(s.gridSizing) > int(GridSizing::PerVorton))
+        refuse("solver.gridSizing", "is not a grid sizing");
+    if (!(s.gridPointsPerVorton >= 0.01f && s.gridPointsPerVorton <= 1000.0f))
+        refuse("solver.gridPointsPerVorton", "must lie in [0.01, 1000]");
     range("solver.viscosity", s.viscosity, 0.0f, 1.0e3f);
     positive("solver.timeStep", s.timeStep, 1.0f);
     if (s.substeps < 1 || s.substeps > 1000) refuse("solver.substeps", "must lie in [1, 1000]");

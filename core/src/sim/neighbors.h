@@ -31,9 +31,11 @@ public:
             for (std::int64_t j = std::max<std::int64_t>(cj - reach_, 0); j <= std::min<std::int64_t>(cj + reach_, kMask);
                  ++j) {
                 const std::uint64_t lo = key(i0, j, k), hi = key(i1, j, k);
-                const auto b = std::lower_bound(keys_.begin(), keys_.end(), lo);
-                const auto e = std::upper_bound(b, keys_.end(), hi);
-                for (auto it = b; it != e; ++it) f(order_[std::size_t(it - keys_.begin())]);
+                // One search for the row's start; the row is the run of keys up to hi.
+                const std::size_t n = keys_.size();
+                for (std::size_t s = std::size_t(std::lower_bound(keys_.begin(), keys_.end(), lo) - keys_.begin());
+                     s < n && keys_[s] <= hi; ++s)
+                    f(order_[s]);
             }
     }
     float cutoff() const { return cutoff_; }

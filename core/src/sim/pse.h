@@ -41,7 +41,9 @@ void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float di
     if (iters > kMaxPseIterations) {
         iters = kMaxPseIterations;
         D = float(0.5 * kMaxPseIterations / (4.0 * dt) * double(hMin) * double(hMin));
-        s.warn(std::string(what) + ": diffusion limited to " + std::to_string(D) + " m^2/s for stability");
+        // A fixed text (the limit itself follows the spacing every substep), so it is reported once.
+        s.warn(std::string(what) + ": diffusion limited for stability (more than " +
+               std::to_string(kMaxPseIterations) + " PSE iterations per substep needed)");
     }
     const float h = dt / float(iters);
     s.ensurePseWeights();

@@ -36,48 +36,48 @@ void State::ensureCells() {
     cellsValid = true;
 }
 
+bool State::pseRowsWanted() const {
+    auto runs = [&](StageId id) { return std::find(desc.stages.begin(), desc.stages.end(), id) != desc.stages.end(); };
+    return (desc.solver.viscosity > 0.0f && runs(StageId::Diffuse)) ||
+           (desc.fluid.thermalDiffusivity > 0.0f && runs(StageId::Heat));
+}
+
 void State::ensurePseWeights() {
     if (pseValid && cellsValid) return;
     ensureCells();
     const std::size_t n = vortons.size();
-    const float C = pseNormalisation();
-    const float cut2 = kPseCutoff * kPseCutoff;
-    const std::vector<Vec3>& x = vortons.position;
-    const std::vector<float>& vol = vortons.volume;
-    // Pass 1: neighbour counts; pass 2: fill rows. Both gather per vorton, in parallel.
+    // One gather pass: fixed chunks of vortons (so the rows do not depend on the thread count)
+    // each collect their neighbours into a buffer kept between substeps; then the rows are
+    // laid out by a prefix sum and copied in parallel.
+    constexpr std::size_t kChunk = 128;
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    if (pseChunks.size() < chunks) pseChunks.resize(chunks);
     pseStart.assign(n + 1, 0);
-    auto visit = [&](std::size_t p, auto&& out) {
-        const Vec3 xp = x[p];
-        const float hp = spacing[p];
-        cells.forEachCandidate(xp, [&](std::uint32_t q) {
-            if (q == p) return;
-            const float r2 = lengthSquared(x[q] - xp);
-            const float eps = 0.5f * (hp + spacing[q]);
-            const float e2 = eps * eps;
-            if (r2 >= cut2 * e2) return;
-            out(q, vol[q] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
-        });
-    };
-    parallelFor(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t p = b; p < e; ++p) {
-            std::uint32_t c = 0;
-            visit(p, [&](std::uint32_t, float) { ++c; });
-            pseStart[p + 1] = c;
+    parallelFor(chunks, [&](std::size_t c0, std::size_t c1) {
+        for (std::size_t c = c0; c < c1; ++c) {
+            std::vector<PseEntry>& buf = pseChunks[c];
+            buf.clear();
+            const std::size_t e = std::min(n, (c + 1) * kChunk);
+            for (std::size_t p = c * kChunk; p < e; ++p) {
+                const std::size_t before = buf.size();
+                forEachPseNeighbour(p, [&](std::uint32_t q, float w) { buf.push_back({q, w}); });
+                pseStart[p + 1] = std::uint32_t(buf.size() - before);
+            }
         }
-    }, 256);
+    }, 1);
     for (std::size_t p = 0; p < n; ++p) pseStart[p + 1] += pseStart[p];
     pseIndex.resize(pseStart[n]);
     pseWeight.resize(pseStart[n]);
-    parallelFor(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t p = b; p < e; ++p) {
-            std::uint32_t k = pseStart[p];
-            visit(p, [&](std::uint32_t q, float w) {
-                pseIndex[k] = q;
-                pseWeight[k] = w;
+    parallelFor(chunks, [&](std::size_t c0, std::size_t c1) {
+        for (std::size_t c = c0; c < c1; ++c) {
+            std::uint32_t k = pseStart[c * kChunk];
+            for (const PseEntry& en : pseChunks[c]) {
+                pseIndex[k] = en.index;
+                pseWeight[k] = en.weight;
                 ++k;
-            });
+            }
         }
-    }, 256);
+    }, 1);
     pseValid = true;
 }
 
@@ -128,8 +128,28 @@ Box simulationDomain(const State& s) {
     return box;
 }
 
-GridShape domainGridShape(const State& s) {
-    return GridShape::spanning(simulationDomain(s), s.desc.solver.gridResolution);
+GridShape domainGridShape(const State& s, bool* overBudget) {
+    const Box box = simulationDomain(s);
+    const SolverSettings& so = s.desc.solver;
+    const int maxAxis = so.gridResolution;
+    std::size_t budget = kMaxGridPoints;
+    if (so.gridSizing == GridSizing::PerVorton) {
+        const double want = double(so.gridPointsPerVorton) * double(s.vortons.size());
+        budget = std::min(budget, std::size_t(std::max(want, 1.0)));
+    }
+    if (overBudget) *overBudget = false;
+    GridShape shape = GridShape::spanning(box, maxAxis);
+    if (shape.pointCount() <= budget) return shape;
+    if (overBudget) *overBudget = so.gridSizing == GridSizing::Fixed;
+    // The largest resolution along the longest axis whose grid fits the budget (point counts grow
+    // with the resolution), but never below kMinGridAxis points.
+    int lo = std::min(kMinGridAxis, maxAxis), hi = maxAxis;
+    while (lo < hi) {
+        const int mid = (lo + hi + 1) / 2;
+        if (GridShape::spanning(box, mid).pointCount() <= budget) lo = mid;
+        else hi = mid - 1;
+    }
+    return GridShape::spanning(box, lo);
 }
 
 using StageFn = void (*)(State&, float);
@@ -227,6 +247,7 @@ struct Simulation::Impl {
         }
         const float h = dt / float(n);
         for (int sub = 0; sub < n; ++sub) {
+            s.lastSubstep = sub == n - 1;
             for (StageId id : s.desc.stages) {
                 const auto a = Clock::now();
                 sim::kStages[int(id)](s, h);

@@ -5,6 +5,7 @@
 // and hence the floating-point result, does not depend on the thread count.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -41,6 +42,7 @@ struct State {
     bool gradientValid = false;
 
     double time = 0.0;            // s, simulated time at the start of the current substep
+    bool lastSubstep = true;      // the substep running is the frame's last (tracers are sampled then)
     std::uint64_t frame = 0;
     std::uint64_t emitted = 0;    // serial number of the next emitted particle (RNG counter)
     float maxSpeed = 0.0f;        // m/s, largest fluid speed on the last velocity grid
@@ -55,6 +57,11 @@ struct State {
     std::vector<std::uint32_t> pseStart, pseIndex;
     std::vector<float> pseWeight;
     bool pseValid = false;
+    struct PseEntry {
+        std::uint32_t index;
+        float weight;
+    };
+    std::vector<std::vector<PseEntry>> pseChunks;  // per-chunk gather buffers (reused)
 
     // Scratch buffers reused between steps (no allocation once warmed up).
     std::vector<Vec3> scratchVec;
@@ -72,9 +79,33 @@ struct State {
     void ensureCells();
     // Make the PSE neighbour weights current (builds the cell list if needed).
     void ensurePseWeights();
+    // True when a PSE diffusion (viscosity or heat) runs this substep, so the rows are worth storing.
+    bool pseRowsWanted() const;
+    // Calls f(q, w) for every PSE neighbour q of vorton p with w = V_q C exp(-r^2/eps^2)/eps^5
+    // (the row weight), in row order. Needs current cells (ensureCells).
+    template <class F>
+    void forEachPseNeighbour(std::size_t p, F&& f) const;
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
+
+template <class F>
+void State::forEachPseNeighbour(std::size_t p, F&& f) const {
+    const Vec3 xp = vortons.position[p];
+    const float hp = spacing[p];
+    const float C = pseNormalisation();
+    const float cut2 = kPseCutoff * kPseCutoff;
+    const std::vector<Vec3>& x = vortons.position;
+    const std::vector<float>& vol = vortons.volume;
+    cells.forEachCandidate(xp, [&](std::uint32_t q) {
+        if (q == p) return;
+        const float r2 = lengthSquared(x[q] - xp);
+        const float eps = 0.5f * (hp + spacing[q]);
+        const float e2 = eps * eps;
+        if (r2 >= cut2 * e2) return;
+        f(q, vol[q] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+    });
+}
 
 // Build the velocity settings a description asks for.
 VelocitySettings velocitySettingsOf(const SolverSettings& s);
@@ -99,7 +130,14 @@ void applyInitialShapes(State& s);
 void computeDiagnostics(State& s);
 // The axis-aligned box holding every vorton, tracer and body.
 Box simulationDomain(const State& s);
-// Grid shape for the velocity and fluid grids of the current domain.
-GridShape domainGridShape(const State& s);
+// Largest grid any stage allocates: 128^3 points (a Vec3 grid of 25 MB, its gradient 75 MB).
+inline constexpr std::size_t kMaxGridPoints = std::size_t(128) * 128 * 128;
+// Fewest points along the longest axis when the grid is sized by the vorton count.
+inline constexpr int kMinGridAxis = 8;
+// Grid shape for the velocity and fluid grids of the current domain: gridResolution points
+// along its longest axis (Fixed), or about gridPointsPerVorton points per vorton with at most
+// gridResolution along the longest axis (PerVorton); never more than kMaxGridPoints. When a
+// fixed resolution had to be lowered to the budget, *overBudget is set.
+GridShape domainGridShape(const State& s, bool* overBudget = nullptr);
 
 }  // namespace pyro::sim

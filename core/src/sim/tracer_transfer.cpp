@@ -1,7 +1,7 @@
 // Tracer-transfer stage, fused: every vorton's mass, temperature and fractions go to the fluid
 // grid in one gather pass (vortons are binned by grid cell, then each grid point sums the
 // trilinear shares of the vortons in its 8 neighbouring cells: deterministic, no atomics), and
-// every tracer then samples all five quantities in one pass.
+// every tracer then samples all five quantities in one pass, once per frame.
 //
 // A grid point's cell volume V_c holds the vortons' share of volume sum w V and, when that is
 // less than V_c, ambient fluid for the rest. Density is total mass over volume; temperature and
@@ -93,11 +93,14 @@ void tracerTransferStage(State& s, float /*dt*/) {
             }
         },
         512);
-    const UniformGrid<FluidSample>& g = s.fluidGrid;
+    // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
+    // last substep; the fluid grid itself is rebuilt every substep for the bodies.
+    if (!s.lastSubstep) return;
+    const GridSampler<FluidSample> sampler(s.fluidGrid);
     Tracers& tr = s.tracers;
     parallelFor(tr.size(), [&](std::size_t b, std::size_t e) {
         for (std::size_t p = b; p < e; ++p) {
-            const FluidSample f = g.sample(tr.position[p]);
+            const FluidSample f = sampler(tr.position[p]);
             tr.density[p] = f.density;
             tr.temperature[p] = f.temperature;
             tr.fuel[p] = f.fuel;

@@ -2,6 +2,7 @@
 // velocity at each vorton (plus wind). Tracers sample the same grid when they are advected.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
@@ -9,7 +10,11 @@
 namespace pyro::sim {
 
 void velocityStage(State& s, float /*dt*/) {
-    const GridShape shape = domainGridShape(s);
+    bool overBudget = false;
+    const GridShape shape = domainGridShape(s, &overBudget);
+    if (overBudget)
+        s.warn("velocity grid: gridResolution " + std::to_string(s.desc.solver.gridResolution) +
+               " needs more than 128^3 points; the grid is lowered to that budget");
     Vortons& v = s.vortons;
     if (v.size() > 0 && s.solver) {
         VortonSource src{v.position, v.vorticity, v.radius, v.volume};

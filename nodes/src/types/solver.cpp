@@ -25,8 +25,17 @@ NodeDecl declareSolver() {
         .tooltip("Regularisation of the Biot-Savart kernel inside a vorton's core.");
     b.addFloat("theta", "Opening angle theta").range(0, 2).softRange(0, 1).defaultValue(0.5)
         .tooltip("Treecode accuracy: 0 is exact, larger is faster and coarser.");
+    b.addEnum("grid_sizing", "Grid sizing")
+        .option("per_vorton", "Match the vortons (Gourlay's rule)").option("fixed", "Fixed resolution")
+        .defaultValue(std::string("per_vorton"))
+        .tooltip("Size the velocity grid to about 'Grid points per vorton' points per vorton (fast, follows "
+                 "the detail the vortons carry), or always use 'Grid resolution'.");
+    b.addFloat("grid_points_per_vorton", "Grid points per vorton").range(0.01, 1000).softRange(0.25, 8)
+        .defaultValue(1.0).logarithmic()
+        .tooltip("With 'Match the vortons' sizing: grid points per vorton. More is smoother and slower.");
     b.addInt("grid_resolution", "Grid resolution").range(4, 512).softRange(8, 128).defaultValue(32LL)
-        .tooltip("Velocity grid points along the longest axis of the fluid's bounding box.");
+        .tooltip("Velocity grid points along the longest axis of the fluid's bounding box (the most, with "
+                 "'Match the vortons' sizing). Grids above 128^3 points are lowered to that, with a warning.");
     b.addFloat("viscosity", "Viscosity nu").unit("m^2/s").range(0, 100).softRange(0, 0.01).defaultValue(0.0)
         .logarithmic().tooltip("Kinematic viscosity: diffuses vorticity, smoothing the flow. 0 disables diffusion.");
     b.addBool("vortex_stretching", "Vortex stretching").defaultValue(true)
@@ -62,6 +71,8 @@ NodeDecl declareSolver() {
                                   : pyro::KernelKind::Gaussian;
         s.theta = f(n, "theta");
         s.gridResolution = static_cast<int>(n.getInt("grid_resolution"));
+        s.gridSizing = n.getEnum("grid_sizing") == "fixed" ? pyro::GridSizing::Fixed : pyro::GridSizing::PerVorton;
+        s.gridPointsPerVorton = f(n, "grid_points_per_vorton");
         s.viscosity = f(n, "viscosity");
         s.timeStep = f(n, "time_step");
         s.substeps = static_cast<int>(n.getInt("substeps"));

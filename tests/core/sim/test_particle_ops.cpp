@@ -1,4 +1,5 @@
-// Emitters emit rate x time particles; hard caps on counts are never exceeded.
+// Emitters emit rate x time particles; hard caps on counts are never exceeded; grids keep to
+// their sizing rule and memory budget.
 #include <QtTest>
 
 #include <cmath>
@@ -113,6 +114,43 @@ private Q_SLOTS:
         sim.reset();
         QCOMPARE(sim.vortons().size(), std::size_t(0));
         QCOMPARE(sim.diagnostics().frame, std::uint64_t(0));
+    }
+
+    void aPerVortonGridHasAboutOnePointPerVortonAndNoGridExceedsTheBudget() {
+        // Gourlay's sizing rule: as many grid points as vortons (times the factor asked for).
+        // The resolution is the largest whose grid fits, and one more point per axis multiplies
+        // the count by at most ((r+1)/r)^3 < 2 for r >= 8, so the count lies in (N k / 2, N k].
+        SimulationDesc d = simtest::onlyStages({StageId::Velocity});
+        InitialShapeDesc noise;
+        noise.kind = InitialShapeKind::Noise;
+        noise.radius = 1.0f;
+        noise.vortons = 1000;
+        d.initialShapes = {noise};
+        d.solver.gridSizing = GridSizing::PerVorton;
+        d.solver.gridResolution = 64;
+        for (float k : {1.0f, 4.0f}) {
+            d.solver.gridPointsPerVorton = k;
+            Simulation sim(d);
+            sim.step();
+            const double want = k * double(sim.vortons().size());
+            const double got = double(sim.velocityGrid().shape().pointCount());
+            qInfo("%.0f points per vorton: %zu vortons, grid %d x %d x %d = %.0f points", double(k),
+                  sim.vortons().size(), sim.velocityGrid().shape().nx, sim.velocityGrid().shape().ny,
+                  sim.velocityGrid().shape().nz, got);
+            QVERIFY(got <= want);
+            QVERIFY(got > 0.5 * want);
+        }
+        // A fixed resolution of 512 would be 134 million points; it is lowered to the 128^3
+        // budget and the diagnostics say so.
+        d.solver.gridSizing = GridSizing::Fixed;
+        d.solver.gridResolution = 512;
+        d.initialShapes[0].vortons = 16;  // keeps the 2-million-point fill quick
+        Simulation sim(d);
+        sim.step();
+        QVERIFY(sim.velocityGrid().shape().pointCount() <= std::size_t(128) * 128 * 128);
+        bool warned = false;
+        for (const std::string& w : sim.diagnostics().warnings) warned = warned || w.find("128^3") != std::string::npos;
+        QVERIFY2(warned, "no diagnostics warning about the grid budget");
     }
 };
 

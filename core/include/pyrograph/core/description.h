@@ -26,6 +26,13 @@ enum class KernelKind {
 };
 
 // How particles are moved through the velocity field.
+// How the velocity (and fluid) grid is sized each substep.
+enum class GridSizing {
+    Fixed,      // gridResolution points along the longest axis of the domain
+    PerVorton,  // about gridPointsPerVorton points per vorton (Gourlay's rule), at most
+                // gridResolution along the longest axis
+};
+
 enum class AdvectionScheme {
     Euler,     // x += dt u(x)
     Midpoint,  // x += dt u(x + dt/2 u(x)) (second order; the default)
@@ -56,6 +63,9 @@ struct SolverSettings {
     KernelKind kernel = KernelKind::Gaussian;
     float theta = 0.5f;           // treecode opening angle (dimensionless, 0 = exact)
     int gridResolution = 32;      // velocity grid points along the longest axis of the domain
+                                  // (the maximum, when gridSizing is PerVorton)
+    GridSizing gridSizing = GridSizing::Fixed;  // the Solver node defaults to PerVorton
+    float gridPointsPerVorton = 1.0f;  // target grid points per vorton for GridSizing::PerVorton
     float viscosity = 0.0f;       // kinematic viscosity nu, m^2/s
     float timeStep = 1.0f / 60.0f;  // s per frame
     int substeps = 1;             // minimum substeps per frame

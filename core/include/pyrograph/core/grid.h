@@ -107,4 +107,49 @@ private:
     std::vector<T> data_;
 };
 
+// Trilinear sampling of one grid with its constants (inverse spacing, strides, clamp limits)
+// computed once, for loops over many points. Same clamping as UniformGrid::sample; the cell
+// coordinate is found by multiplying with the inverse spacing, so results may differ from
+// sample() in the last bit.
+template <class T>
+class GridSampler {
+public:
+    explicit GridSampler(const UniformGrid<T>& g)
+        : d_(g.data()), o_(g.shape().origin),
+          inv_{1.0f / g.shape().spacing.x, 1.0f / g.shape().spacing.y, 1.0f / g.shape().spacing.z},
+          max_{float(g.shape().nx - 1), float(g.shape().ny - 1), float(g.shape().nz - 1)},
+          ci_{g.shape().nx - 2, g.shape().ny - 2, g.shape().nz - 2},
+          sy_(std::size_t(g.shape().nx)), sz_(std::size_t(g.shape().nx) * std::size_t(g.shape().ny)) {}
+
+    T operator()(Vec3 p) const {
+        float tx, ty, tz;
+        const int i = axis(p.x, o_.x, inv_.x, max_.x, ci_[0], tx);
+        const int j = axis(p.y, o_.y, inv_.y, max_.y, ci_[1], ty);
+        const int k = axis(p.z, o_.z, inv_.z, max_.z, ci_[2], tz);
+        const T* d = d_ + std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i);
+        const T c00 = d[0] + (d[1] - d[0]) * tx;
+        const T c10 = d[sy_] + (d[sy_ + 1] - d[sy_]) * tx;
+        const T c01 = d[sz_] + (d[sz_ + 1] - d[sz_]) * tx;
+        const T c11 = d[sz_ + sy_] + (d[sz_ + sy_ + 1] - d[sz_ + sy_]) * tx;
+        const T c0 = c00 + (c10 - c00) * ty;
+        const T c1 = c01 + (c11 - c01) * ty;
+        return c0 + (c1 - c0) * tz;
+    }
+
+private:
+    static int axis(float v, float o, float inv, float maxU, int maxCell, float& t) {
+        float u = (v - o) * inv;
+        u = u >= 0.0f ? u : 0.0f;  // also catches NaN
+        u = u <= maxU ? u : maxU;
+        int c = int(u);
+        c = c < maxCell ? c : maxCell;
+        t = u - float(c);
+        return c;
+    }
+    const T* d_;
+    Vec3 o_, inv_, max_;
+    int ci_[3];
+    std::size_t sy_, sz_;
+};
+
 }  // namespace pyro

@@ -42,6 +42,9 @@ struct FluidSample {
     FluidSample operator+(const FluidSample& b) const {
         return {density + b.density, temperature + b.temperature, fuel + b.fuel, flame + b.flame, smoke + b.smoke};
     }
+    FluidSample operator-(const FluidSample& b) const {
+        return {density - b.density, temperature - b.temperature, fuel - b.fuel, flame - b.flame, smoke - b.smoke};
+    }
 };
 
 class Simulation {
