@@ -1,8 +1,23 @@
-// All colours are written premultiplied by alpha and blended with (ONE, ONE_MINUS_SRC_ALPHA):
-// an opacity-blended sprite writes (c*a, a) (the "over" operator), an additive sprite writes
-// (c, 0), which adds c and leaves what is behind untouched. One blend state therefore serves
-// both kinds, so all layers of all tracers go back to front in one instanced draw and a smoke
-// puff in front of a flame really hides it.
+// The particle pass renders into three targets (see viewport_widget.cpp):
+//   0  the scene: background, ground, bodies and the opacity-blended layers, premultiplied
+//      "over" (c*a, a); its alpha channel holds the transmittance of the blended layers
+//   1  the additive (flame) light A = sum of c_i w_i (half float), dimmed by blended sprites in front
+//   2  the flame's optical weight W = sum of w_i (half float), dimmed the same way
+// where w_i = fraction * gain * sprite profile. One blend state (ONE, ONE_MINUS_SRC_ALPHA for
+// colour; ZERO, ONE_MINUS_SRC_ALPHA for alpha) serves both kinds: a blended sprite writes
+// (c*a, a) to target 0 and (0, a) to targets 1 and 2, so it hides what is behind it in all three;
+// an additive sprite writes (0, 0) to target 0 and adds its light and weight to 1 and 2. All
+// layers of all tracers therefore go back to front in one instanced draw, and a smoke puff in
+// front of a flame really hides it.
+//
+// The resolve pass then tones the flame light the way an emitting and absorbing gas does: thin
+// flame adds linearly (A), thick flame saturates towards the colour of its emitters (A / W, the
+// emission-weighted mean colour) instead of summing to white. The optical weight is compressed
+// by a shoulder g(W): g(W) = W up to the knee, then it bends over towards a ceiling a little above
+// 1, so the output is A * g(W) / W, per channel clamped at 1. An optically thick flame therefore
+// shows the colour of its emitters at full strength (the radiance of a thick emitter tends to its
+// source function): the body keeps the colour of its temperature ramp, hotter cores read brighter
+// and more yellow, and only white-hot emitters turn white.
 #include "shaders.h"
 
 namespace pyro::app::shaders {
@@ -30,7 +45,8 @@ uniform float uLightIntensity;
 uniform float uLightRange;   // m
 
 out vec2 vUV;
-out vec4 vColor;
+out vec4 vColor;     // additive: light per unit weight * weight; blended: lit colour, opacity
+out float vWeight;   // additive: optical weight (fraction * gain)
 flat out int vAdditive;
 flat out float vSeed;
 
@@ -58,9 +74,11 @@ void main() {
     float f = clamp(sp == 0 ? iFraction.x : (sp == 1 ? iFraction.y : iFraction.z), 0.0, 1.0);
     vec3 base = uRampMode[layer] == 1 ? temperatureRamp(iTempSeed.x, uRamp[layer]) : uColor[layer];
     float strength;
+    vWeight = 0.0;
     if (uAdditive[layer] == 1) {
-        vColor = vec4(base * (f * uGain[layer]), 0.0);
-        strength = max(vColor.r, max(vColor.g, vColor.b));
+        vWeight = max(f * uGain[layer], 0.0);
+        vColor = vec4(base * vWeight, 0.0);
+        strength = max(vWeight * max(base.r, max(base.g, base.b)), 0.0);
     } else {
         float a = clamp(f * uGain[layer], 0.0, 1.0);
         vec3 d = uLightPos - iPosition;
@@ -84,10 +102,12 @@ void main() {
 const char* const kParticleFragment = R"(#version 330 core
 in vec2 vUV;
 in vec4 vColor;
+in float vWeight;
 flat in int vAdditive;
 flat in float vSeed;
-uniform int uTransparent;  // 1: additive sprites also write coverage (sprite sheets)
-out vec4 fragColor;
+layout(location = 0) out vec4 oScene;
+layout(location = 1) out vec4 oFlame;
+layout(location = 2) out vec4 oWeight;
 
 void main() {
     float r2 = dot(vUV, vUV);
@@ -100,12 +120,58 @@ void main() {
     }
     float m = (1.0 - r2) * (1.0 - r2) * max(0.0, 1.0 + 0.35 * n * r2);
     if (vAdditive == 1) {
-        vec3 c = vColor.rgb * m;
-        float a = uTransparent == 1 ? clamp(max(c.r, max(c.g, c.b)), 0.0, 1.0) : 0.0;
-        fragColor = vec4(c, a);
+        oScene = vec4(0.0);
+        oFlame = vec4(vColor.rgb * m, 0.0);
+        oWeight = vec4(vWeight * m, 0.0, 0.0, 0.0);
     } else {
         float a = vColor.a * m;
-        fragColor = vec4(vColor.rgb * a, a);
+        oScene = vec4(vColor.rgb * a, a);
+        oFlame = vec4(0.0, 0.0, 0.0, a);
+        oWeight = vec4(0.0, 0.0, 0.0, a);
+    }
+}
+)";
+
+const char* const kResolveVertex = R"(#version 330 core
+// One triangle that covers the viewport (no vertex buffer: gl_VertexID 0, 1, 2).
+void main() {
+    vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
+    gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+const char* const kResolveFragment = R"(#version 330 core
+uniform sampler2D uScene;
+uniform sampler2D uFlame;
+uniform sampler2D uWeight;
+uniform int uTransparent;   // 1: write coverage (sprite sheets); 0: opaque
+uniform float uKnee;        // optical weight up to which flame light adds linearly
+uniform float uCeiling;     // what the toned weight tends to for an infinitely thick flame
+out vec4 fragColor;
+
+// Linear up to the knee, then a rational shoulder with slope 1 at the knee that approaches the
+// ceiling: g(W) = k + (W - k) / (1 + (W - k) / (G - k)).
+float shoulder(float w) {
+    if (w <= uKnee) return w;
+    float x = w - uKnee;
+    return uKnee + x / (1.0 + x / (uCeiling - uKnee));
+}
+
+void main() {
+    ivec2 p = ivec2(gl_FragCoord.xy);
+    vec4 scene = texelFetch(uScene, p, 0);
+    vec3 a = max(texelFetch(uFlame, p, 0).rgb, vec3(0.0));
+    float w = max(texelFetch(uWeight, p, 0).r, 0.0);
+    vec3 light = w > uKnee ? a * (shoulder(w) / w) : a;
+    light = min(light, vec3(1.0));
+    if (uTransparent == 1) {
+        // Coverage: the blended layers' (1 - transmittance) combined with the flame's glow,
+        // whose coverage is its brightest channel; colours stay premultiplied (rgb <= alpha).
+        float glow = max(light.r, max(light.g, light.b));
+        float alpha = clamp(1.0 - (1.0 - glow) * clamp(scene.a, 0.0, 1.0), 0.0, 1.0);
+        fragColor = vec4(min(scene.rgb + light, vec3(alpha)), alpha);
+    } else {
+        fragColor = vec4(min(scene.rgb + light, vec3(1.0)), 1.0);
     }
 }
 )";

@@ -3,9 +3,13 @@
 
 namespace pyro::app::shaders {
 
-// Tracer billboards: every render layer of every tracer in one instanced draw.
+// Tracer billboards: every render layer of every tracer in one instanced draw, into the
+// three floating-point targets described in shaders.cpp.
 extern const char* const kParticleVertex;
 extern const char* const kParticleFragment;
+// Resolve: scene + toned flame light into the destination framebuffer.
+extern const char* const kResolveVertex;
+extern const char* const kResolveFragment;
 // Shaded spheres (bodies), lit by the fire light.
 extern const char* const kSphereVertex;
 extern const char* const kSphereFragment;

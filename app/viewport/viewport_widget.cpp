@@ -1,5 +1,8 @@
 // ViewportWidget: OpenGL 3.3 core drawing of a PreparedFrame.
 //
+// Every frame is drawn into an offscreen target (scene, floating-point flame light and flame
+// weight; see shaders.cpp) and resolved into the destination framebuffer with the flame's tone.
+//
 // Threads: the simulation thread publishes snapshots; the FramePreparer thread culls and sorts
 // them for the current view; the GUI thread only uploads the prepared instance array (one
 // glBufferData orphan + glBufferSubData per new frame) and issues a handful of draw calls.
@@ -45,6 +48,21 @@ pyro::Vec3 wander(double t) {
             float(std::sin(twoPi * 1.9 * t + 2.0))};
 }
 
+// Flame tone (see kResolveFragment): light adds linearly up to this optical weight (two
+// overlapping sprites of gain 0.35 are still exactly twice one)...
+constexpr float kFlameKnee = 0.75f;
+// ...and above it bends over towards this ceiling: a thick flame shows its emitters' colour
+// at about full strength instead of summing to white.
+constexpr float kFlameCeiling = 1.1f;
+
+// The offscreen target of one destination size: scene (RGBA8), flame light (RGBA16F) and flame
+// weight (R16F) textures and a depth-stencil buffer.
+struct HdrTarget {
+    QSize size;
+    GLuint fbo = 0, depth = 0;
+    GLuint color[3] = {0, 0, 0};
+};
+
 struct LightParams {
     QVector3D position;
     QVector3D color{1.0f, 0.55f, 0.22f};  // orange
@@ -70,7 +88,9 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     // GL
     bool glReady = false, glFailed = false;
     QString glError;
-    std::unique_ptr<QOpenGLShaderProgram> particleProg, sphereProg, groundProg, lineProg, pointProg;
+    std::unique_ptr<QOpenGLShaderProgram> particleProg, sphereProg, groundProg, lineProg, pointProg, resolveProg;
+    GLuint resolveVao = 0;
+    HdrTarget widgetTarget, imageTarget;  // paintGL's and renderImage's
     GLuint quadVbo = 0, particleVao = 0, instanceVbo = 0;
     std::size_t instanceCapacity = 0;  // bytes
     GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, sphereInstVbo = 0;
@@ -93,8 +113,11 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void destroyGL();
     void upload(const PreparedFrame& p);
     LightParams light() const;
-    void drawScene(const QSize& px, bool transparent);
-    void drawParticles(const QMatrix4x4& vp, const LightParams& L, bool transparent);
+    bool ensureTarget(HdrTarget& t, const QSize& px);
+    void releaseTarget(HdrTarget& t);
+    // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry.
+    bool drawScene(const QSize& px, bool transparent, HdrTarget& target);
+    void drawParticles(const QMatrix4x4& vp, const LightParams& L);
     void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
     void drawGround(const QMatrix4x4& vp, const LightParams& L);
     void drawDebug(const QMatrix4x4& vp);
@@ -151,7 +174,8 @@ bool ViewportWidget::Impl::initGL() {
     groundProg = makeProgram(shaders::kGroundVertex, shaders::kGroundFragment, glError);
     lineProg = makeProgram(shaders::kLineVertex, shaders::kLineFragment, glError);
     pointProg = makeProgram(shaders::kPointVertex, shaders::kPointFragment, glError);
-    if (!particleProg || !sphereProg || !groundProg || !lineProg || !pointProg) {
+    resolveProg = makeProgram(shaders::kResolveVertex, shaders::kResolveFragment, glError);
+    if (!particleProg || !sphereProg || !groundProg || !lineProg || !pointProg || !resolveProg) {
         glFailed = true;
         glError = QStringLiteral("Viewport shaders failed to build: ") + glError;
         return false;
@@ -242,6 +266,9 @@ bool ViewportWidget::Impl::initGL() {
     glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
     glBindVertexArray(0);
 
+    glGenVertexArrays(1, &resolveVao);  // the resolve triangle needs no attributes
+    glBindVertexArray(0);
+
     glGenQueries(2, timerQuery);
     glReady = true;
     stats.glOk = true;
@@ -253,8 +280,11 @@ void ViewportWidget::Impl::destroyGL() {
     glDeleteQueries(2, timerQuery);
     const GLuint buffers[] = {quadVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, pointVbo};
     glDeleteBuffers(GLsizei(std::size(buffers)), buffers);
-    const GLuint arrays[] = {particleVao, sphereVao, groundVao, lineVao, pointVao};
+    const GLuint arrays[] = {particleVao, sphereVao, groundVao, lineVao, pointVao, resolveVao};
     glDeleteVertexArrays(GLsizei(std::size(arrays)), arrays);
+    releaseTarget(widgetTarget);
+    releaseTarget(imageTarget);
+    resolveProg.reset();
     particleProg.reset();
     sphereProg.reset();
     groundProg.reset();
@@ -263,6 +293,51 @@ void ViewportWidget::Impl::destroyGL() {
     glReady = false;
     uploaded.reset();
     instanceCapacity = 0;
+}
+
+void ViewportWidget::Impl::releaseTarget(HdrTarget& t) {
+    if (t.fbo) glDeleteFramebuffers(1, &t.fbo);
+    if (t.depth) glDeleteRenderbuffers(1, &t.depth);
+    if (t.color[0]) glDeleteTextures(3, t.color);
+    t = HdrTarget{};
+}
+
+bool ViewportWidget::Impl::ensureTarget(HdrTarget& t, const QSize& px) {
+    if (t.fbo && t.size == px) return true;
+    releaseTarget(t);
+    GLint previous = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+    glGenFramebuffers(1, &t.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+    glGenTextures(3, t.color);
+    // The scene needs no more than the 8 bits it is shown with; the flame light and weight
+    // must not clamp at 1, so they are half floats (measured under llvmpipe: the cheapest set
+    // that keeps the flame unclamped).
+    const GLenum formats[3] = {GL_RGBA8, GL_RGBA16F, GL_R16F};
+    for (int i = 0; i < 3; ++i) {
+        glBindTexture(GL_TEXTURE_2D, t.color[i]);
+        glTexImage2D(GL_TEXTURE_2D, 0, GLint(formats[i]), px.width(), px.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     nullptr);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, t.color[i], 0);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenRenderbuffers(1, &t.depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, px.width(), px.height());
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+    if (!complete) {
+        releaseTarget(t);
+        return false;
+    }
+    t.size = px;
+    return true;
 }
 
 void ViewportWidget::Impl::upload(const PreparedFrame& p) {
@@ -346,7 +421,7 @@ void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& 
                             GLsizei(uploaded->snapshot->bodies.size()));
 }
 
-void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams& L, bool transparent) {
+void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams& L) {
     if (!uploaded || uploaded->tracers.empty() || uploaded->layers.empty()) return;
     const int n = int(uploaded->layers.size());
     GLint species[kMaxRenderLayers] = {}, additive[kMaxRenderLayers] = {}, ramp[kMaxRenderLayers] = {};
@@ -378,19 +453,23 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
     particleProg->setUniformValue("uLightColor", L.color);
     particleProg->setUniformValue("uLightIntensity", L.intensity);
     particleProg->setUniformValue("uLightRange", L.range);
-    particleProg->setUniformValue("uTransparent", transparent ? 1 : 0);
 
     glBindVertexArray(particleVao);
     // Tracer attributes advance once per n instances: instance k draws layer k % n of tracer k / n,
     // so the layers of one tracer are drawn together, in back-to-front tracer order.
     for (GLuint a = 1; a <= 3; ++a) glVertexAttribDivisor(a, GLuint(n));
+    // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
+    const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(3, all);
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(uploaded->tracers.size() * std::size_t(n)));
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+    const GLenum sceneOnly = GL_COLOR_ATTACHMENT0;
+    glDrawBuffers(1, &sceneOnly);
 }
 
 void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp) {
@@ -412,19 +491,31 @@ void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp) {
     }
 }
 
-void ViewportWidget::Impl::drawScene(const QSize& px, bool transparent) {
+bool ViewportWidget::Impl::drawScene(const QSize& px, bool transparent, HdrTarget& target) {
+    GLint destination = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &destination);
+    if (!ensureTarget(target, px)) return false;
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, px.width(), px.height());
-    if (transparent)
-        glClearColor(0, 0, 0, 0);
-    else
-        glClearColor(background.redF(), background.greenF(), background.blueF(), 1.0f);
-    glClearDepth(1.0);
-    glDepthMask(GL_TRUE);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glDisable(GL_CULL_FACE);
     glDisable(GL_SCISSOR_TEST);
     glDisable(GL_STENCIL_TEST);
     glDisable(GL_BLEND);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_TRUE);
+    // Scene: background colour (none when transparent), transmittance 1; flame light and weight 0.
+    const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(3, all);
+    const GLfloat sceneClear[4] = {transparent ? 0.0f : float(background.redF()),
+                                   transparent ? 0.0f : float(background.greenF()),
+                                   transparent ? 0.0f : float(background.blueF()), 1.0f};
+    const GLfloat zero[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, sceneClear);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClearBufferfv(GL_COLOR, 2, zero);
+    glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+    const GLenum sceneOnly = GL_COLOR_ATTACHMENT0;
+    glDrawBuffers(1, &sceneOnly);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
 
@@ -434,10 +525,32 @@ void ViewportWidget::Impl::drawScene(const QSize& px, bool transparent) {
         if (ground) drawGround(vp, L);
         if (bodies) drawSpheres(vp, L);
     }
-    drawParticles(vp, L, transparent);
+    drawParticles(vp, L);
     if (!transparent) drawDebug(vp);
-    glBindVertexArray(0);
     glDisable(GL_DEPTH_TEST);
+
+    // Resolve into the destination: scene + toned flame light.
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(destination));
+    glViewport(0, 0, px.width(), px.height());
+    resolveProg->bind();
+    for (int i = 0; i < 3; ++i) {
+        glActiveTexture(GLenum(GL_TEXTURE0 + i));
+        glBindTexture(GL_TEXTURE_2D, target.color[i]);
+    }
+    resolveProg->setUniformValue("uScene", 0);
+    resolveProg->setUniformValue("uFlame", 1);
+    resolveProg->setUniformValue("uWeight", 2);
+    resolveProg->setUniformValue("uTransparent", transparent ? 1 : 0);
+    resolveProg->setUniformValue("uKnee", kFlameKnee);
+    resolveProg->setUniformValue("uCeiling", kFlameCeiling);
+    glBindVertexArray(resolveVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    for (int i = 2; i >= 0; --i) {
+        glActiveTexture(GLenum(GL_TEXTURE0 + i));
+        glBindTexture(GL_TEXTURE_2D, 0);
+    }
+    return true;
 }
 
 void ViewportWidget::Impl::drawOverlay(QPainter& p) {
@@ -659,7 +772,7 @@ void ViewportWidget::paintGL() {
         const bool timing = !d_->timerIssued[d_->timerIndex];
         if (timing) d_->glBeginQuery(GL_TIME_ELAPSED, d_->timerQuery[d_->timerIndex]);
         const qreal dpr = devicePixelRatioF();
-        d_->drawScene(QSize(int(width() * dpr), int(height() * dpr)), false);
+        d_->drawScene(QSize(int(width() * dpr), int(height() * dpr)), false, d_->widgetTarget);
         if (timing) {
             d_->glEndQuery(GL_TIME_ELAPSED);
             d_->timerIssued[d_->timerIndex] = true;
@@ -705,7 +818,7 @@ QImage ViewportWidget::renderImage(const QSize& size, bool transparentBackground
     {
         QOpenGLFramebufferObject fbo(size, fmt);
         if (fbo.isValid() && fbo.bind()) {
-            d_->drawScene(size, transparentBackground);
+            d_->drawScene(size, transparentBackground, d_->imageTarget);
             image = fbo.toImage(true);
             fbo.release();
         }

@@ -32,7 +32,8 @@ public:
     // Renders the current frame into an image of the given size with alpha (flipbook,
     // thumbnails). Uses an offscreen framebuffer; the widget needs a valid context.
     // The image is QImage::Format_RGBA8888_Premultiplied (or another premultiplied format):
-    // additive layers add colour; with transparentBackground they also write coverage
+    // additive layers add colour (toned like the widget: linear while thin, saturating towards
+    // their emitters' colour when thick); with transparentBackground they also write coverage
     // (max of their RGB), and ground, grid and bodies are left out so only the effect remains.
     QImage renderImage(const QSize& size, bool transparentBackground);
 
