@@ -13,6 +13,8 @@ option(PYROGRAPH_BUILD_APP "Build the Qt editor (app/editor)" ON)
 option(PYROGRAPH_BUILD_BAKE "Build the OpenVDB bake library and the CLI" ON)
 option(PYROGRAPH_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 option(PYROGRAPH_SANITIZE "Sanitizers to enable, e.g. address,undefined or thread" "")
+set(PYROGRAPH_ARCH "" CACHE STRING
+    "Target ISA for core and nodes, e.g. x86-64-v3 (AVX2, FMA) or native; empty = the compiler's default")
 include(CTest)
 
 find_program(PYROGRAPH_CCACHE ccache)
@@ -22,6 +24,11 @@ endif()
 
 # Qt's emit/foreach/signals macros break TBB and OpenVDB headers.
 add_compile_definitions(QT_NO_KEYWORDS)
+
+# A game that ships AVX2 builds gets the solver's lane loops 8 wide instead of 4.
+if(PYROGRAPH_ARCH)
+  add_compile_options(-march=${PYROGRAPH_ARCH})
+endif()
 
 if(PYROGRAPH_SANITIZE)
   add_compile_options(-fsanitize=${PYROGRAPH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -68,8 +68,8 @@ echo
 # ---- targets ----
 echo "## Targets ($THREADS threads, steady state)"
 echo
-echo "| scene | vortons | tracers | ms per step | target ms | met | substeps |"
-echo "|---|---:|---:|---:|---:|---|---:|"
+echo "| scene | vortons | tracers | ms per step | target ms | met | substeps | ms per substep |"
+echo "|---|---:|---:|---:|---:|---|---:|---:|"
 declare -A RESULT
 for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 12"; do
   read -r name v t target <<<"$row"
@@ -77,8 +77,26 @@ for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 
   RESULT[$name]="$j"
   ms=$(jq '.ms_per_step' <<<"$j")
   met=$(awk -v a="$ms" -v b="$target" 'BEGIN{print (a<=b)?"yes":"no"}')
-  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") |"
+  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") | $(f2 "$(jq '.ms_per_step / .substeps' <<<"$j")") |"
 done
+echo
+
+# ---- previous design, side by side ----
+# The previous design used a fixed 32^3 velocity grid (about 33 points per vorton at 1k vortons),
+# so the CFL limit asked for ~3x more substeps and every grid pass was 33x larger.
+FIXED="$(mktemp --suffix=.json)"
+jq '(.nodes[] | select(.type == "solver") | .params.grid_sizing) = "fixed"' "$CAMPFIRE" > "$FIXED"
+echo "## Against the previous design: fixed 32-point grid vs a grid sized per vorton ($THREADS threads)"
+echo
+echo "| scene | vortons | tracers | fixed 32 ms per step | substeps | per vorton ms per step | substeps | speed-up |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+for row in "small 1000 50000" "campfire 4096 262144"; do
+  read -r name v t <<<"$row"
+  a=$(bench "$FIXED" "$v" "$t" "$THREADS")
+  b="${RESULT[$name]}"
+  echo "| $name | $v | $t | $(f2 "$(jq .ms_per_step <<<"$a")") | $(f2 "$(jq .substeps <<<"$a")") | $(f2 "$(jq .ms_per_step <<<"$b")") | $(f2 "$(jq .substeps <<<"$b")") | $(f2 "$(jq -n "$(jq .ms_per_step <<<"$a") / $(jq .ms_per_step <<<"$b")")") |"
+done
+rm -f "$FIXED"
 echo
 
 # ---- per-stage breakdown ----

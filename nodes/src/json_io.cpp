@@ -50,6 +50,12 @@ public:
         std::string what = ex.what();
         // nlohmann's text is "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
         if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+        // Inside an array the element being read when the error struck has not been counted
+        // yet (a value is counted once it parsed), so the pointer names the next index.
+        if (!frames_.empty() && frames_.back().array) {
+            Frame& f = frames_.back();
+            f.token = std::to_string(f.index + 1);
+        }
         problem = JsonProblem{pointer(), "not valid JSON: " + what};
         (void)position;
         (void)lastToken;

@@ -2,6 +2,7 @@
 #include "pyrograph/nodes/preset.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -470,6 +471,31 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
         ::fsync(dfd);
         ::close(dfd);
     }
+    removeStaleTemporaries(path);
+}
+
+std::size_t removeStaleTemporaries(const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    // ".NAME.tmp-PID-N": left behind only by a process killed inside a save. A PID that no
+    // longer exists cannot finish its rename, so its temporaries are garbage.
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    const std::string prefix = "." + path.filename().string() + ".tmp-";
+    std::size_t removed = 0;
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.rfind(prefix, 0) != 0) continue;
+        const std::string rest = name.substr(prefix.size());
+        const std::size_t dash = rest.find('-');
+        if (dash == 0 || dash == std::string::npos) continue;
+        if (rest.find_first_not_of("0123456789") != dash) continue;
+        const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+        if (pid <= 0 || pid == long(::getpid())) continue;
+        if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+        std::error_code rm;
+        if (fs::remove(it->path(), rm)) ++removed;
+    }
+    return removed;
 }
 
 }  // namespace pyro::nodes

@@ -156,6 +156,17 @@ private Q_SLOTS:
         expectError(text.substr(0, text.size() / 2), expectedPointerOfTruncation(text), "not valid JSON");
     }
 
+    void aParseErrorInsideAnArrayNamesTheElementBeingRead() {
+        auto doc = graphToJson(minimalGraph());
+        doc["nodes"][0]["params"]["center"] = {0, 12345, 0};
+        std::string text = doc.dump();
+        text.replace(text.find("12345"), 5, "-1e999");
+        expectError(text, "/nodes/0/params/center/1", "number overflow");
+        text = doc.dump();
+        text.replace(text.find("12345"), 5, "tru");
+        expectError(text, "/nodes/0/params/center/1", "not valid JSON");
+    }
+
     void trailingGarbage() { expectError(minimalText() + "}\n", "", "not valid JSON"); }
     void arrayAtTheRoot() { expectError("[1, 2, 3]", "", "expected an object, found an array"); }
     void emptyDocument() { expectError("", "", "empty document"); }

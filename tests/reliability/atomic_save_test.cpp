@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include <chrono>
+#include <fstream>
 #include <csignal>
 #include <random>
 
@@ -127,6 +128,29 @@ private Q_SLOTS:
         qInfo("%d kills: file held the old graph %d times, the new graph %d times; %d temporary files "
               "left behind by kills inside a save",
               kills, sawOld, sawNew, strays);
+    }
+
+    // Finding 6: kills inside a save leave ".NAME.tmp-PID-N" beside the file. The next save
+    // removes those of processes that no longer exist and keeps those of running ones.
+    void aSaveRemovesTheTemporariesOfKilledSavesOnly() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = tmp.path().toStdString();
+        const fs::path file = dir / "graph.json";
+        const pid_t dead = ::fork();
+        QVERIFY(dead >= 0);
+        if (dead == 0) ::_exit(0);
+        int status = 0;
+        QCOMPARE(::waitpid(dead, &status, 0), dead);  // reaped: the pid no longer exists
+        const fs::path stale = dir / (".graph.json.tmp-" + std::to_string(dead) + "-0");
+        const fs::path live = dir / (".graph.json.tmp-" + std::to_string(::getppid()) + "-3");
+        const fs::path other = dir / (".other.json.tmp-" + std::to_string(dead) + "-0");
+        for (const fs::path& p : {stale, live, other}) std::ofstream(p) << "{ half a gra";
+        nodes::writeFileAtomically(file, "{}\n");
+        QVERIFY2(!fs::exists(stale), "the temporary of a dead save was not removed");
+        QVERIFY2(fs::exists(live), "the temporary of a running process was removed");
+        QVERIFY2(fs::exists(other), "a temporary of another file was removed");
+        QVERIFY(fs::exists(file));
     }
 };
 

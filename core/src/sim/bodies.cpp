@@ -13,6 +13,7 @@
 // flow, and moves with the added mass of a sphere (half the displaced mass).
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "pyrograph/core/parallel.h"
 #include "pyrograph/core/velocity.h"
@@ -102,7 +103,16 @@ void bodiesStage(State& s, float dt) {
                         const Vec3 alpha = v.vorticity[p] * v.volume[p];
                         const float sigma = std::max(v.radius[p], 1e-6f);
                         // Flow at P relative to the surface, without this vorton's own part.
-                        Vec3 u = haveGrid ? s.velocityGrid.sample(P) + wind : wind;
+                        // Evaluated by the solver itself: a grid coarser than the vorton would
+                        // hold only a smoothed share of the own part subtracted below.
+                        Vec3 u = wind;
+                        if (s.solver) {
+                            Vec3 at;
+                            s.solver->velocityAt(std::span<const Vec3>(&P, 1), std::span<Vec3>(&at, 1));
+                            u += at;
+                        } else if (haveGrid) {
+                            u += s.velocityGrid.sample(P);
+                        }
                         u -= kernelVelocity(kind, P - v.position[p], alpha, sigma);
                         u -= vb + cross(wb, P - c);
                         const float um = length(u);

@@ -283,7 +283,7 @@ case("inf-string.json", "Infinity spelt as a string",
 case("inf-overflow.json", "1e999 overflows a double to Inf",
      [["/nodes/0/params/temperature"], ["number overflow", "not finite"]], base_text.replace("900.0", "1e999", 1))
 case("neg-inf-overflow.json", "-1e999 in a vector component",
-     [["/nodes/5/params/gravity"], ["number overflow", "not finite"]], base_text.replace("-9.81", "-1e999", 1))
+     [["/nodes/5/params/gravity/1"], ["number overflow", "not finite"]], base_text.replace("-9.81", "-1e999", 1))
 case("huge-number.json", "1e300: finite but far outside the declared range",
      [["emitter1"], ["vorton_rate"], ["outside the allowed range"]], base_text.replace("200.0", "1e300", 1))
 case("float-overflow.json", "1e39: a double but above float's range",

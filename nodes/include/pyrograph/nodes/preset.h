@@ -45,6 +45,10 @@ Graph loadPresetFile(const std::filesystem::path& path);
 // Atomic: writes a temporary file next to `path`, flushes it, then renames over `path`.
 // Throws std::runtime_error naming the file on failure; the old file stays intact.
 void savePresetFile(const Graph& graph, const std::filesystem::path& path);
+// After a successful save it also removes the temporaries a killed save left beside `path`.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+// Removes ".NAME.tmp-PID-N" files beside `path` whose process no longer exists (a save killed
+// before its rename); returns how many. Temporaries of running processes are left alone.
+std::size_t removeStaleTemporaries(const std::filesystem::path& path);
 
 }  // namespace pyro::nodes
