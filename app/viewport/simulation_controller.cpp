@@ -125,6 +125,7 @@ void SimulationController::Worker::run() {
         }
 
         bool changed = false;
+        bool stepped = false;  // counted in stepsDone only once its frame is published
         if (scene) {
             layers = scene->layers;
             const int fps = scene->output.previewFps;
@@ -162,9 +163,7 @@ void SimulationController::Worker::run() {
                 try {
                     sim->step();
                     lastSimMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-                    changed = true;
-                    std::lock_guard lk(m);
-                    ++stepsDone;
+                    changed = stepped = true;
                 } catch (const std::exception& e) {
                     fail(QStringLiteral("Simulation step failed: %1").arg(QString::fromUtf8(e.what())), true);
                 }
@@ -189,6 +188,12 @@ void SimulationController::Worker::run() {
             } catch (const std::exception& e) {  // e.g. std::bad_alloc copying a huge frame
                 fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
             }
+        }
+        if (stepped) {
+            // After publish(): when runFramesBlocking returns, latest() holds the last frame it
+            // asked for (the flipbook and --screenshot render it straight away).
+            std::lock_guard lk(m);
+            ++stepsDone;
         }
         progress.notify_all();
     }

@@ -43,7 +43,8 @@ public:
     void setThreads(int threads);
 
     std::shared_ptr<const FrameSnapshot> latest() const;
-    // Blocks until `frames` frames are stepped (for --screenshot and tests only).
+    // Blocks until `frames` frames are stepped and published (for --screenshot, the flipbook and
+    // tests): when it returns true, latest() holds the last of them.
     bool runFramesBlocking(int frames, int timeoutMs = 600000);
 
     // Added by the viewport owner -------------------------------------------------------
