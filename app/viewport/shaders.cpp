@@ -62,7 +62,7 @@ vec3 temperatureRamp(float T, vec3 r) {
     else               c = mix(vec3(1.0, 0.84, 0.42), vec3(1.0, 0.96, 0.86), (t - 0.85) / 0.15);
     c *= clamp(1.0 - (r.x - T) / (0.25 * span), 0.0, 1.0);  // below the ramp the glow dies out
     if (r.z > 0.5) {
-        float d = (T - r.x) / (0.08 * span);
+        float d = (T - r.x) / (0.05 * span);
         c = mix(c, vec3(0.25, 0.45, 1.0), 0.85 * exp(-d * d));
     }
     return c;
