@@ -42,10 +42,12 @@ QString framesText(const std::vector<int>& frames) {
 
 void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidget* parent) {
     QDialog dlg(parent);
+    dlg.setObjectName("bakeDialog");
     dlg.setWindowTitle(QObject::tr("Bake VDB"));
     auto* form = new QFormLayout(&dlg);
     auto* dirEdit = new QLineEdit(QDir(QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation))
                                       .filePath("pyrograph-bake/" + (name.isEmpty() ? QStringLiteral("bake") : name)));
+    dirEdit->setObjectName("bakeFolder");
     auto* browse = new QPushButton(QObject::tr("Browse…"));
     auto* dirRow = new QHBoxLayout;
     dirRow->addWidget(dirEdit, 1);
@@ -56,15 +58,18 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
         if (!d.isEmpty()) dirEdit->setText(d);
     });
     auto* first = new QSpinBox;
+    first->setObjectName("bakeFirstFrame");
     first->setRange(0, 100000);
     first->setValue(scene.output.bakeStart);
     auto* last = new QSpinBox;
+    last->setObjectName("bakeLastFrame");
     last->setRange(0, 100000);
     last->setValue(scene.output.bakeEnd);
     form->addRow(QObject::tr("First frame"), first);
     form->addRow(QObject::tr("Last frame"), last);
     const bake::BakeSettings defaults = bake::settingsFrom(scene.output);
     auto* voxel = new QDoubleSpinBox;
+    voxel->setObjectName("bakeVoxelSize");
     voxel->setDecimals(4);
     voxel->setRange(0.001, 10.0);
     voxel->setSingleStep(0.005);
@@ -78,6 +83,7 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
     form->addRow(QString(), half);
     form->addRow(QString(), compress);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    buttons->setObjectName("bakeButtons");
     buttons->button(QDialogButtonBox::Ok)->setText(QObject::tr("Bake"));
     form->addRow(buttons);
     QObject::connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
@@ -87,12 +93,16 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
         QMessageBox::warning(parent, QObject::tr("Bake VDB"), QObject::tr("The last frame is before the first."));
         return;
     }
+    if (dirEdit->text().trimmed().isEmpty()) {
+        QMessageBox::warning(parent, QObject::tr("Bake VDB"), QObject::tr("Choose a folder to bake into."));
+        return;
+    }
 
     bake::BakeSettings settings = defaults;
     settings.voxelSize = float(voxel->value());
     settings.halfPrecision = half->isChecked();
     settings.compress = compress->isChecked();
-    const std::filesystem::path dir(dirEdit->text().toStdString());
+    const std::filesystem::path dir(QDir::cleanPath(dirEdit->text().trimmed()).toStdString());
     const int f0 = first->value(), f1 = last->value();
 
     // Shared between the worker and the GUI; the GUI polls it.
@@ -117,14 +127,22 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
         }
     });
 
-    QProgressDialog pd(QObject::tr("Baking…"), QObject::tr("Cancel"), 0, 1000, parent);
+    QProgressDialog pd(QObject::tr("Baking…"), QString(), 0, 1000, parent);
+    pd.setObjectName("bakeProgress");
     pd.setWindowTitle(QObject::tr("Bake VDB"));
     pd.setWindowModality(Qt::WindowModal);
     pd.setMinimumDuration(0);
     pd.setAutoClose(false);
     pd.setAutoReset(false);
+    auto* cancelButton = new QPushButton(QObject::tr("Cancel"));
+    cancelButton->setObjectName("bakeCancel");
+    pd.setCancelButton(cancelButton);
+    // QProgressDialog's own cancel() would hide the dialog (and reset it) while the current
+    // frame is still being written; keep it up, saying so, until the worker has stopped.
+    QObject::disconnect(&pd, SIGNAL(canceled()), &pd, SLOT(cancel()));
     QObject::connect(&pd, &QProgressDialog::canceled, [&] {
-        cancel = true;
+        if (cancel.exchange(true)) return;
+        cancelButton->setEnabled(false);
         pd.setLabelText(QObject::tr("Cancelling after the current frame…"));
     });
     QTimer poll;
@@ -135,7 +153,10 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
             p = progress;
         }
         pd.setValue(int(p.fraction * 1000));
-        if (!cancel)
+        if (cancel) return;
+        if (p.frame < f0)
+            pd.setLabelText(QObject::tr("Simulating frame %1 (baking starts at frame %2)").arg(p.frame).arg(f0));
+        else
             pd.setLabelText(QObject::tr("Frame %1 of %2–%3, %4 of %5 written")
                                 .arg(p.frame).arg(f0).arg(f1).arg(p.framesWritten).arg(f1 - f0 + 1));
     });
@@ -149,20 +170,28 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
     poll.stop();
     pd.close();
 
-    if (!error.isEmpty()) {
-        QMessageBox::critical(parent, QObject::tr("Bake failed"),
-                              QObject::tr("%1\n\nWhole frames written before the failure are kept; no partial frame "
-                                          "has a final file name.").arg(error));
-        return;
-    }
+    // The outcome, in a box the user (or a test) reads: which frames are whole files on disk.
+    QMessageBox box(parent);
+    box.setObjectName("bakeResult");
     const QString where = QString::fromStdString(dir.string());
-    if (result.cancelled)
-        QMessageBox::information(parent, QObject::tr("Bake cancelled"),
-                                 QObject::tr("Cancelled. Whole frames in %1: %2.").arg(where, framesText(result.frames)));
-    else
-        QMessageBox::information(parent, QObject::tr("Bake finished"),
-                                 QObject::tr("Wrote %1 frame(s) (%2) to %3.")
-                                     .arg(result.frames.size()).arg(framesText(result.frames), where));
+    if (!error.isEmpty()) {
+        box.setIcon(QMessageBox::Critical);
+        box.setWindowTitle(QObject::tr("Bake failed"));
+        box.setText(QObject::tr("%1\n\nWhole frames written before the failure are kept; no partial frame "
+                                "has a final file name.").arg(error));
+    } else if (result.cancelled) {
+        box.setIcon(QMessageBox::Information);
+        box.setWindowTitle(QObject::tr("Bake cancelled"));
+        box.setText(QObject::tr("Cancelled. Whole frames in %1: %2.").arg(where, framesText(result.frames)));
+        box.setInformativeText(QObject::tr("Every file with a final name is a complete frame; a frame still "
+                                           "being written when you cancelled was discarded."));
+    } else {
+        box.setIcon(QMessageBox::Information);
+        box.setWindowTitle(QObject::tr("Bake finished"));
+        box.setText(QObject::tr("Wrote %1 frame(s) (%2) to %3.")
+                        .arg(result.frames.size()).arg(framesText(result.frames), where));
+    }
+    box.exec();
 }
 
 }  // namespace pyro::editor

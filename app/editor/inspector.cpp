@@ -356,7 +356,7 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
                 set(nodes::ParamValue(c), 0);
             });
         }
-        connect(swatch, &QPushButton::clicked, this, [=] {
+        connect(swatch, &QPushButton::clicked, this, [=, this] {
             const nodes::Color c = get();
             // Colours above 1 (emissive gains) keep their intensity: pick the hue, keep the scale.
             const float peak = std::max({c.r, c.g, c.b, 1.0f});

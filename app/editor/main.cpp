@@ -87,9 +87,7 @@ int main(int argc, char** argv) {
     }
 
     w.show();
-    bool recovered = false;
-    if (!cli.isSet(noRecoveryOpt)) recovered = w.offerRecovery();
-    if (!recovered && !file.isEmpty()) w.openFile(file);
+    w.startSession(file, !cli.isSet(noRecoveryOpt));
     if (cli.isSet(selectOpt)) w.canvas()->nodeScene()->selectNodes({cli.value(selectOpt)});
     w.controller()->play();
     return app.exec();

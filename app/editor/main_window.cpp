@@ -20,7 +20,11 @@
 #include <QMessageBox>
 #include <QPainter>
 #include <QProgressDialog>
+#include <QHBoxLayout>
+#include <QLineEdit>
+#include <QSaveFile>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QSpinBox>
 #include <QSplitter>
 #include <QStatusBar>
@@ -187,6 +191,9 @@ void MainWindow::buildActions() {
     exportAct_ = make(tr("Export for &Runtime…"), QKeySequence(tr("Ctrl+E")), [this] { exportRuntime(); });
     bakeAct_ = make(tr("&Bake VDB…"), QKeySequence(tr("Ctrl+B")), [this] { bakeVdb(); });
     flipbookAct_ = make(tr("Export &Flipbook…"), QKeySequence(), [this] { exportFlipbook(); });
+    exportAct_->setObjectName("exportRuntimeAction");
+    bakeAct_->setObjectName("bakeAction");
+    flipbookAct_->setObjectName("flipbookAction");
     quitAct_ = make(tr("&Quit"), QKeySequence::Quit, [this] { close(); });
 #ifndef PYROGRAPH_HAVE_BAKE
     bakeAct_->setEnabled(false);
@@ -468,29 +475,56 @@ void MainWindow::bakeVdb() {
 void MainWindow::exportFlipbook() {
     const auto scene = compileOrExplain(tr("Export flipbook"));
     if (!scene) return;
+    if (!viewport_->isVisible() || !viewport_->context()) {
+        QMessageBox::warning(this, tr("Export flipbook"),
+                             tr("The flipbook is rendered by the viewport, which has no OpenGL context yet. "
+                                "Show the viewport and try again."));
+        return;
+    }
     QDialog dlg(this);
+    dlg.setObjectName("flipbookDialog");
     dlg.setWindowTitle(tr("Export flipbook"));
     auto* form = new QFormLayout(&dlg);
+    const QString base = doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).completeBaseName();
+    QString folder = QStandardPaths::writableLocation(QStandardPaths::PicturesLocation);
+    if (folder.isEmpty()) folder = QDir::homePath();
+    auto* fileEdit = new QLineEdit(QDir(folder).filePath(base + "-flipbook.png"));
+    fileEdit->setObjectName("flipbookFile");
+    auto* browse = new QPushButton(tr("Browse…"));
+    auto* fileRow = new QHBoxLayout;
+    fileRow->addWidget(fileEdit, 1);
+    fileRow->addWidget(browse);
+    connect(browse, &QPushButton::clicked, &dlg, [&] {
+        const QString p = QFileDialog::getSaveFileName(&dlg, tr("Save sprite sheet"), fileEdit->text(), tr("PNG (*.png)"));
+        if (!p.isEmpty()) fileEdit->setText(p);
+    });
     auto* rows = new QSpinBox;
+    rows->setObjectName("flipbookRows");
     rows->setRange(1, 32);
     rows->setValue(scene->output.flipbookRows);
     auto* cols = new QSpinBox;
+    cols->setObjectName("flipbookColumns");
     cols->setRange(1, 32);
     cols->setValue(scene->output.flipbookColumns);
     auto* cell = new QSpinBox;
+    cell->setObjectName("flipbookCellSize");
     cell->setRange(16, 2048);
     cell->setSuffix(" px");
     cell->setValue(scene->output.flipbookCellSize);
     auto* step = new QSpinBox;
+    step->setObjectName("flipbookFramesPerCell");
     step->setRange(1, 100);
     step->setValue(2);
     step->setToolTip(tr("Simulation frames between two cells of the sheet"));
     auto* warmup = new QSpinBox;
+    warmup->setObjectName("flipbookWarmup");
     warmup->setRange(0, 10000);
     warmup->setValue(30);
     warmup->setToolTip(tr("Frames simulated after a reset before the first cell"));
     auto* transparent = new QCheckBox(tr("Transparent background (alpha)"));
+    transparent->setObjectName("flipbookTransparent");
     transparent->setChecked(true);
+    form->addRow(tr("File"), fileRow);
     form->addRow(tr("Rows"), rows);
     form->addRow(tr("Columns"), cols);
     form->addRow(tr("Cell size"), cell);
@@ -498,50 +532,88 @@ void MainWindow::exportFlipbook() {
     form->addRow(tr("Warm-up frames"), warmup);
     form->addRow(QString(), transparent);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    buttons->setObjectName("flipbookButtons");
+    buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
     form->addRow(buttons);
     connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
     if (dlg.exec() != QDialog::Accepted) return;
-    const QString base = doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).completeBaseName();
-    QString path = QFileDialog::getSaveFileName(this, tr("Save sprite sheet"),
-                                                QDir(userPresetsDir()).filePath(base + "-flipbook.png"), tr("PNG (*.png)"));
-    if (path.isEmpty()) return;
+    QString path = fileEdit->text().trimmed();
+    if (path.isEmpty()) {
+        QMessageBox::warning(this, tr("Export flipbook"), tr("Choose a file for the sprite sheet."));
+        return;
+    }
     if (!path.endsWith(".png", Qt::CaseInsensitive)) path += ".png";
 
-    FlipbookLayout layout{rows->value(), cols->value(), QSize(cell->value(), cell->value())};
+    const FlipbookLayout layout{rows->value(), cols->value(), QSize(cell->value(), cell->value())};
+    constexpr int kMaxSheetSide = 16384;  // what QImage and PNG viewers handle comfortably
+    if (layout.columns * layout.cell.width() > kMaxSheetSide || layout.rows * layout.cell.height() > kMaxSheetSide) {
+        QMessageBox::warning(this, tr("Export flipbook"),
+                             tr("A sheet of %1 × %2 px is too large; keep each side within %3 px (fewer cells or "
+                                "smaller cells).")
+                                 .arg(layout.columns * layout.cell.width())
+                                 .arg(layout.rows * layout.cell.height())
+                                 .arg(kMaxSheetSide));
+        return;
+    }
+    const int framesPerCell = step->value(), warm = warmup->value();
+    const bool alpha = transparent->isChecked();
     const bool wasPlaying = controller_->isPlaying();
     controller_->pause();
     controller_->setScene(*scene, true);
-    QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, layout.frames(), this);
+    const int total = warm + layout.frames() * framesPerCell;
+    QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, total, this);
+    pd.setObjectName("flipbookProgress");
     pd.setWindowModality(Qt::WindowModal);
     pd.setMinimumDuration(0);
+    pd.setAutoClose(false);
+    pd.setAutoReset(false);
     std::vector<QImage> frames;
-    bool ok = warmup->value() == 0 || controller_->runFramesBlocking(warmup->value());
-    for (int i = 0; ok && i < layout.frames(); ++i) {
-        pd.setValue(i);
+    QString failure;
+    int done = 0;
+    // Warm-up in slices so the dialog stays responsive and Cancel works.
+    while (failure.isEmpty() && !pd.wasCanceled() && done < warm) {
+        const int n = std::min(10, warm - done);
+        if (!controller_->runFramesBlocking(n)) failure = tr("The simulation failed during the warm-up.");
+        done += n;
+        pd.setValue(done);
         QApplication::processEvents();
-        if (pd.wasCanceled()) break;
-        if (!controller_->runFramesBlocking(step->value())) {
-            ok = false;
+    }
+    for (int i = 0; failure.isEmpty() && !pd.wasCanceled() && i < layout.frames(); ++i) {
+        pd.setLabelText(tr("Rendering cell %1 of %2…").arg(i + 1).arg(layout.frames()));
+        if (!controller_->runFramesBlocking(framesPerCell)) {
+            failure = tr("The simulation failed at cell %1.").arg(i + 1);
             break;
         }
-        frames.push_back(viewport_->renderImage(layout.cell, transparent->isChecked()));
+        // Render the frame just stepped, not whatever the viewport last received.
+        viewport_->setSnapshot(controller_->latest());
+        QImage img = viewport_->renderImage(layout.cell, alpha);
+        if (img.isNull()) {
+            failure = tr("The viewport could not render cell %1.").arg(i + 1);
+            break;
+        }
+        frames.push_back(std::move(img));
+        done += framesPerCell;
+        pd.setValue(done);
+        QApplication::processEvents();
     }
-    pd.setValue(layout.frames());
+    const bool cancelled = pd.wasCanceled();
+    pd.close();
     if (wasPlaying) controller_->play();
-    if (!ok) {
-        QMessageBox::warning(this, tr("Export flipbook"), tr("The simulation failed; no sprite sheet was written."));
+    if (!failure.isEmpty()) {
+        QMessageBox::warning(this, tr("Export flipbook"), failure + "\n" + tr("No sprite sheet was written."));
         return;
     }
-    if (int(frames.size()) < layout.frames()) {
+    if (cancelled || int(frames.size()) < layout.frames()) {
         statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
         return;
     }
     const QImage sheet = composeSpriteSheet(frames, layout);
-    const QString tmp = path + ".tmp.png";
-    if (!sheet.save(tmp, "PNG") || (QFile::exists(path) && !QFile::remove(path)) || !QFile::rename(tmp, path)) {
-        QFile::remove(tmp);
-        QMessageBox::critical(this, tr("Export flipbook"), tr("Could not write %1").arg(path));
+    // QSaveFile writes a temporary beside the target and renames it over the old file on commit.
+    QSaveFile out(path);
+    if (sheet.isNull() || !out.open(QIODevice::WriteOnly) || !sheet.save(&out, "PNG") || !out.commit()) {
+        out.cancelWriting();
+        QMessageBox::critical(this, tr("Export flipbook"), tr("Could not write %1: %2").arg(path, out.errorString()));
         return;
     }
     statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)")
@@ -572,6 +644,12 @@ void MainWindow::pushSceneNow(bool reset) {
     controller_->setScene(*r.scene, reset);
 }
 
+bool MainWindow::startSession(const QString& file, bool offerRecoveryFirst) {
+    const bool recovered = offerRecoveryFirst && offerRecovery();
+    if (!recovered && !file.isEmpty()) openFile(file);
+    return recovered;
+}
+
 bool MainWindow::offerRecovery() {
     const QString root = options_.recoveryRoot.isEmpty() ? recoveryRoot() : options_.recoveryRoot;
     auto stale = Autosave::findStale(root);
@@ -580,19 +658,26 @@ bool MainWindow::offerRecovery() {
                         tr("Pyrograph did not close normally. A recovery copy from %1 was found.")
                             .arg(QLocale().toString(s.savedAt.toLocalTime(), QLocale::ShortFormat)),
                         QMessageBox::NoButton, this);
+        box.setObjectName("recoveryBox");
         box.setInformativeText(s.originalPath.isEmpty() ? tr("It was an unsaved graph.")
                                                         : tr("It was editing %1. That file was not changed.").arg(s.originalPath));
         QPushButton* recover = box.addButton(tr("Recover"), QMessageBox::AcceptRole);
-        box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+        recover->setObjectName("recoverButton");
+        box.addButton(tr("Discard"), QMessageBox::DestructiveRole)->setObjectName("discardButton");
         QPushButton* later = box.addButton(tr("Later"), QMessageBox::RejectRole);
+        later->setObjectName("laterButton");
+        box.setDefaultButton(recover);
         box.exec();
-        if (box.clickedButton() == later) continue;
+        if (box.clickedButton() == later || !box.clickedButton()) continue;
         if (box.clickedButton() == recover) {
             try {
                 const nodes::Graph g = nodes::loadPresetFile(std::filesystem::path(s.graphFile.toStdString()));
                 doc_->setGraph(g, s.originalPath);
                 doc_->setForcedDirty(true);  // the recovered work is not on disk yet
-                Autosave::discard(s);
+                // Until the user saves, the recovered work lives only in the old session's copy:
+                // write it into this session's recovery file before dropping the old one, so a
+                // second crash right now does not lose it.
+                if (!autosave_ || autosave_->saveNow()) Autosave::discard(s);
                 statusBar()->showMessage(tr("Recovered. Save to keep it."), 8000);
                 return true;
             } catch (const std::exception& e) {

@@ -47,6 +47,10 @@ public:
     bool openFile(const QString& path);  // shows a dialog and keeps the graph on failure
     // After a crash: offers the stale autosave (if any). Returns true if one was recovered.
     bool offerRecovery();
+    // What main() does once the window is up: offer recovery (unless told not to) and, if
+    // nothing was recovered, open `file` (if not empty). Returns true if work was recovered.
+    bool startSession(const QString& file, bool offerRecoveryFirst);
+    Autosave* autosave() const { return autosave_; }
     // Steps `frames` frames, then renders the whole window (GL viewport composited in).
     QImage renderScreenshot(int frames);
     // Compiles the graph now and sends it to the simulation.

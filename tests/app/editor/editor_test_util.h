@@ -1,11 +1,16 @@
 // Helpers shared by the editor GUI tests.
 #pragma once
 
+#include <QAbstractButton>
 #include <QApplication>
+#include <QDialog>
+#include <QElapsedTimer>
 #include <QGraphicsView>
 #include <QMouseEvent>
 #include <QTest>
+#include <QTimer>
 #include <algorithm>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,5 +61,88 @@ inline void release(QGraphicsView* view, QPointF atScene) {
                   Qt::NoButton, Qt::NoModifier);
     QApplication::sendEvent(vp, &e);
 }
+
+// The modal widget on top, if it has this object name (dialogs opened with exec()).
+template <class T = QWidget>
+T* modal(const char* objectName) {
+    QWidget* w = QApplication::activeModalWidget();
+    return w && w->objectName() == QLatin1String(objectName) ? qobject_cast<T*>(w) : nullptr;
+}
+
+// Clicks a button with a real mouse press and release.
+inline void click(QAbstractButton* b) {
+    QVERIFY(b);
+    QVERIFY2(b->isEnabled(), qPrintable(b->objectName() + " is disabled"));
+    QTest::mouseClick(b, Qt::LeftButton);
+}
+
+// Drives code that blocks in QDialog::exec() (the editor's dialogs): from the event loop the
+// blocked code runs, each step waits until its condition holds, then acts; steps run in order.
+// A step that waits longer than the timeout fails the script, which then unwinds by cancelling
+// or rejecting whatever modal dialog is up, so the blocked call returns and the test can report.
+class ModalScript {
+public:
+    using Condition = std::function<bool()>;
+    using Action = std::function<void()>;
+
+    void step(const QString& what, Condition when, Action act) { steps_.push_back({what, std::move(when), std::move(act)}); }
+    void start(int stepTimeoutMs = 60000) {
+        timeoutMs_ = stepTimeoutMs;
+        clock_.start();
+        QObject::connect(&timer_, &QTimer::timeout, [this] { tick(); });
+        timer_.start(5);
+    }
+    void stop() { timer_.stop(); }
+    bool finished() const { return next_ == steps_.size() && failure_.isEmpty(); }
+    std::size_t stepsDone() const { return next_; }
+    QString failure() const {
+        if (!failure_.isEmpty()) return failure_;
+        if (next_ < steps_.size()) return "never reached: " + steps_[next_].what;
+        return {};
+    }
+
+private:
+    struct Step {
+        QString what;
+        Condition when;
+        Action act;
+    };
+    void tick() {
+        if (!failure_.isEmpty()) {
+            unwind();
+            return;
+        }
+        if (next_ >= steps_.size()) {
+            timer_.stop();
+            return;
+        }
+        Step& s = steps_[next_];
+        if (s.when()) {
+            ++next_;  // before acting: the action may block in a nested modal loop of its own
+            clock_.restart();
+            s.act();
+            if (QTest::currentTestFailed() && failure_.isEmpty()) failure_ = "a check failed in: " + s.what;
+        } else if (clock_.elapsed() > timeoutMs_) {
+            failure_ = QStringLiteral("timed out after %1 ms waiting for: %2").arg(timeoutMs_).arg(s.what);
+        }
+    }
+    static void unwind() {
+        QWidget* w = QApplication::activeModalWidget();
+        if (!w) return;
+        for (QAbstractButton* b : w->findChildren<QAbstractButton*>())
+            if (b->objectName().endsWith("Cancel") && b->isEnabled() && b->isVisible()) {
+                b->click();
+                return;
+            }
+        if (auto* d = qobject_cast<QDialog*>(w)) d->reject();
+    }
+
+    std::vector<Step> steps_;
+    std::size_t next_ = 0;
+    QTimer timer_;
+    QElapsedTimer clock_;
+    qint64 timeoutMs_ = 60000;
+    QString failure_;
+};
 
 }  // namespace testutil

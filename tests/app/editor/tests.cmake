@@ -1,4 +1,5 @@
-# Editor GUI tests: QTest drives real widgets under QT_QPA_PLATFORM=offscreen.
+# Editor GUI tests: QTest drives real widgets under QT_QPA_PLATFORM=offscreen (the flipbook
+# test, which needs viewport pixels, on xcb under xvfb-run).
 pyrograph_add_test(NAME editor_canvas
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/canvas_tests.cpp
   LIBS pyrograph_editor
@@ -7,3 +8,30 @@ pyrograph_add_test(NAME editor_files
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/file_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
+# Crash recovery: the test re-runs itself as an editor that is killed after its autosave.
+pyrograph_add_test(NAME editor_recovery
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/recovery_tests.cpp
+  LIBS pyrograph_editor
+  LABELS gui editor)
+# Bake VDB dialog (progress and cancel); the frames are read back with OpenVDB.
+if(TARGET pyrograph_bake)
+  pyrograph_add_test(NAME editor_bake
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/bake_tests.cpp
+    LIBS pyrograph_editor pyrograph_bake OpenVDB::openvdb
+    LABELS gui editor)
+endif()
+# Flipbook export renders through the viewport, so it needs QOpenGLWidget: xcb under xvfb-run
+# (Qt 6.4's offscreen platform cannot host it; see tests/app/viewport/tests.cmake).
+find_program(PYROGRAPH_XVFB_RUN xvfb-run)
+add_executable(editor_flipbook ${CMAKE_CURRENT_LIST_DIR}/flipbook_tests.cpp)
+target_link_libraries(editor_flipbook PRIVATE pyrograph_editor Qt6::Test)
+set_target_properties(editor_flipbook PROPERTIES AUTOMOC ON)
+target_compile_definitions(editor_flipbook PRIVATE
+  PYROGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PYROGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+if(PYROGRAPH_XVFB_RUN)
+  add_test(NAME editor_flipbook
+           COMMAND ${PYROGRAPH_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_flipbook>)
+else()
+  add_test(NAME editor_flipbook COMMAND editor_flipbook)
+endif()
+set_tests_properties(editor_flipbook PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS "gui;editor;gl")

@@ -1,0 +1,122 @@
+// GUI test of File > Export Flipbook on a shown main window: the dialog is filled and confirmed
+// through its widgets, the viewport renders the cells (so this runs on xcb under xvfb-run, where
+// QOpenGLWidget works), and the PNG on disk is checked cell by cell.
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QDialogButtonBox>
+#include <QPushButton>
+#include <QDir>
+#include <QImage>
+#include <QLineEdit>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "editor_test_util.h"
+#include "main_window.h"
+#include "viewport_widget.h"
+
+using namespace pyro;
+using namespace pyro::editor;
+using testutil::ModalScript;
+using testutil::modal;
+
+namespace {
+
+struct CellStats {
+    int transparent = 0;  // alpha == 0
+    int fire = 0;         // alpha >= 128
+    qint64 r = 0, g = 0, b = 0;  // summed over the fire pixels (straight, not premultiplied)
+};
+
+CellStats cellStats(const QImage& sheet, QRect cell) {
+    CellStats s;
+    for (int y = cell.top(); y <= cell.bottom(); ++y)
+        for (int x = cell.left(); x <= cell.right(); ++x) {
+            const QColor c = sheet.pixelColor(x, y);
+            if (c.alpha() == 0) ++s.transparent;
+            if (c.alpha() >= 128) {
+                ++s.fire;
+                s.r += c.red();
+                s.g += c.green();
+                s.b += c.blue();
+            }
+        }
+    return s;
+}
+
+}  // namespace
+
+class FlipbookTests : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void aFlipbookExportWritesTheChosenCellsWithATransparentBackgroundAndOpaqueFire() {
+        MainWindow::Options o;
+        o.autosave = false;
+        MainWindow w(o);
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY(w.viewport()->context() != nullptr);
+        QVERIFY2(w.viewport()->stats().glOk, "no OpenGL 3.3 core context (run under xvfb-run with xcb)");
+        QVERIFY(w.openFile(PYROGRAPH_SOURCE_DIR "/presets/campfire.json"));
+
+        QTemporaryDir tmp;
+        const QString path = tmp.filePath("campfire sheet.png");
+        constexpr int kRows = 2, kCols = 3, kCell = 96;
+        ModalScript script;
+        script.step("the flipbook dialog", [] { return modal("flipbookDialog") != nullptr; }, [&] {
+            QWidget* dlg = modal("flipbookDialog");
+            auto* file = dlg->findChild<QLineEdit*>("flipbookFile");
+            QVERIFY(file);
+            file->selectAll();
+            QTest::keyClicks(file, path);
+            dlg->findChild<QSpinBox*>("flipbookRows")->setValue(kRows);
+            dlg->findChild<QSpinBox*>("flipbookColumns")->setValue(kCols);
+            dlg->findChild<QSpinBox*>("flipbookCellSize")->setValue(kCell);
+            dlg->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(3);
+            dlg->findChild<QSpinBox*>("flipbookWarmup")->setValue(20);
+            QVERIFY(dlg->findChild<QCheckBox*>("flipbookTransparent")->isChecked());
+            testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok));
+        });
+        script.start();
+        w.findChild<QAction*>("flipbookAction")->trigger();
+        QVERIFY2(script.finished(), qPrintable(script.failure()));
+        QVERIFY2(w.statusBar()->currentMessage().startsWith("Wrote"), qPrintable(w.statusBar()->currentMessage()));
+
+        // Only the sheet is left in the folder (the atomic save's temporary was renamed).
+        QCOMPARE(QDir(tmp.path()).entryList(QDir::Files | QDir::Hidden), QStringList{"campfire sheet.png"});
+        const QImage sheet(path);
+        QVERIFY(!sheet.isNull());
+        QCOMPARE(sheet.size(), QSize(kCols * kCell, kRows * kCell));
+        QVERIFY(sheet.hasAlphaChannel());
+        const int area = kCell * kCell;
+        std::vector<QImage> cells;
+        for (int r = 0; r < kRows; ++r)
+            for (int c = 0; c < kCols; ++c) {
+                const QRect cell(c * kCell, r * kCell, kCell, kCell);
+                const QString where = QStringLiteral("cell row %1 column %2").arg(r).arg(c);
+                const CellStats s = cellStats(sheet, cell);
+                // Mostly clear background around the effect...
+                QVERIFY2(s.transparent > area / 4, qPrintable(where + QStringLiteral(": %1 clear pixels").arg(s.transparent)));
+                for (const QPoint corner : {cell.topLeft(), cell.topRight(), cell.bottomLeft(), cell.bottomRight()})
+                    QVERIFY2(sheet.pixelColor(corner).alpha() == 0, qPrintable(where + ": a corner is not clear"));
+                // ...and a fire that is not see-through, and warm (red over green over blue).
+                QVERIFY2(s.fire > area / 200, qPrintable(where + QStringLiteral(": %1 opaque pixels").arg(s.fire)));
+                QVERIFY2(s.r > s.g && s.g > s.b, qPrintable(where + QStringLiteral(": rgb sums %1 %2 %3").arg(s.r).arg(s.g).arg(s.b)));
+                cells.push_back(sheet.copy(cell));
+            }
+        // Each cell is a later frame: no two neighbours are the same picture.
+        for (std::size_t i = 1; i < cells.size(); ++i)
+            QVERIFY2(cells[i] != cells[i - 1], qPrintable(QStringLiteral("cells %1 and %2 are identical").arg(i - 1).arg(i)));
+        sheet.save(QStringLiteral(PYROGRAPH_BINARY_DIR "/editor-flipbook-test.png"));
+    }
+};
+
+QTEST_MAIN(FlipbookTests)
+#include "flipbook_tests.moc"
