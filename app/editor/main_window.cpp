@@ -692,7 +692,7 @@ bool MainWindow::offerRecovery() {
 
 QImage MainWindow::renderScreenshot(int frames) {
     pushSceneNow(true);
-    if (frames > 0) controller_->runFramesBlocking(frames);
+    if (frames > 0 && controller_->runFramesBlocking(frames)) viewport_->setSnapshot(controller_->latest());
     // Let the viewport take the latest frame, fit the camera to it, and the layouts settle.
     for (int i = 0; i < 5; ++i) {
         QApplication::processEvents();
