@@ -6,7 +6,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PRESET_FILE ?= presets/campfire.json
 
-.PHONY: all deps configure build test test-asan run bench soak fuzz clean
+.PHONY: all deps configure build test test-asan tsan run bench soak fuzz clean
 
 all: build
 
@@ -27,6 +27,10 @@ test-asan: deps
 	@if [ ! -f build-asan/build.ninja ]; then cmake --preset asan; fi
 	cmake --build build-asan -j $(JOBS)
 	ctest --preset asan
+
+# ThreadSanitizer run of the threaded tests, against a TSan-built oneTBB (scripts/tsan.sh).
+tsan: deps
+	bash scripts/tsan.sh
 
 # Opens the editor on the default preset; without a display, bakes it headlessly instead.
 run: build
@@ -49,4 +53,4 @@ fuzz: deps
 	bash scripts/fuzz.sh
 
 clean:
-	rm -rf build build-asan build-tsan build-release build-fuzz
+	rm -rf build build-asan build-tsan build-tsan-tbb build-release build-fuzz

@@ -31,8 +31,9 @@ NodeDecl declareSolver() {
         .tooltip("Size the velocity grid to about 'Grid points per vorton' points per vorton (fast, follows "
                  "the detail the vortons carry), or always use 'Grid resolution'.");
     b.addFloat("grid_points_per_vorton", "Grid points per vorton").range(0.01, 1000).softRange(0.25, 8)
-        .defaultValue(1.0).logarithmic()
-        .tooltip("With 'Match the vortons' sizing: grid points per vorton. More is smoother and slower.");
+        .defaultValue(4.0).logarithmic()
+        .tooltip("With 'Match the vortons' sizing: grid points per vorton. 1 is Gourlay's rule and the fastest; "
+                 "more keeps finer swirls and brighter, less diluted flame on the tracers, and costs more.");
     b.addInt("grid_resolution", "Grid resolution").range(4, 512).softRange(8, 128).defaultValue(32LL)
         .tooltip("Velocity grid points along the longest axis of the fluid's bounding box (the most, with "
                  "'Match the vortons' sizing). Grids above 128^3 points are lowered to that, with a warning.");

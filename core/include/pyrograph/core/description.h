@@ -65,7 +65,7 @@ struct SolverSettings {
     int gridResolution = 32;      // velocity grid points along the longest axis of the domain
                                   // (the maximum, when gridSizing is PerVorton)
     GridSizing gridSizing = GridSizing::PerVorton;
-    float gridPointsPerVorton = 1.0f;  // target grid points per vorton for GridSizing::PerVorton
+    float gridPointsPerVorton = 4.0f;  // target grid points per vorton for GridSizing::PerVorton
     float viscosity = 0.0f;       // kinematic viscosity nu, m^2/s
     float timeStep = 1.0f / 60.0f;  // s per frame
     int substeps = 1;             // minimum substeps per frame
