@@ -36,5 +36,7 @@ cmake --build build-tsan -j "${JOBS:-2}" --target velocity_determinism \
   sim_results_at_1_and_2_threads_are_bitwise_identical
 ldd build-tsan/tests/core/velocity_determinism | grep -q "$TBB/install" ||
   { echo "tsan.sh: the tests do not link the TSan-built libtbb" >&2; exit 1; }
+# TSan runs 5-15x slower: give QtTest's per-function watchdog 30 minutes instead of 5.
+export QTEST_FUNCTION_TIMEOUT=${QTEST_FUNCTION_TIMEOUT:-1800000}
 TSAN_OPTIONS="halt_on_error=0 second_deadlock_stack=1 suppressions=$ROOT/tests/tsan.supp ${TSAN_OPTIONS:-}" \
   ctest --preset tsan
