@@ -3,8 +3,6 @@
 // the frames reported as written, each a complete file, and no temporary file.
 #include <QtTest>
 
-#include <openvdb/openvdb.h>
-#include <openvdb/io/File.h>
 
 #include "cli_run.h"
 #include "pyrograph/bake/vdb_bake.h"
@@ -31,23 +29,6 @@ std::vector<std::string> listDir(const fs::path& d) {
     return names;
 }
 
-// Empty when `path` is a whole bake frame: it opens and holds the five grids.
-std::string wholeFrame(const fs::path& path) {
-    try {
-        openvdb::io::File f(path.string());
-        f.open();
-        auto grids = f.getGrids();
-        f.close();
-        std::set<std::string> names;
-        for (const auto& g : *grids) names.insert(g->getName());
-        if (names != std::set<std::string>{"density", "flame", "fuel", "temperature", "vel"})
-            return path.string() + ": wrong grids";
-        return {};
-    } catch (const std::exception& e) {
-        return path.string() + ": " + e.what();
-    }
-}
-
 std::string joined(const std::vector<std::string>& v) {
     std::string s;
     for (const auto& x : v) s += x + " ";
@@ -59,7 +40,6 @@ std::string joined(const std::vector<std::string>& v) {
 class CancelledBake : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void initTestCase() { openvdb::initialize(); }
 
     void aCancelledBakeLeavesOnlyWholeFrames_data() {
         QTest::addColumn<int>("cancelFrame");
@@ -87,7 +67,7 @@ private Q_SLOTS:
         const std::vector<std::string> expected{"campfire.0002.vdb", "campfire.0003.vdb"};
         QVERIFY2(listDir(dir) == expected, joined(listDir(dir)).c_str());
         for (const auto& f : expected) {
-            const std::string e = wholeFrame(dir / f);
+            const std::string e = pyro::bake::checkFrameFile(dir / f);
             QVERIFY2(e.empty(), e.c_str());
         }
     }
@@ -124,7 +104,7 @@ private Q_SLOTS:
             char want[32];
             std::snprintf(want, sizeof want, "campfire.%04d.vdb", int(i) + 1);
             QVERIFY2(names[i] == want, ("unexpected file " + names[i] + " among " + joined(names)).c_str());
-            const std::string e = wholeFrame(dir / names[i]);
+            const std::string e = pyro::bake::checkFrameFile(dir / names[i]);
             QVERIFY2(e.empty(), e.c_str());
         }
         QVERIFY2(QString::fromLocal8Bit(p.readAllStandardError()).contains("interrupted"), "no message");

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <set>
 #include <system_error>
 
 #include <openvdb/openvdb.h>
@@ -133,6 +134,23 @@ BakeSettings settingsFrom(const nodes::OutputSettings& output) {
     s.halfPrecision = output.halfPrecision;
     s.compress = output.compress;
     return s;
+}
+
+std::string checkFrameFile(const std::filesystem::path& path) {
+    try {
+        initOpenVdb();
+        openvdb::io::File f(path.string());
+        f.open();
+        auto grids = f.getGrids();
+        f.close();
+        std::set<std::string> names;
+        for (const auto& g : *grids) names.insert(g->getName());
+        if (names != std::set<std::string>{"density", "flame", "fuel", "temperature", "vel"})
+            return path.string() + ": not the five grids density, flame, fuel, temperature, vel";
+        return {};
+    } catch (const std::exception& e) {
+        return path.string() + ": " + e.what();
+    }
 }
 
 std::string frameFileName(const std::string& name, int frame) {

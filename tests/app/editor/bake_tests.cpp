@@ -16,8 +16,6 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-#include <openvdb/io/File.h>
-#include <openvdb/openvdb.h>
 
 #include <set>
 
@@ -35,23 +33,6 @@ using testutil::modal;
 namespace {
 
 const QString kPreset = QStringLiteral(PYROGRAPH_SOURCE_DIR "/presets/candle.json");
-
-// Empty when `path` is a whole bake frame: it opens and holds the five documented grids.
-QString wholeFrame(const QString& path) {
-    try {
-        openvdb::io::File f(path.toStdString());
-        f.open();
-        auto grids = f.getGrids();
-        f.close();
-        std::set<std::string> names;
-        for (const auto& g : *grids) names.insert(g->getName());
-        if (names != std::set<std::string>{"density", "flame", "fuel", "temperature", "vel"})
-            return path + ": not the five grids";
-        return {};
-    } catch (const std::exception& e) {
-        return path + ": " + QString::fromStdString(e.what());
-    }
-}
 
 // "1-3, 5" -> {1, 2, 3, 5}
 std::vector<int> parseFrames(const QString& text) {
@@ -93,7 +74,6 @@ class BakeTests : public QObject {
 private Q_SLOTS:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
-        openvdb::initialize();
     }
     void init() {
         MainWindow::Options o;
@@ -132,7 +112,7 @@ private Q_SLOTS:
         for (int f = 1; f <= 3; ++f) expected << QString::fromStdString(bake::frameFileName(name, f));
         QCOMPARE(QDir(out).entryList(QDir::Files | QDir::Hidden, QDir::Name), expected);
         for (const QString& f : expected) {
-            const QString why = wholeFrame(QDir(out).filePath(f));
+            const QString why = QString::fromStdString(bake::checkFrameFile(QDir(out).filePath(f).toStdString()));
             QVERIFY2(why.isEmpty(), qPrintable(why));
         }
     }
@@ -185,7 +165,7 @@ private Q_SLOTS:
         expected.sort();
         QCOMPARE(QDir(out).entryList(QDir::Files | QDir::Hidden, QDir::Name), expected);
         for (const QString& f : expected) {
-            const QString why = wholeFrame(QDir(out).filePath(f));
+            const QString why = QString::fromStdString(bake::checkFrameFile(QDir(out).filePath(f).toStdString()));
             QVERIFY2(why.isEmpty(), qPrintable(why));
         }
         // The frames are the first ones of the range, in order, without gaps.

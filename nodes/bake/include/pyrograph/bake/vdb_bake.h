@@ -72,6 +72,10 @@ struct BakeResult {
 // name becomes "bake".
 std::string frameFileName(const std::string& name, int frame);
 
+// Empty when `path` is a whole bake frame (it opens and holds exactly the five grids listed
+// above); otherwise "<path>: <problem>". Never throws.
+std::string checkFrameFile(const std::filesystem::path& path);
+
 // Simulates `scene` from its initial state (frame 0) to lastFrame and writes frames
 // firstFrame..lastFrame (0 <= firstFrame <= lastFrame) into `dir` (created if missing).
 // Throws BakeError on bad arguments or an I/O failure, pyro::InvalidDescriptionError when
