@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 namespace pyro::reliability {
 
 fs::path sourceDir() { return fs::path(PYROGRAPH_SOURCE_DIR); }
@@ -30,10 +32,13 @@ std::string lower(std::string s) {
 }
 
 // Writes `path` only when it is missing or its size differs, so repeated runs stay cheap.
+// ctest runs several corpus tests at once over the same build directory, so each process
+// writes its own temporary (named by pid) and renames it over the target: rename(2) is
+// atomic, the last writer wins and every writer's content is the same.
 void writeGenerated(const fs::path& path, const std::string& text) {
     std::error_code ec;
     if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == text.size()) return;
-    const fs::path tmp = path.string() + ".part";
+    const fs::path tmp = path.string() + ".part-" + std::to_string(::getpid());
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         out.write(text.data(), std::streamsize(text.size()));
