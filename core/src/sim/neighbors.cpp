@@ -12,6 +12,11 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
     cutoff_ = cutoff;
     order_.clear();
     keys_.clear();
+    cellStart_.clear();
+    sx_.clear();
+    sy_.clear();
+    sz_.clear();
+    dense_ = false;
     if (n == 0 || !(cutoff > 0.0f) || !std::isfinite(cutoff)) return;
     Box box = parallelReduce(
         n, Box{},
@@ -26,25 +31,60 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
     const Vec3 ext = box.extent();
     const float longest = std::max({ext.x, ext.y, ext.z});
     // Cells of half the cutoff, but never more than 2^21 per axis.
-    const float cell = std::max(0.5f * cutoff, longest / float(kMask - 1));
+    cell_ = std::max(0.5f * cutoff, longest / float(kMask - 1));
     origin_ = box.min;
-    inv_ = 1.0f / cell;
-    reach_ = std::max(1, int(std::ceil(cutoff / cell)));
-    pointKey_.resize(n);
+    inv_ = 1.0f / cell_;
+    nx_ = coord(box.max.x, origin_.x) + 1;
+    ny_ = coord(box.max.y, origin_.y) + 1;
+    nz_ = coord(box.max.z, origin_.z) + 1;
+    // A dense table while it costs at most a few entries per point (and stays addressable).
+    const double cells = double(nx_) * double(ny_) * double(nz_);
+    dense_ = cells <= std::max(8.0 * double(n), 65536.0) && cells < 4.0e9;
     order_.resize(n);
+    if (dense_) {
+        // Counting sort by cell: O(n), stable, so each cell keeps its points in index order.
+        pointCell_.resize(n);
+        parallelFor(n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const Vec3 p = points[i];
+                const std::int64_t ci = std::min(coord(p.x, origin_.x), nx_ - 1);
+                const std::int64_t cj = std::min(coord(p.y, origin_.y), ny_ - 1);
+                const std::int64_t ck = std::min(coord(p.z, origin_.z), nz_ - 1);
+                pointCell_[i] = std::uint32_t(ci + nx_ * (cj + ny_ * ck));
+            }
+        });
+        cellStart_.assign(std::size_t(cells) + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) ++cellStart_[pointCell_[i] + 1];
+        for (std::size_t c = 1; c < cellStart_.size(); ++c) cellStart_[c] += cellStart_[c - 1];
+        cursor_.assign(cellStart_.begin(), cellStart_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) order_[cursor_[pointCell_[i]]++] = std::uint32_t(i);
+    } else {
+        pointKey_.resize(n);
+        parallelFor(n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const Vec3 p = points[i];
+                pointKey_[i] = key(coord(p.x, origin_.x), coord(p.y, origin_.y), coord(p.z, origin_.z));
+                order_[i] = std::uint32_t(i);
+            }
+        });
+        // Sort by (key, index): a strict total order, so the result is unique.
+        std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+            return pointKey_[a] < pointKey_[b] || (pointKey_[a] == pointKey_[b] && a < b);
+        });
+        keys_.resize(n);
+        for (std::size_t s = 0; s < n; ++s) keys_[s] = pointKey_[order_[s]];
+    }
+    sx_.resize(n);
+    sy_.resize(n);
+    sz_.resize(n);
     parallelFor(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const Vec3 p = points[i];
-            pointKey_[i] = key(coord(p.x, origin_.x), coord(p.y, origin_.y), coord(p.z, origin_.z));
-            order_[i] = std::uint32_t(i);
+        for (std::size_t s = b; s < e; ++s) {
+            const Vec3 p = points[order_[s]];
+            sx_[s] = p.x;
+            sy_[s] = p.y;
+            sz_[s] = p.z;
         }
     });
-    // Sort by (key, index): a strict total order, so the result is unique.
-    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return pointKey_[a] < pointKey_[b] || (pointKey_[a] == pointKey_[b] && a < b);
-    });
-    keys_.resize(n);
-    for (std::size_t s = 0; s < n; ++s) keys_[s] = pointKey_[order_[s]];
 }
 
 namespace {

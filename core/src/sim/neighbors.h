@@ -1,10 +1,13 @@
 // Uniform-grid cell list over a set of points, for neighbour searches within a cutoff.
 //
-// Points are binned by a counting sort (stable: points keep index order inside a cell), so the
-// order in which neighbours are visited depends only on the positions, never on threads.
+// Points are binned into cubic cells and stored cell by cell ("slots"), with a copy of their
+// coordinates in slot order, so a neighbour search reads contiguous memory. Inside a cell,
+// points keep index order, so the order in which neighbours are visited depends only on the
+// positions, never on threads.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -15,30 +18,36 @@ namespace pyro::sim {
 
 class CellList {
 public:
-    // Bins `points` into cubic cells of cutoff/2. Cells are keyed by their integer coordinates
-    // and only occupied cells exist (points sorted by key), so sparse, spread-out particles cost
-    // no more than dense ones. Afterwards forEachCandidate visits every point within `cutoff`.
+    // Bins `points` into cubic cells of cutoff/2. When the cells of the points' bounding box
+    // are few enough (a few per point), a dense table holds each cell's first slot; otherwise
+    // only occupied cells exist (slots sorted by cell key, found by binary search), so sparse,
+    // spread-out particles cost no more than dense ones. Non-finite points are binned in
+    // clamped cells; callers' distance tests reject them.
     void build(std::span<const Vec3> points, float cutoff);
 
-    // Calls f(index) for every binned point in the cells around p that may lie within the
-    // cutoff (callers test the distance). Each row of cells is one contiguous index range.
+    // Calls row(s0, s1) for every run of slots [s0, s1) that may hold points within `cutoff`
+    // of p (callers test the distance). A run is one row of cells along x, trimmed to the
+    // sphere of radius cutoff around p: rows whose slab is farther than the cutoff are
+    // skipped and each row covers only the cells the sphere's chord crosses.
+    template <class F>
+    void forEachRow(Vec3 p, F&& row) const;
+
+    // Calls f(index) for every candidate point (index into the built span).
     template <class F>
     void forEachCandidate(Vec3 p, F&& f) const {
-        if (order_.empty()) return;
-        const std::int64_t ci = coord(p.x, origin_.x), cj = coord(p.y, origin_.y), ck = coord(p.z, origin_.z);
-        const std::int64_t i0 = std::max<std::int64_t>(ci - reach_, 0), i1 = std::min<std::int64_t>(ci + reach_, kMask);
-        for (std::int64_t k = std::max<std::int64_t>(ck - reach_, 0); k <= std::min<std::int64_t>(ck + reach_, kMask); ++k)
-            for (std::int64_t j = std::max<std::int64_t>(cj - reach_, 0); j <= std::min<std::int64_t>(cj + reach_, kMask);
-                 ++j) {
-                const std::uint64_t lo = key(i0, j, k), hi = key(i1, j, k);
-                // One search for the row's start; the row is the run of keys up to hi.
-                const std::size_t n = keys_.size();
-                for (std::size_t s = std::size_t(std::lower_bound(keys_.begin(), keys_.end(), lo) - keys_.begin());
-                     s < n && keys_[s] <= hi; ++s)
-                    f(order_[s]);
-            }
+        forEachRow(p, [&](std::size_t s0, std::size_t s1) {
+            for (std::size_t s = s0; s < s1; ++s) f(order_[s]);
+        });
     }
+
     float cutoff() const { return cutoff_; }
+    std::size_t size() const { return order_.size(); }
+    // Slot s holds point order()[s] at (x()[s], y()[s], z()[s]).
+    const std::uint32_t* order() const { return order_.data(); }
+    const float* x() const { return sx_.data(); }
+    const float* y() const { return sy_.data(); }
+    const float* z() const { return sz_.data(); }
+    bool dense() const { return dense_; }
 
 private:
     static constexpr std::int64_t kMask = (std::int64_t(1) << 21) - 1;
@@ -51,13 +60,67 @@ private:
         if (u >= float(kMask)) return kMask;
         return std::int64_t(u);
     }
+    // Slots of cells i0..i1 of row (j, k).
+    void rowSlots(std::int64_t i0, std::int64_t i1, std::int64_t j, std::int64_t k, std::size_t& s0,
+                  std::size_t& s1) const {
+        if (dense_) {
+            const std::size_t base = std::size_t(nx_) * (std::size_t(j) + std::size_t(ny_) * std::size_t(k));
+            s0 = cellStart_[base + std::size_t(i0)];
+            s1 = cellStart_[base + std::size_t(i1) + 1];
+            return;
+        }
+        const std::uint64_t lo = key(i0, j, k), hi = key(i1, j, k);
+        s0 = std::size_t(std::lower_bound(keys_.begin(), keys_.end(), lo) - keys_.begin());
+        s1 = s0;
+        while (s1 < keys_.size() && keys_[s1] <= hi) ++s1;
+    }
+
     Vec3 origin_;
-    float inv_ = 1.0f, cutoff_ = 0.0f;
-    int reach_ = 2;
-    std::vector<std::uint64_t> keys_;    // sorted cell keys, one per point
-    std::vector<std::uint32_t> order_;   // point indices in key order (ties: by index)
+    float inv_ = 1.0f, cell_ = 1.0f, cutoff_ = 0.0f;
+    bool dense_ = false;
+    std::int64_t nx_ = 0, ny_ = 0, nz_ = 0;  // cells per axis (dense table)
+    std::vector<std::uint32_t> cellStart_;   // dense: first slot of each cell, plus the end
+    std::vector<std::uint64_t> keys_;        // sparse: cell key of each slot, ascending
+    std::vector<std::uint32_t> order_;       // point index of each slot
+    std::vector<float> sx_, sy_, sz_;        // point coordinates in slot order
     std::vector<std::uint64_t> pointKey_;
+    std::vector<std::uint32_t> pointCell_, cursor_;
 };
+
+template <class F>
+void CellList::forEachRow(Vec3 p, F&& row) const {
+    if (order_.empty() || !isFinite(p)) return;
+    const float cut = cutoff_;
+    const float cut2 = cut * cut;
+    // Conservative slab distances: shrunk by a relative 1e-4 so rounding never drops a row
+    // that holds a point inside the cutoff (extra candidates are tested by the caller).
+    constexpr float kShrink = 0.9999f;
+    const std::int64_t cj = coord(p.y, origin_.y), ck = coord(p.z, origin_.z);
+    const std::int64_t jMax = dense_ ? ny_ - 1 : kMask, kMax = dense_ ? nz_ - 1 : kMask, iMax = dense_ ? nx_ - 1 : kMask;
+    const std::int64_t k0 = coord(p.z - cut, origin_.z), k1 = std::min(coord(p.z + cut, origin_.z), kMax);
+    const std::int64_t j0 = coord(p.y - cut, origin_.y), j1 = std::min(coord(p.y + cut, origin_.y), jMax);
+    auto slabDistance = [&](std::int64_t c, std::int64_t cp, float v, float o) {
+        if (c == cp) return 0.0f;
+        const float lo = o + float(c) * cell_, hi = o + float(c + 1) * cell_;
+        return std::max(0.0f, std::max(lo - v, v - hi)) * kShrink;
+    };
+    for (std::int64_t k = k0; k <= k1; ++k) {
+        const float dz = slabDistance(k, ck, p.z, origin_.z);
+        const float rz2 = cut2 - dz * dz;
+        if (rz2 < 0.0f) continue;
+        for (std::int64_t j = j0; j <= j1; ++j) {
+            const float dy = slabDistance(j, cj, p.y, origin_.y);
+            const float r2 = rz2 - dy * dy;
+            if (r2 < 0.0f) continue;
+            const float half = std::sqrt(r2) * 1.0001f + 1e-6f * cut;
+            const std::int64_t i0 = coord(p.x - half, origin_.x), i1 = std::min(coord(p.x + half, origin_.x), iMax);
+            if (i0 > i1) continue;
+            std::size_t s0, s1;
+            rowSlots(i0, i1, j, k, s0, s1);
+            if (s1 > s0) row(s0, s1);
+        }
+    }
+}
 
 // Particle-strength-exchange kernel: eta_eps(r) = C / eps^3 * exp(-r^2/eps^2), truncated at
 // r = kPseCutoff * eps, with C chosen so the truncated kernel's second moment is exactly 2

@@ -33,6 +33,16 @@ void State::ensureCells() {
         [](float a, float b) { return std::max(a, b); });
     // PSE and SPH pairs use eps_pq = (h_p + h_q)/2 <= hMax and reach kPseCutoff * eps_pq.
     cells.build(vortons.position, kPseCutoff * hMax);
+    const std::size_t slots = cells.size();  // 0 when the cutoff is not usable
+    slotSpacing.resize(slots);
+    slotVolume.resize(slots);
+    const std::uint32_t* order = cells.order();
+    parallelFor(slots, [&](std::size_t b, std::size_t e) {
+        for (std::size_t s = b; s < e; ++s) {
+            slotSpacing[s] = spacing[order[s]];
+            slotVolume[s] = vortons.volume[order[s]];
+        }
+    });
     cellsValid = true;
 }
 

@@ -38,6 +38,7 @@ struct State {
     VelocitySettings solverSettings;
     UniformGrid<Vec3> velocityGrid;       // m/s, without wind
     UniformGrid<Mat3> gradientGrid;       // 1/s
+    PaddedVec3Sampler velocitySampler;    // copy of velocityGrid for the advection loops
     UniformGrid<FluidSample> fluidGrid;   // from the tracer-transfer stage
     bool gradientValid = false;
 
@@ -45,13 +46,17 @@ struct State {
     bool lastSubstep = true;      // the substep running is the frame's last (tracers are sampled then)
     std::uint64_t frame = 0;
     std::uint64_t emitted = 0;    // serial number of the next emitted particle (RNG counter)
-    float maxSpeed = 0.0f;        // m/s, largest fluid speed on the last velocity grid
+    // m/s, fastest particle (vorton or tracer) of the last advection: the speed at which it
+    // moved, so the CFL limit counts how far particles travel, not how fast empty grid points flow.
+    float maxSpeed = 0.0f;
     float gridSpacing = 0.0f;     // m, spacing of the last velocity grid
 
     // Neighbour search over vortons, rebuilt lazily when positions changed.
     CellList cells;
     bool cellsValid = false;
     std::vector<float> spacing;   // m, V^(1/3) per vorton, filled with the cell list
+    // Spacing and volume in the cell list's slot order (m, m^3), for contiguous neighbour loops.
+    std::vector<float> slotSpacing, slotVolume;
     // PSE neighbour weights in compressed rows: for vorton p, entries pseStart[p]..pseStart[p+1]
     // hold q and V_q C exp(-r^2/eps^2) / eps^5 (1/m^2); valid while positions are unchanged.
     std::vector<std::uint32_t> pseStart, pseIndex;
@@ -95,15 +100,22 @@ void State::forEachPseNeighbour(std::size_t p, F&& f) const {
     const float hp = spacing[p];
     const float C = pseNormalisation();
     const float cut2 = kPseCutoff * kPseCutoff;
-    const std::vector<Vec3>& x = vortons.position;
-    const std::vector<float>& vol = vortons.volume;
-    cells.forEachCandidate(xp, [&](std::uint32_t q) {
-        if (q == p) return;
-        const float r2 = lengthSquared(x[q] - xp);
-        const float eps = 0.5f * (hp + spacing[q]);
-        const float e2 = eps * eps;
-        if (r2 >= cut2 * e2) return;
-        f(q, vol[q] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+    const std::uint32_t* order = cells.order();
+    const float* X = cells.x();
+    const float* Y = cells.y();
+    const float* Z = cells.z();
+    const float* H = slotSpacing.data();
+    const float* V = slotVolume.data();
+    cells.forEachRow(xp, [&](std::size_t s0, std::size_t s1) {
+        for (std::size_t s = s0; s < s1; ++s) {
+            const float dx = X[s] - xp.x, dy = Y[s] - xp.y, dz = Z[s] - xp.z;
+            const float r2 = dx * dx + dy * dy + dz * dz;
+            const float eps = 0.5f * (hp + H[s]);
+            const float e2 = eps * eps;
+            // Also rejects non-finite neighbours (r2 NaN).
+            if (!(r2 < cut2 * e2) || order[s] == p) continue;
+            f(order[s], V[s] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+        }
     });
 }
 

@@ -7,8 +7,12 @@
 // effective diffusivity is off by a resolution-dependent factor.
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
+#include "sim/neighbors.h"  // core-internal: the neighbour search PSE and SPH sums stand on
 #include "sim_test_util.h"
 
 using namespace pyro;
@@ -110,6 +114,46 @@ private Q_SLOTS:
             QVERIFY(std::fabs(D[i] - kappa) <= 0.02 * kappa);
         }
         QVERIFY(std::fabs(D[0] - D[1]) <= 0.02 * kappa);
+    }
+
+    // The PSE and SPH sums are only as right as the neighbour search under them: every point
+    // within the cutoff must be a candidate, exactly once, for a compact cloud (dense cell
+    // table) and for a few far-flung points (sparse table), non-finite points included.
+    void theCellListReportsEveryPointWithinTheCutoffOnce_data() {
+        QTest::addColumn<bool>("spread");
+        QTest::newRow("compact cloud (dense table)") << false;
+        QTest::newRow("far-flung points (sparse table)") << true;
+    }
+    void theCellListReportsEveryPointWithinTheCutoffOnce() {
+        QFETCH(bool, spread);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+        std::vector<Vec3> pts(3000);
+        for (auto& p : pts) p = Vec3{u(rng), u(rng), 0.5f * u(rng)};
+        if (spread)
+            for (std::size_t i = 0; i < pts.size(); i += 50) pts[i] = pts[i] * 1000.0f;
+        pts[7] = Vec3{std::nanf(""), 0.0f, 0.0f};
+        pts[8] = Vec3{0.0f, INFINITY, 0.0f};
+        const float cutoff = 0.13f;
+        sim::CellList cells;
+        cells.build(pts, cutoff);
+        QCOMPARE(cells.dense(), !spread);
+        std::vector<int> seen(pts.size());
+        std::size_t checked = 0;
+        for (std::size_t p = 0; p < pts.size(); p += 3) {
+            if (!isFinite(pts[p])) continue;
+            std::fill(seen.begin(), seen.end(), 0);
+            cells.forEachCandidate(pts[p], [&](std::uint32_t q) { ++seen[q]; });
+            for (std::size_t q = 0; q < pts.size(); ++q) {
+                QVERIFY2(seen[q] <= 1, "a point was reported twice");
+                if (isFinite(pts[q]) && length(pts[q] - pts[p]) < cutoff) {
+                    QVERIFY2(seen[q] == 1, "a point within the cutoff was missed");
+                    ++checked;
+                }
+            }
+        }
+        qInfo("%zu pairs within the cutoff found", checked);
+        QVERIFY(checked > pts.size());
     }
 };
 

@@ -9,3 +9,5 @@ pyrograph_add_test(NAME sim_results_at_1_and_2_threads_are_bitwise_identical SOU
                    LIBS pyrograph::core LABELS threads)
 pyrograph_add_test(NAME sim_invalid_descriptions_are_refused_naming_the_field SOURCES ${_sim}/test_validation.cpp
                    LIBS pyrograph::core)
+# The PSE test also checks the core-internal neighbour search it stands on.
+target_include_directories(sim_pse_diffuses_at_the_parameter_rate PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

@@ -152,4 +152,73 @@ private:
     std::size_t sy_, sz_;
 };
 
+// Trilinear sampling of a Vec3 grid from a copy padded to four floats per point, for the
+// per-particle loops (advection): each corner is one aligned 16-byte load and each
+// interpolation one 4-wide operation (GCC vector extensions: SSE on any x86-64). Same cell
+// search and clamping as GridSampler; results agree with it to rounding. Loops take a View
+// (a pointer and the constants, copied into registers) so stores to particle arrays cannot
+// make the compiler reload the constants.
+class PaddedVec3Sampler {
+public:
+    typedef float Lane4 __attribute__((vector_size(16)));
+
+    struct View {
+        const Lane4* d = nullptr;
+        Vec3 o, inv, max;
+        int ci[3] = {0, 0, 0};
+        std::size_t sy = 0, sz = 0;
+
+        Vec3 operator()(Vec3 p) const {
+            float tx, ty, tz;
+            const int i = axis(p.x, o.x, inv.x, max.x, ci[0], tx);
+            const int j = axis(p.y, o.y, inv.y, max.y, ci[1], ty);
+            const int k = axis(p.z, o.z, inv.z, max.z, ci[2], tz);
+            const Lane4* c = d + std::size_t(k) * sz + std::size_t(j) * sy + std::size_t(i);
+            const Lane4 c00 = c[0] + (c[1] - c[0]) * tx;
+            const Lane4 c10 = c[sy] + (c[sy + 1] - c[sy]) * tx;
+            const Lane4 c01 = c[sz] + (c[sz + 1] - c[sz]) * tx;
+            const Lane4 c11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * tx;
+            const Lane4 c0 = c00 + (c10 - c00) * ty;
+            const Lane4 c1 = c01 + (c11 - c01) * ty;
+            const Lane4 r = c0 + (c1 - c0) * tz;
+            return {r[0], r[1], r[2]};
+        }
+    };
+
+    PaddedVec3Sampler() = default;
+    explicit PaddedVec3Sampler(const UniformGrid<Vec3>& g) { assign(g); }
+    // Copies the grid (reusing the buffer) and takes its constants.
+    void assign(const UniformGrid<Vec3>& g) {
+        const GridShape& sh = g.shape();
+        data_.resize(g.values().size());
+        const Vec3* src = g.data();
+        for (std::size_t i = 0; i < data_.size(); ++i) data_[i] = Lane4{src[i].x, src[i].y, src[i].z, 0.0f};
+        view_.d = data_.data();
+        view_.o = sh.origin;
+        view_.inv = {1.0f / sh.spacing.x, 1.0f / sh.spacing.y, 1.0f / sh.spacing.z};
+        view_.max = {float(sh.nx - 1), float(sh.ny - 1), float(sh.nz - 1)};
+        view_.ci[0] = sh.nx - 2;
+        view_.ci[1] = sh.ny - 2;
+        view_.ci[2] = sh.nz - 2;
+        view_.sy = std::size_t(sh.nx);
+        view_.sz = std::size_t(sh.nx) * std::size_t(sh.ny);
+    }
+    bool empty() const { return data_.empty(); }
+    View view() const { return view_; }
+    Vec3 operator()(Vec3 p) const { return view_(p); }
+
+private:
+    static int axis(float v, float o, float inv, float maxU, int maxCell, float& t) {
+        float u = (v - o) * inv;
+        u = u >= 0.0f ? u : 0.0f;  // also catches NaN
+        u = u <= maxU ? u : maxU;
+        int c = int(u);
+        c = c < maxCell ? c : maxCell;
+        t = u - float(c);
+        return c;
+    }
+    std::vector<Lane4> data_;  // std::allocator honours the 16-byte alignment (C++17)
+    View view_;
+};
+
 }  // namespace pyro
