@@ -45,7 +45,7 @@ void buoyancyStage(State& s, float dt) {
                 }
                 dOmega[p] = cross(grad * toGradient, gain);
             }
-        });
+        }, kVortonGrain);
     } else {
         // Buoyancy is the only neighbour sum of this substep: one pass over the neighbours, the
         // same weights in the same order as the rows would hold, nothing stored.
@@ -57,7 +57,7 @@ void buoyancyStage(State& s, float dt) {
                 s.forEachPseNeighbour(p, [&](std::uint32_t q, float w) { grad += (v.position[q] - xp) * (dev[q] * w); });
                 dOmega[p] = cross(grad * toGradient, gain);
             }
-        }, 256);
+        }, kVortonGrain);
     }
     parallelFor(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t p = b; p < e; ++p) {

@@ -59,7 +59,7 @@ void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float di
                 for (std::uint32_t k = start[p]; k < start[p + 1]; ++k) acc += (field[index[k]] - fp) * weight[k];
                 delta[p] = acc * (D * h);
             }
-        });
+        }, kVortonGrain);
         parallelFor(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t p = b; p < e; ++p) field[p] += delta[p];
         });

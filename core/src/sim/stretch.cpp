@@ -169,7 +169,7 @@ void stretchStage(State& s, float dt) {
             }
             return count;
         },
-        [](std::size_t a, std::size_t b) { return a + b; });
+        [](std::size_t a, std::size_t b) { return a + b; }, kVortonGrain);
     if (limited > 0) s.warn("stretch: vorticity growth limited (under-resolved strain)");
 }
 

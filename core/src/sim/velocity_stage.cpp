@@ -27,20 +27,21 @@ void velocityStage(State& s, float /*dt*/) {
     s.gridSpacing = shape.spacing.x;
     const Vec3 wind = s.windAt(s.time);
     const std::vector<Vec3>& g = s.velocityGrid.values();
-    float gridMax = parallelReduce(
-        g.size(), 0.0f,
+    // The CFL speed is taken from the particles as they move (advect stage); here the grid is
+    // only checked for non-finite values (NaN or Inf anywhere makes the sum non-finite).
+    const int finite = parallelReduce(
+        g.size(), 1,
         [&](std::size_t b, std::size_t e) {
-            float m = 0.0f;
-            for (std::size_t i = b; i < e; ++i) m = std::max(m, lengthSquared(g[i] + wind));
-            return m;
+            float sum = 0.0f;
+            for (std::size_t i = b; i < e; ++i) sum += 0.0f * (g[i].x + g[i].y + g[i].z);
+            return sum == 0.0f ? 1 : 0;
         },
-        [](float a, float b) { return std::max(a, b); }, 4096);
-    s.maxSpeed = std::isfinite(gridMax) ? std::sqrt(gridMax) : 0.0f;
-    if (!std::isfinite(gridMax)) s.warn("velocity: non-finite velocity on the grid");
+        [](int a, int b) { return a & b; }, 4096);
+    if (!finite) s.warn("velocity: non-finite velocity on the grid");
     const UniformGrid<Vec3>& grid = s.velocityGrid;
     parallelFor(v.size(), [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) v.velocity[i] = grid.sample(v.position[i]) + wind;
-    });
+    }, kVortonGrain);
 }
 
 }  // namespace pyro::sim
