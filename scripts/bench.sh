@@ -12,6 +12,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${BUILD:-$ROOT/build-release}"
 FRAMES="${FRAMES:-100}"
+THREAD_REPEATS="${THREAD_REPEATS:-3}"
 THREADS="${THREADS:-2}"
 OUT=""
 while [[ $# -gt 0 ]]; do
@@ -127,12 +128,21 @@ echo
 # ---- threads ----
 echo "## Threads (campfire counts: 4096 vortons, 262144 tracers)"
 echo
-echo "| threads | ms per step | speed-up |"
-echo "|---:|---:|---:|"
-one=$(bench "$CAMPFIRE" 4096 262144 1 | jq .ms_per_step)
-two=$(bench "$CAMPFIRE" 4096 262144 2 | jq .ms_per_step)
-echo "| 1 | $(f2 "$one") | 1.00 |"
-echo "| 2 | $(f2 "$two") | $(f2 "$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')") |"
+echo "The VM's timings drift by 10-30% between runs (other guests share the host), so 1 and 2"
+echo "threads are run alternately, $THREAD_REPEATS times each, and the best of each is compared."
+echo
+echo "| threads | best ms per step | all runs | speed-up |"
+echo "|---:|---:|---|---:|"
+one=""; two=""; ones=""; twos=""
+for r in $(seq "$THREAD_REPEATS"); do
+  a=$(bench "$CAMPFIRE" 4096 262144 1 | jq .ms_per_step)
+  b=$(bench "$CAMPFIRE" 4096 262144 2 | jq .ms_per_step)
+  ones="$ones $(f2 "$a")"; twos="$twos $(f2 "$b")"
+  one=$(awk -v a="$a" -v m="$one" 'BEGIN{print (m == "" || a < m) ? a : m}')
+  two=$(awk -v a="$b" -v m="$two" 'BEGIN{print (m == "" || a < m) ? a : m}')
+done
+echo "| 1 | $(f2 "$one") |$ones | 1.00 |"
+echo "| 2 | $(f2 "$two") |$twos | $(f2 "$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')") |"
 echo
 
 # ---- velocity solvers ----
