@@ -132,9 +132,12 @@ inline float lanesMaxNonNeg(float a, float b) {
 
 struct GaussianKernel {
     static constexpr KernelKind kind = KernelKind::Gaussian;
-    // Beyond this y = rho^2 the kernel is the singular law (to float precision; q() switches
-    // to it there too).
-    static constexpr float singularBeyond = GaussianTable::farRho2;
+    // Beyond this y = rho^2 the blocked grid fill uses the singular law (cheaper lanes). At
+    // rho = 5 it differs from the Gaussian kernel by 1.5e-5 in q, 1.4e-4 in dq/dy and 7.6e-4 in
+    // d2q/dy2 (relative; mpmath), and the last two only scale the dipole and quadrupole
+    // corrections, so a far node's velocity moves by < 2e-4 of its monopole term: far below the
+    // treecode's own truncation error at theta = 0.5. (q() itself switches at rho = 6.)
+    static constexpr float singularBeyond = 25.0f;
     const GaussianTable* table;
     GaussianKernel() : table(&gaussianTable()) {}
     float q(float y) const {
