@@ -1,5 +1,21 @@
-// Every shipped preset loads, compiles and runs 300 frames with finite values.
+// Every shipped preset loads, compiles and runs 300 frames with finite values, and its
+// statistics after 300 frames match the golden ones in tests/data/preset-statistics/.
+//
+// Golden statistics. The counts, the fuel, flame and smoke volumes, the heat and the hottest
+// temperature after 300 frames are compared with values written by this test
+// (PYROGRAPH_WRITE_PRESET_STATISTICS=1) from a RelWithDebInfo build, at the test caps of
+// presets_list.h (256 vortons, 4096 tracers; other caps skip the comparison). The flow is chaotic:
+// rounding differences (an x86-64-v3 build against the generic one, measured 2026-12-14) move
+// the plume's centroid by up to 45%, so positions are not compared; the quantities below moved
+// by at most 0 (counts), 3.4% (the little fuel left, seed-ball), 0.2% (flame, smoke, heat) and
+// 0.8% (hottest temperature, candle). The tolerances are 3-10 times those, so the test catches
+// a change of emission, combustion, lifetimes or heat release, not the rounding of a new
+// compiler.
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "helpers.h"
 #include "presets_list.h"
@@ -31,6 +47,40 @@ std::string checkState(const pyro::Simulation& sim) {
     for (const pyro::BodyState& b : sim.bodies())
         if (!finite(b.position) || !finite(b.velocity) || !std::isfinite(b.temperature)) return "a body is not finite";
     return {};
+}
+
+std::filesystem::path goldenPath(const std::string& name) {
+    return std::filesystem::path(PYROGRAPH_SOURCE_DIR) / "tests" / "data" / "preset-statistics" / (name + ".json");
+}
+
+nlohmann::json statisticsOf(const pyro::Diagnostics& d) {
+    return {{"frames", 300},           {"vortons", d.vortons},         {"tracers", d.tracers},
+            {"fuel_m3", d.totalFuel},  {"flame_m3", d.totalFlame},     {"smoke_m3", d.totalSmoke},
+            {"heat_J", d.totalHeat},   {"max_temperature_K", d.maxTemperature}};
+}
+
+// Empty when `got` matches `want` within the tolerances above, else what differs.
+std::string compareStatistics(const nlohmann::json& want, const nlohmann::json& got) {
+    struct Tol {
+        const char* key;
+        double relative, absolute;
+    };
+    const Tol tolerances[] = {{"vortons", 0.002, 1.0},     {"tracers", 0.002, 1.0},  {"fuel_m3", 0.10, 1e-4},
+                              {"flame_m3", 0.01, 1e-4},    {"smoke_m3", 0.01, 1e-4}, {"heat_J", 0.02, 1.0},
+                              {"max_temperature_K", 0.03, 1.0}};
+    std::string out;
+    for (const Tol& t : tolerances) {
+        if (!want.contains(t.key)) {
+            out += std::string(" golden file lacks ") + t.key + ";";
+            continue;
+        }
+        const double w = want.at(t.key).get<double>(), g = got.at(t.key).get<double>();
+        const double allowed = std::max(t.absolute, t.relative * std::fabs(w));
+        if (!(std::fabs(g - w) <= allowed))
+            out += " " + std::string(t.key) + " " + std::to_string(g) + " vs golden " + std::to_string(w) +
+                   " (allowed +-" + std::to_string(allowed) + ");";
+    }
+    return out;
 }
 
 }  // namespace
@@ -70,6 +120,22 @@ private Q_SLOTS:
         qInfo("%s: %zu vortons, %zu tracers, max T %.0f K, fuel %.4g flame %.4g smoke %.4g m^3",
               qPrintable(name), d.vortons, d.tracers, double(d.maxTemperature), d.totalFuel, d.totalFlame,
               d.totalSmoke);
+
+        if (slowBuild() || std::getenv("PYROGRAPH_SLOW_TESTS"))
+            QSKIP("other caps than the golden statistics' (256 vortons, 4096 tracers)");
+        const std::filesystem::path golden = goldenPath(name.toStdString());
+        const nlohmann::json got = statisticsOf(d);
+        if (std::getenv("PYROGRAPH_WRITE_PRESET_STATISTICS")) {
+            std::filesystem::create_directories(golden.parent_path());
+            std::ofstream(golden) << got.dump(2) << "\n";
+            qInfo("wrote %s", golden.string().c_str());
+            return;
+        }
+        std::ifstream in(golden);
+        QVERIFY2(in.good(), ("missing golden statistics " + golden.string()).c_str());
+        const nlohmann::json want = nlohmann::json::parse(in);
+        const std::string diff = compareStatistics(want, got);
+        QVERIFY2(diff.empty(), (name.toStdString() + " after 300 frames:" + diff).c_str());
     }
 };
 
