@@ -114,14 +114,15 @@ echo
 # ---- tracer passes against the bandwidth bound ----
 echo "## Tracer passes against the memory-bandwidth bound"
 echo
-echo "Bound: every tracer field read and written once per step at the triad bandwidth measured in the"
-echo "same run (bytes per tracer = the size of all tracer fields)."
+echo "Two bounds at the triad bandwidth measured in the same run. \"Fields\": every tracer field"
+echo "read and written once per step (2 x the size of all fields). \"Moved\": the bytes the passes"
+echo "move, 44 per tracer per substep (advection) plus 32 per frame (transfer)."
 echo
-echo "| scene | tracers | bytes per tracer | advect + transfer ms | bound ms | ratio | triad GB/s |"
-echo "|---|---:|---:|---:|---:|---:|---:|"
+echo "| scene | tracers | bytes per tracer | bytes moved per step | advect + transfer ms | fields bound ms | ratio | moved bound ms | ratio | triad GB/s |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for name in small large campfire; do
   j="${RESULT[$name]}"
-  echo "| $name | $(jq '.tracers|round' <<<"$j") | $(jq .bytes_per_tracer <<<"$j") | $(f3 "$(jq .tracer_pass_ms <<<"$j")") | $(f3 "$(jq .tracer_bound_ms <<<"$j")") | $(f2 "$(jq .tracer_pass_vs_bound <<<"$j")") | $(f2 "$(jq .bandwidth.triad_gb_per_s <<<"$j")") |"
+  echo "| $name | $(jq '.tracers|round' <<<"$j") | $(jq .bytes_per_tracer <<<"$j") | $(f2 "$(jq .tracer_bytes_moved_per_step <<<"$j")") | $(f3 "$(jq .tracer_pass_ms <<<"$j")") | $(f3 "$(jq .tracer_bound_ms <<<"$j")") | $(f2 "$(jq .tracer_pass_vs_bound <<<"$j")") | $(f3 "$(jq .tracer_moved_bound_ms <<<"$j")") | $(f2 "$(jq .tracer_pass_vs_moved_bound <<<"$j")") | $(f2 "$(jq .bandwidth.triad_gb_per_s <<<"$j")") |"
 done
 echo
 

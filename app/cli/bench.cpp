@@ -237,8 +237,8 @@ int runBench(int argc, char** argv) {
         "Then --warmup frames run untimed and N frames are timed.\n"
         "--json prints {\"ms_per_step\":..,\"vortons\":..,\"tracers\":..,\"threads\":..,\"stages\":{..},..}.\n"
         "With FILE, --bandwidth also measures the triad in the same run and reports the tracer\n"
-        "passes (advect + tracer_transfer) against the bound of reading and writing every tracer\n"
-        "field once per step.\n"
+        "passes (advect + tracer_transfer) against two bounds: reading and writing every tracer\n"
+        "field once per step, and the bytes the passes move (44 per tracer and substep, 32 per frame).\n"
         "--velocity times direct summation, the treecode and the Poisson solver on V vortons\n"
         "(default 16384) in a ball, with the relative L2 error of each against direct summation.",
         {{"--frames", "N", "timed steps (default 100)"},
@@ -420,6 +420,15 @@ int runBench(int argc, char** argv) {
         j["bandwidth"] = bandwidthJson(*bw);
         j["tracer_bound_ms"] = boundMs;
         j["tracer_pass_vs_bound"] = boundMs > 0 ? tracerPassMs / boundMs : 0.0;
+        // Bound from the bytes the two passes actually move per tracer and step: advection reads
+        // position and age and writes position, velocity and age every substep (16 + 28 bytes);
+        // the transfer reads the position and writes the five sampled scalars once per frame
+        // (12 + 20 bytes).
+        const double moved = 44.0 * (subSum / nF) + 32.0;
+        const double movedMs = tSum / nF * moved / (bw->gbPerS * 1e9) * 1e3;
+        j["tracer_bytes_moved_per_step"] = moved;
+        j["tracer_moved_bound_ms"] = movedMs;
+        j["tracer_pass_vs_moved_bound"] = movedMs > 0 ? tracerPassMs / movedMs : 0.0;
     }
     if (asJson) {
         std::cout << j.dump(1) << "\n";
