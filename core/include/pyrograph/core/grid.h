@@ -107,32 +107,35 @@ private:
     std::vector<T> data_;
 };
 
-// Trilinear sampling of one grid with its constants (inverse spacing, strides, clamp limits)
-// computed once, for loops over many points. Same clamping as UniformGrid::sample; the cell
-// coordinate is found by multiplying with the inverse spacing, so results may differ from
-// sample() in the last bit.
-template <class T>
-class GridSampler {
-public:
-    explicit GridSampler(const UniformGrid<T>& g)
-        : d_(g.data()), o_(g.shape().origin),
-          inv_{1.0f / g.shape().spacing.x, 1.0f / g.shape().spacing.y, 1.0f / g.shape().spacing.z},
-          max_{float(g.shape().nx - 1), float(g.shape().ny - 1), float(g.shape().nz - 1)},
-          ci_{g.shape().nx - 2, g.shape().ny - 2, g.shape().nz - 2},
-          sy_(std::size_t(g.shape().nx)), sz_(std::size_t(g.shape().nx) * std::size_t(g.shape().ny)) {}
+// The cell search and trilinear weights of the per-point samplers below, with the grid's
+// constants (inverse spacing, strides, clamp limits) computed once. Same clamping as
+// UniformGrid::sample; the cell coordinate is found by multiplying with the inverse spacing,
+// so results may differ from sample() in the last bit.
+struct GridCells {
+    Vec3 o, inv, max;
+    int ci[3] = {0, 0, 0};
+    std::size_t sy = 0, sz = 0;
 
-    T operator()(Vec3 p) const {
+    GridCells() = default;
+    explicit GridCells(const GridShape& s)
+        : o(s.origin), inv{1.0f / s.spacing.x, 1.0f / s.spacing.y, 1.0f / s.spacing.z},
+          max{float(s.nx - 1), float(s.ny - 1), float(s.nz - 1)}, ci{s.nx - 2, s.ny - 2, s.nz - 2},
+          sy(std::size_t(s.nx)), sz(std::size_t(s.nx) * std::size_t(s.ny)) {}
+
+    // Trilinear interpolation of the point values d (any type with + - and * float).
+    template <class E>
+    E interpolate(const E* d, Vec3 p) const {
         float tx, ty, tz;
-        const int i = axis(p.x, o_.x, inv_.x, max_.x, ci_[0], tx);
-        const int j = axis(p.y, o_.y, inv_.y, max_.y, ci_[1], ty);
-        const int k = axis(p.z, o_.z, inv_.z, max_.z, ci_[2], tz);
-        const T* d = d_ + std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i);
-        const T c00 = d[0] + (d[1] - d[0]) * tx;
-        const T c10 = d[sy_] + (d[sy_ + 1] - d[sy_]) * tx;
-        const T c01 = d[sz_] + (d[sz_ + 1] - d[sz_]) * tx;
-        const T c11 = d[sz_ + sy_] + (d[sz_ + sy_ + 1] - d[sz_ + sy_]) * tx;
-        const T c0 = c00 + (c10 - c00) * ty;
-        const T c1 = c01 + (c11 - c01) * ty;
+        const int i = axis(p.x, o.x, inv.x, max.x, ci[0], tx);
+        const int j = axis(p.y, o.y, inv.y, max.y, ci[1], ty);
+        const int k = axis(p.z, o.z, inv.z, max.z, ci[2], tz);
+        const E* c = d + std::size_t(k) * sz + std::size_t(j) * sy + std::size_t(i);
+        const E c00 = c[0] + (c[1] - c[0]) * tx;
+        const E c10 = c[sy] + (c[sy + 1] - c[sy]) * tx;
+        const E c01 = c[sz] + (c[sz + 1] - c[sz]) * tx;
+        const E c11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * tx;
+        const E c0 = c00 + (c10 - c00) * ty;
+        const E c1 = c01 + (c11 - c01) * ty;
         return c0 + (c1 - c0) * tz;
     }
 
@@ -146,41 +149,36 @@ private:
         t = u - float(c);
         return c;
     }
+};
+
+// Trilinear sampling of one grid, for loops over many points.
+template <class T>
+class GridSampler {
+public:
+    explicit GridSampler(const UniformGrid<T>& g) : d_(g.data()), cells_(g.shape()) {}
+    T operator()(Vec3 p) const { return cells_.interpolate(d_, p); }
+
+private:
     const T* d_;
-    Vec3 o_, inv_, max_;
-    int ci_[3];
-    std::size_t sy_, sz_;
+    GridCells cells_;
 };
 
 // Trilinear sampling of a Vec3 grid from a copy padded to four floats per point, for the
 // per-particle loops (advection): each corner is one aligned 16-byte load and each
-// interpolation one 4-wide operation (GCC vector extensions: SSE on any x86-64). Same cell
-// search and clamping as GridSampler; results agree with it to rounding. Loops take a View
-// (a pointer and the constants, copied into registers) so stores to particle arrays cannot
-// make the compiler reload the constants.
+// interpolation one 4-wide operation (GCC vector extensions: SSE on any x86-64). Same cells
+// as GridSampler; results agree with it to rounding. Loops take a View (a pointer and the
+// constants, copied into registers) so stores to particle arrays cannot make the compiler
+// reload the constants.
 class PaddedVec3Sampler {
 public:
     typedef float Lane4 __attribute__((vector_size(16)));
 
     struct View {
         const Lane4* d = nullptr;
-        Vec3 o, inv, max;
-        int ci[3] = {0, 0, 0};
-        std::size_t sy = 0, sz = 0;
+        GridCells cells;
 
         Vec3 operator()(Vec3 p) const {
-            float tx, ty, tz;
-            const int i = axis(p.x, o.x, inv.x, max.x, ci[0], tx);
-            const int j = axis(p.y, o.y, inv.y, max.y, ci[1], ty);
-            const int k = axis(p.z, o.z, inv.z, max.z, ci[2], tz);
-            const Lane4* c = d + std::size_t(k) * sz + std::size_t(j) * sy + std::size_t(i);
-            const Lane4 c00 = c[0] + (c[1] - c[0]) * tx;
-            const Lane4 c10 = c[sy] + (c[sy + 1] - c[sy]) * tx;
-            const Lane4 c01 = c[sz] + (c[sz + 1] - c[sz]) * tx;
-            const Lane4 c11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * tx;
-            const Lane4 c0 = c00 + (c10 - c00) * ty;
-            const Lane4 c1 = c01 + (c11 - c01) * ty;
-            const Lane4 r = c0 + (c1 - c0) * tz;
+            const Lane4 r = cells.interpolate(d, p);
             return {r[0], r[1], r[2]};
         }
     };
@@ -189,34 +187,17 @@ public:
     explicit PaddedVec3Sampler(const UniformGrid<Vec3>& g) { assign(g); }
     // Copies the grid (reusing the buffer) and takes its constants.
     void assign(const UniformGrid<Vec3>& g) {
-        const GridShape& sh = g.shape();
         data_.resize(g.values().size());
         const Vec3* src = g.data();
         for (std::size_t i = 0; i < data_.size(); ++i) data_[i] = Lane4{src[i].x, src[i].y, src[i].z, 0.0f};
         view_.d = data_.data();
-        view_.o = sh.origin;
-        view_.inv = {1.0f / sh.spacing.x, 1.0f / sh.spacing.y, 1.0f / sh.spacing.z};
-        view_.max = {float(sh.nx - 1), float(sh.ny - 1), float(sh.nz - 1)};
-        view_.ci[0] = sh.nx - 2;
-        view_.ci[1] = sh.ny - 2;
-        view_.ci[2] = sh.nz - 2;
-        view_.sy = std::size_t(sh.nx);
-        view_.sz = std::size_t(sh.nx) * std::size_t(sh.ny);
+        view_.cells = GridCells(g.shape());
     }
     bool empty() const { return data_.empty(); }
     View view() const { return view_; }
     Vec3 operator()(Vec3 p) const { return view_(p); }
 
 private:
-    static int axis(float v, float o, float inv, float maxU, int maxCell, float& t) {
-        float u = (v - o) * inv;
-        u = u >= 0.0f ? u : 0.0f;  // also catches NaN
-        u = u <= maxU ? u : maxU;
-        int c = int(u);
-        c = c < maxCell ? c : maxCell;
-        t = u - float(c);
-        return c;
-    }
     std::vector<Lane4> data_;  // std::allocator honours the 16-byte alignment (C++17)
     View view_;
 };
