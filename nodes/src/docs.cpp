@@ -5,6 +5,7 @@
 
 #include "number_format.h"
 #include "pyrograph/nodes/declaration.h"
+#include "pyrograph/nodes/preset.h"
 
 namespace pyro::nodes {
 
@@ -223,7 +224,7 @@ std::string presetSchemaJson() {
     root["additionalProperties"] = false;
     root["properties"] = ojson::object(
         {{"format", {{"const", "pyrograph-preset"}}},
-         {"version", {{"const", 2}, {"description", "version 1 is also read and migrated"}}},
+         {"version", {{"const", kPresetVersion}, {"description", "versions 1 and 2 are also read and migrated"}}},
          {"name", {{"type", "string"}}},
          {"description", {{"type", "string"}}},
          {"nodes", {{"type", "array"}, {"items", {{"$ref", "#/$defs/node"}}}}},

@@ -219,7 +219,11 @@ private Q_SLOTS:
         QCOMPARE(v.seed, std::uint64_t(42));
         for (StageId id : {StageId::Velocity, StageId::Stretch, StageId::Advect, StageId::TracerTransfer, StageId::Kill})
             QVERIFY2(hasStage(s, id), pyro::stageName(id));
-        QVERIFY(!hasStage(s, StageId::Diffuse));  // viscosity 0: no diffusion stage
+        // The subgrid model is on by default, and it diffuses vorticity.
+        QCOMPARE(v.subgridConstant, 0.3f);
+        QVERIFY(hasStage(s, StageId::Diffuse));
+        g.setParam("solver1", "subgrid_constant", 0.0);
+        QVERIFY(!hasStage(compileOk(g), StageId::Diffuse));  // viscosity 0 and no subgrid model: no diffusion
         g.setParam("solver1", "viscosity", 0.001);
         g.setParam("solver1", "vortex_stretching", false);
         CompiledScene t = compileOk(g);

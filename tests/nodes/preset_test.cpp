@@ -127,9 +127,11 @@ private Q_SLOTS:
         QVERIFY(g.findNode("glow")->getColor("color") == (Color{1.0f, 0.45f, 0.1f}));
         QCOMPARE(g.connections().size(), std::size_t(6));
         QVERIFY(g.connections()[0] == (Connection{"logs", "source", "hub", "in"}));
-        // The migrated graph saves as version 2 and compiles.
+        // Version 1 had no subgrid model: the migrated solver runs without one.
+        QCOMPARE(g.findNode("sim")->getFloat("subgrid_constant"), 0.0);
+        // The migrated graph saves as the current version and compiles.
         const std::string text = graphToString(g);
-        QVERIFY(text.find("\"version\": 2") != std::string::npos);
+        QVERIFY(text.find("\"version\": 3") != std::string::npos);
         QVERIFY(graphFromString(text) == g);
         CompileResult r = compile(g);
         QVERIFY2(r.scene.has_value(), issuesText(r.issues).c_str());
@@ -137,12 +139,28 @@ private Q_SLOTS:
         QVERIFY(r.scene->simulation.bodies.empty());  // the rock was bypassed
     }
 
+    void aVersion2SolverKeepsRunningWithoutTheSubgridModel() {
+        // A version 2 file has no subgrid_constant: it meant "no subgrid model", so migration
+        // writes 0 and the old preset keeps its look; a solver node made now gets the default.
+        std::string text = minimalText();
+        text.replace(text.find("\"version\": 3"), 12, "\"version\": 2");
+        const std::size_t key = text.find("\"subgrid_constant\"");
+        QVERIFY(key != std::string::npos);
+        text.erase(key, text.find('\n', key) + 1 - key);
+        const Graph g = graphFromString(text);
+        QCOMPARE(g.findNode("solver1") ? g.findNode("solver1")->getFloat("subgrid_constant") : -1.0, 0.0);
+        QCOMPARE(minimalGraph().findNode("solver1")->getFloat("subgrid_constant"), 0.3);
+        const CompileResult r = compile(g);
+        QVERIFY2(r.scene.has_value(), issuesText(r.issues).c_str());
+        QCOMPARE(r.scene->simulation.solver.subgridConstant, 0.0f);
+    }
+
     void aFutureVersionIsRefused() {
         std::string text = minimalText();
-        text.replace(text.find("\"version\": 2"), 12, "\"version\": 3");
-        expectError(text, "/version", "version 3 is from the future");
+        text.replace(text.find("\"version\": 3"), 12, "\"version\": 4");
+        expectError(text, "/version", "version 4 is from the future");
         std::string zero = minimalText();
-        zero.replace(zero.find("\"version\": 2"), 12, "\"version\": 0");
+        zero.replace(zero.find("\"version\": 3"), 12, "\"version\": 0");
         expectError(zero, "/version", "does not exist");
     }
 

@@ -5,6 +5,8 @@
 // with C normalising the truncated kernel's second moment to 2, so the operator is D lap f at
 // any particle spacing. The pair terms are antisymmetric, so sum_p V_p f_p is conserved.
 // Explicit steps are split so that dt D * 4 / eps_min^2 <= 1/2 (stability, no overshoot).
+// With per-vorton diffusivities added (an eddy viscosity), a pair exchanges at D + (e_p + e_q)/2,
+// which keeps the pair terms antisymmetric; the split then uses D + max e.
 #pragma once
 
 #include <algorithm>
@@ -21,10 +23,19 @@ inline constexpr int kMaxPseIterations = 64;
 
 template <class T>
 void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float diffusivity, float dt,
-                const char* what) {
+                const char* what, const std::vector<float>* perVorton = nullptr) {
     Vortons& v = s.vortons;
     const std::size_t n = v.size();
-    if (n < 2 || !(diffusivity > 0.0f) || !(dt > 0.0f)) return;
+    const float eMax = perVorton ? parallelReduce(
+                                       n, 0.0f,
+                                       [&](std::size_t b, std::size_t e) {
+                                           float m = 0.0f;
+                                           for (std::size_t i = b; i < e; ++i) m = std::max(m, (*perVorton)[i]);
+                                           return m;
+                                       },
+                                       [](float a, float b) { return std::max(a, b); })
+                                 : 0.0f;
+    if (n < 2 || !(diffusivity + eMax > 0.0f) || !(dt > 0.0f)) return;
     s.ensureCells();
     const float hMin = parallelReduce(
         n, 1e30f,
@@ -34,13 +45,16 @@ void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float di
             return m;
         },
         [](float a, float b) { return std::min(a, b); });
-    const double rate = 4.0 * double(diffusivity) / (double(hMin) * double(hMin));
+    const double rate = 4.0 * (double(diffusivity) + double(eMax)) / (double(hMin) * double(hMin));
     int iters = int(std::ceil(rate * dt / 0.5));
     iters = std::max(iters, 1);
-    float D = diffusivity;
+    // Both the constant and the per-vorton part are scaled down together when the limit acts.
+    float D = diffusivity, eScale = 1.0f;
     if (iters > kMaxPseIterations) {
         iters = kMaxPseIterations;
-        D = float(0.5 * kMaxPseIterations / (4.0 * dt) * double(hMin) * double(hMin));
+        const double allowed = 0.5 * kMaxPseIterations / (4.0 * dt) * double(hMin) * double(hMin);
+        eScale = float(allowed / (double(diffusivity) + double(eMax)));
+        D = diffusivity * eScale;
         // A fixed text (the limit itself follows the spacing every substep), so it is reported once.
         s.warn(std::string(what) + ": diffusion limited for stability (more than " +
                std::to_string(kMaxPseIterations) + " PSE iterations per substep needed)");
@@ -51,13 +65,22 @@ void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float di
     const std::uint32_t* start = s.pseStart.data();
     const std::uint32_t* index = s.pseIndex.data();
     const float* weight = s.pseWeight.data();
+    const float* ev = perVorton ? perVorton->data() : nullptr;
+    const float halfE = 0.5f * eScale;
     for (int it = 0; it < iters; ++it) {
         parallelFor(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t p = b; p < e; ++p) {
                 const T fp = field[p];
                 T acc{};
-                for (std::uint32_t k = start[p]; k < start[p + 1]; ++k) acc += (field[index[k]] - fp) * weight[k];
-                delta[p] = acc * (D * h);
+                if (ev) {
+                    const float ep = ev[p];
+                    for (std::uint32_t k = start[p]; k < start[p + 1]; ++k)
+                        acc += (field[index[k]] - fp) * (weight[k] * (D + halfE * (ep + ev[index[k]])));
+                    delta[p] = acc * h;
+                } else {
+                    for (std::uint32_t k = start[p]; k < start[p + 1]; ++k) acc += (field[index[k]] - fp) * weight[k];
+                    delta[p] = acc * (D * h);
+                }
             }
         }, kVortonGrain);
         parallelFor(n, [&](std::size_t b, std::size_t e) {

@@ -48,7 +48,7 @@ void State::ensureCells() {
 
 bool State::pseRowsWanted() const {
     auto runs = [&](StageId id) { return std::find(desc.stages.begin(), desc.stages.end(), id) != desc.stages.end(); };
-    return (desc.solver.viscosity > 0.0f && runs(StageId::Diffuse)) ||
+    return ((desc.solver.viscosity > 0.0f || desc.solver.subgridConstant > 0.0f) && runs(StageId::Diffuse)) ||
            (desc.fluid.thermalDiffusivity > 0.0f && runs(StageId::Heat));
 }
 

@@ -39,6 +39,10 @@ NodeDecl declareSolver() {
                  "'Match the vortons' sizing). Grids above 128^3 points are lowered to that, with a warning.");
     b.addFloat("viscosity", "Viscosity nu").unit("m^2/s").range(0, 100).softRange(0, 0.01).defaultValue(0.0)
         .logarithmic().tooltip("Kinematic viscosity: diffuses vorticity, smoothing the flow. 0 disables diffusion.");
+    b.addFloat("subgrid_constant", "Subgrid turbulence C_s").range(0, 10).softRange(0, 1).defaultValue(0.3)
+        .tooltip("Smagorinsky constant of the subgrid model: an eddy viscosity (C_s * 2h)^2 |S| per vorton "
+                 "(h its spacing, |S| the strain rate) drains the swirl that stretching piles up below the "
+                 "scale the vortons resolve. 0 turns it off (the flow then grows noisy and ever faster).");
     b.addBool("vortex_stretching", "Vortex stretching").defaultValue(true)
         .tooltip("Stretch and tilt vortices: the source of turbulent detail in 3D.");
     b.addFloat("time_step", "Time step").unit("s").range(0.00001, 1).softRange(0.001, 0.05)
@@ -75,6 +79,7 @@ NodeDecl declareSolver() {
         s.gridSizing = n.getEnum("grid_sizing") == "fixed" ? pyro::GridSizing::Fixed : pyro::GridSizing::PerVorton;
         s.gridPointsPerVorton = f(n, "grid_points_per_vorton");
         s.viscosity = f(n, "viscosity");
+        s.subgridConstant = f(n, "subgrid_constant");
         s.timeStep = f(n, "time_step");
         s.substeps = static_cast<int>(n.getInt("substeps"));
         s.maxSubsteps = static_cast<int>(n.getInt("max_substeps"));
@@ -91,7 +96,7 @@ NodeDecl declareSolver() {
         ctx.stages.insert({pyro::StageId::Velocity, pyro::StageId::Advect, pyro::StageId::TracerTransfer,
                            pyro::StageId::Kill});
         if (n.getBool("vortex_stretching")) ctx.stages.insert(pyro::StageId::Stretch);
-        if (s.viscosity > 0.0f) ctx.stages.insert(pyro::StageId::Diffuse);
+        if (s.viscosity > 0.0f || s.subgridConstant > 0.0f) ctx.stages.insert(pyro::StageId::Diffuse);
     });
     return b.build();
 }

@@ -67,6 +67,10 @@ struct SolverSettings {
     GridSizing gridSizing = GridSizing::PerVorton;
     float gridPointsPerVorton = 4.0f;  // target grid points per vorton for GridSizing::PerVorton
     float viscosity = 0.0f;       // kinematic viscosity nu, m^2/s
+    // Smagorinsky constant C_s of the subgrid model (dimensionless, 0 = off): each vorton gets
+    // the eddy viscosity nu_t = (C_s * 2h)^2 |S| (h its spacing, |S| the resolved strain rate),
+    // which drains the vorticity stretching piles up below the scale the vortons resolve.
+    float subgridConstant = 0.0f;
     float timeStep = 1.0f / 60.0f;  // s per frame
     int substeps = 1;             // minimum substeps per frame
     int maxSubsteps = 8;          // CFL limit may raise substeps up to this
