@@ -100,6 +100,23 @@ done
 rm -f "$FIXED"
 echo
 
+# The design before the subgrid model: the same campfire with subgrid_constant 0, whose
+# unresolved vorticity drove the particles to 15-28 m/s and the CFL limit to 3-5 substeps.
+NOSGS="$(mktemp --suffix=.json)"
+jq '(.nodes[] | select(.type == "solver") | .params.subgrid_constant) = 0' "$CAMPFIRE" > "$NOSGS"
+echo "## Against the design without the subgrid model (campfire with subgrid_constant 0, $THREADS threads)"
+echo
+echo "| scene | vortons | tracers | without: ms per step | substeps | with (0.3): ms per step | substeps | speed-up |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+for row in "small 1000 50000" "large 2000 100000" "campfire 4096 262144"; do
+  read -r name v t <<<"$row"
+  a=$(bench "$NOSGS" "$v" "$t" "$THREADS")
+  b="${RESULT[$name]}"
+  echo "| $name | $v | $t | $(f2 "$(jq .ms_per_step <<<"$a")") | $(f2 "$(jq .substeps <<<"$a")") | $(f2 "$(jq .ms_per_step <<<"$b")") | $(f2 "$(jq .substeps <<<"$b")") | $(f2 "$(jq -n "$(jq .ms_per_step <<<"$a") / $(jq .ms_per_step <<<"$b")")") |"
+done
+rm -f "$NOSGS"
+echo
+
 # ---- per-stage breakdown ----
 echo "## Per-stage milliseconds ($THREADS threads)"
 echo
@@ -147,14 +164,23 @@ echo "| 2 | $(f2 "$two") |$twos | $(f2 "$(awk -v a="$one" -v b="$two" 'BEGIN{pri
 echo
 
 # ---- velocity solvers ----
+# Two vorticity fields in the same ball: solenoidal (smooth and divergence-free, as a resolved
+# vorticity field is) and random (an independent vector per vorton: not divergence-free, the
+# worst case for the treecode's far field). theta 0.5 is the solver's default.
 log "velocity solvers at 16384 vortons"
-VJ=$("$CLI" bench --velocity --vortons 16384 --threads "$THREADS" --json)
-echo "## Velocity solve at 16384 vortons ($THREADS threads; ball of random vorticity)"
+echo "## Velocity solve at 16384 vortons ($THREADS threads)"
 echo
-echo "| method | ms (build + evaluate at every vorton) | build ms | relative L2 error vs direct | speed-up vs direct |"
-echo "|---|---:|---:|---:|---:|"
-for m in direct treecode poisson; do
-  echo "| $m | $(f2 "$(jq ".velocity.methods.$m.ms" <<<"$VJ")") | $(f2 "$(jq ".velocity.methods.$m.update_ms" <<<"$VJ")") | $(printf "%.2e" "$(jq ".velocity.methods.$m.rel_l2_error" <<<"$VJ")") | $(f2 "$(jq ".velocity.methods.$m.speedup_vs_direct" <<<"$VJ")") |"
+echo "| field | theta | method | ms (build + evaluate at every vorton) | build ms | relative L2 error vs direct | speed-up vs direct |"
+echo "|---|---:|---|---:|---:|---:|---:|"
+for field in solenoidal random; do
+  for theta in 0.5 0.6 0.7; do
+    VJ=$("$CLI" bench --velocity --vortons 16384 --threads "$THREADS" --field "$field" --theta "$theta" --json)
+    methods="treecode"
+    [ "$theta" = 0.5 ] && methods="direct treecode poisson"
+    for m in $methods; do
+      echo "| $field | $theta | $m | $(f2 "$(jq ".velocity.methods.$m.ms" <<<"$VJ")") | $(f2 "$(jq ".velocity.methods.$m.update_ms" <<<"$VJ")") | $(printf "%.2e" "$(jq ".velocity.methods.$m.rel_l2_error" <<<"$VJ")") | $(f2 "$(jq ".velocity.methods.$m.speedup_vs_direct" <<<"$VJ")") |"
+    done
+  done
 done
 echo
 

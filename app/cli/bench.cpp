@@ -131,18 +131,46 @@ struct SyntheticVortons {
     VortonSource source() const { return {position, vorticity, radius, volume}; }
 };
 
-// N vortons uniformly in a ball of radius 1 m, random vorticity direction and magnitude
-// (0..10 1/s), each representing 1/N of the ball's volume, core radius twice their spacing.
-SyntheticVortons makeBall(std::size_t n, std::uint64_t seed) {
+// N vortons uniformly in a ball of radius 1 m, each representing 1/N of the ball's volume, core
+// radius twice their spacing, carrying one of two vorticity fields:
+//   random      an independent random vector per vorton (direction uniform, magnitude 0..10 1/s).
+//               Not a vorticity field (its divergence is not zero) and with no correlation
+//               between neighbours, so far-field sums cancel and the relative error is largest:
+//               the worst case.
+//   solenoidal  omega = curl(w A), A a sum of 16 random Fourier modes (wavelengths 0.5-2 m, at
+//               least four core radii) and w = (1 - r^2)^2 a window vanishing at the surface:
+//               divergence-free, as every vorticity field is, and smooth at the vortons' scale,
+//               as a resolved flow is. Scaled to an rms |omega| of about 5 1/s.
+enum class BallField { Random, Solenoidal };
+
+SyntheticVortons makeBall(std::size_t n, std::uint64_t seed, BallField field) {
     SyntheticVortons v;
     v.position.reserve(n);
     const float vol = 4.18879020f / float(n);
     const float sigma = 2.0f * std::cbrt(vol);
+    struct Mode { Vec3 k, a; float phase; };
+    std::vector<Mode> modes;
+    for (std::uint64_t m = 0; m < 16; ++m) {
+        const float kMag = 3.14159265f * (1.0f + 3.0f * uniform01(seed + 1, m, 7));  // 2 pi / (2 .. 0.5 m)
+        modes.push_back({unitVector(seed + 2, m) * kMag, unitVector(seed + 3, m), 6.2831853f * uniform01(seed + 1, m, 8)});
+    }
+    auto solenoidal = [&](Vec3 x) {
+        const float r2 = lengthSquared(x), s = 1.0f - r2;
+        Vec3 A, curlA;
+        for (const Mode& md : modes) {
+            const float th = dot(md.k, x) + md.phase;
+            A += md.a * std::sin(th);
+            curlA += cross(md.k, md.a) * std::cos(th);
+        }
+        // curl(w A) = grad w x A + w curl A,  grad w = -4 (1 - r^2) x
+        return (cross(x * (-4.0f * s), A) + curlA * (s * s)) * 0.6f;
+    };
     for (std::uint64_t i = 0; v.position.size() < n; ++i) {
         Vec3 p{2 * uniform01(seed, i, 2) - 1, 2 * uniform01(seed, i, 3) - 1, 2 * uniform01(seed, i, 4) - 1};
         if (lengthSquared(p) > 1.0f) continue;
         v.position.push_back(p);
-        v.vorticity.push_back(unitVector(seed, i) * (10.0f * uniform01(seed, i, 5)));
+        v.vorticity.push_back(field == BallField::Random ? unitVector(seed, i) * (10.0f * uniform01(seed, i, 5))
+                                                         : solenoidal(p));
         v.radius.push_back(sigma);
         v.volume.push_back(vol);
     }
@@ -165,20 +193,22 @@ KernelKind parseKernel(const std::string& s) {
     throw UsageError("--kernel: expected gaussian, winckelmans-leonard or tophat, got '" + s + "'");
 }
 
-json benchVelocity(std::size_t n, int repeats, const VelocitySettings& base, bool print) {
-    const SyntheticVortons v = makeBall(n, 12345);
+json benchVelocity(std::size_t n, int repeats, const VelocitySettings& base, BallField field, bool print) {
+    const SyntheticVortons v = makeBall(n, 12345, field);
+    const char* fieldName = field == BallField::Random ? "random" : "solenoidal";
     const VortonSource src = v.source();
     std::vector<Vec3> reference(n), out(n);
     json j;
     j["vortons"] = n;
+    j["field"] = fieldName;
     j["threads"] = ThreadLimit::available();
     j["theta"] = base.theta;
     j["grid_resolution"] = base.gridResolution;
     j["methods"] = json::object();
     double directMs = 0;
     if (print)
-        std::printf("velocity at %zu vortons (ball of radius 1 m), %d threads, best of %d\n", n,
-                    ThreadLimit::available(), repeats);
+        std::printf("velocity at %zu vortons (ball of radius 1 m, %s vorticity), %d threads, best of %d\n", n,
+                    fieldName, ThreadLimit::available(), repeats);
     for (VelocityMethod m : {VelocityMethod::Direct, VelocityMethod::Treecode, VelocityMethod::Poisson}) {
         VelocitySettings s = base;
         s.method = m;
@@ -240,7 +270,9 @@ int runBench(int argc, char** argv) {
         "passes (advect + tracer_transfer) against two bounds: reading and writing every tracer\n"
         "field once per step, and the bytes the passes move (44 per tracer and substep, 32 per frame).\n"
         "--velocity times direct summation, the treecode and the Poisson solver on V vortons\n"
-        "(default 16384) in a ball, with the relative L2 error of each against direct summation.",
+        "(default 16384) in a ball, with the relative L2 error of each against direct summation;\n"
+        "--field solenoidal (default) gives the ball a smooth divergence-free vorticity, --field\n"
+        "random an independent random vector per vorton (not divergence-free: the worst case).",
         {{"--frames", "N", "timed steps (default 100)"},
          {"--threads", "T", "worker threads (default: all cores)"},
          {"--vortons", "V", "vorton count (scene: raise the cap to V and fill)"},
@@ -252,6 +284,7 @@ int runBench(int argc, char** argv) {
          {"--theta", "X", "treecode opening angle for --velocity (default 0.5)"},
          {"--kernel", "K", "gaussian | winckelmans-leonard | tophat (default gaussian)"},
          {"--grid", "R", "Poisson grid resolution for --velocity (default 32)"},
+         {"--field", "F", "vorticity of the --velocity ball: solenoidal (default) or random"},
          {"--repeat", "R", "repeats for --velocity (default 3) / --bandwidth (default 10)"},
          {"--bandwidth", "", "STREAM-style triad bandwidth"},
          {"--mb", "MB", "MiB per triad array (default 128)"}},
@@ -289,7 +322,11 @@ int runBench(int argc, char** argv) {
             if (auto k = args.value("--kernel")) vs.kernel = parseKernel(*k);
             const auto n = std::size_t(args.integer("--vortons", 1, 10000000).value_or(16384));
             const int reps = int(args.integer("--repeat", 1, 1000).value_or(3));
-            j["velocity"] = benchVelocity(n, reps, vs, !asJson);
+            const std::string field = args.value("--field").value_or("solenoidal");
+            if (field != "solenoidal" && field != "random")
+                throw UsageError("--field: expected solenoidal or random, got '" + field + "'");
+            j["velocity"] = benchVelocity(n, reps, vs, field == "random" ? BallField::Random : BallField::Solenoidal,
+                                          !asJson);
         }
         if (bw) {
             j["bandwidth"] = bandwidthJson(*bw);
