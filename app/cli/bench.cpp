@@ -259,11 +259,13 @@ int runBench(int argc, char** argv) {
         "Time N steady-state steps of a scene filled to V vortons and M tracers and print\n"
         "milliseconds per step and per stage; or compare the velocity solvers; or measure memory\n"
         "bandwidth with a STREAM-style triad.",
-        "Filling: the caps are raised to V and M and emitter rates scaled so the caps would fill in\n"
-        "about a second of simulated time (0.8 of the lifetime when that is shorter); the scene runs\n"
-        "until both counts are reached (at most --max-fill frames or until they stop growing), then\n"
-        "any shortfall is placed directly by copying existing particles (vorton volumes scaled to\n"
-        "keep the total circulation).\n"
+        "Filling: the caps are raised to V and M and the emitter rates scaled so that rate x\n"
+        "lifetime reaches them (the steady state), each emitted vorton's core radius shrunk by the\n"
+        "cube root of the rate's scale so the emitted fluid volume per second stays the preset's:\n"
+        "the same fire resolved by more vortons. Without a lifetime the caps fill in about a second.\n"
+        "The scene runs until both counts are reached (at most --max-fill frames or until they stop\n"
+        "growing), then any shortfall is placed directly by copying existing particles (vorton\n"
+        "volumes scaled to keep the total circulation).\n"
         "Then --warmup frames run untimed and N frames are timed.\n"
         "--json prints {\"ms_per_step\":..,\"vortons\":..,\"tracers\":..,\"threads\":..,\"stages\":{..},..}.\n"
         "With FILE, --bandwidth also measures the triad in the same run and reports the tracer\n"
@@ -278,7 +280,7 @@ int runBench(int argc, char** argv) {
          {"--vortons", "V", "vorton count (scene: raise the cap to V and fill)"},
          {"--tracers", "M", "tracer count (raise the cap to M and fill)"},
          {"--warmup", "W", "untimed steps after filling (default 10)"},
-         {"--max-fill", "F", "frames allowed for filling (default 400)"},
+         {"--max-fill", "F", "frames allowed for filling (default 600)"},
          {"--json", "", "print JSON instead of a table"},
          {"--velocity", "", "velocity-solver benchmark"},
          {"--theta", "X", "treecode opening angle for --velocity (default 0.5)"},
@@ -343,7 +345,7 @@ int runBench(int argc, char** argv) {
     // ---- scene benchmark ----
     const int frames = int(args.integer("--frames", 1, 10000000).value_or(100));
     const int warmup = int(args.integer("--warmup", 0, 10000000).value_or(10));
-    const int maxFill = int(args.integer("--max-fill", 0, 10000000).value_or(400));
+    const int maxFill = int(args.integer("--max-fill", 0, 10000000).value_or(600));
     const auto vArg = args.integer("--vortons", 1, 100000000);
     const auto tArg = args.integer("--tracers", 0, 1000000000);
 
@@ -353,20 +355,27 @@ int runBench(int argc, char** argv) {
     if (tArg) desc.solver.maxTracers = std::uint32_t(*tArg);
     const std::size_t targetV = desc.solver.maxVortons;
     const std::size_t targetT = desc.solver.maxTracers;
-    // Scale emission so the caps fill in about one simulated second.
+    // Steady state at the asked counts: emission rates scaled so that rate x lifetime is the
+    // count (2% over, so the cap is what holds it), and each emitted vorton shrunk so that the
+    // fluid volume emitted per second (rate x 8 sigma^3) stays the preset's. The bench then times
+    // the same fire resolved by more vortons, not more fluid piled into the same space. Without
+    // a lifetime, the rates fill the caps in about one simulated second.
     double sumV = 0, sumT = 0;
     for (const auto& e : desc.emitters) {
         sumV += e.vortonRate;
         sumT += e.tracerRate;
     }
-    // With a lifetime L the steady count is rate * L, so fill within 0.8 L to reach the cap.
-    auto fillSeconds = [](float maxAge) { return maxAge > 0.0f ? std::min(1.0, 0.8 * double(maxAge)) : 1.0; };
-    const double fillV = fillSeconds(desc.lifetime.vortonMaxAge), fillT = fillSeconds(desc.lifetime.tracerMaxAge);
-    const double kV = sumV > 0 ? std::max(1.0, double(targetV) / (sumV * fillV)) : 1.0;
-    const double kT = sumT > 0 ? std::max(1.0, double(targetT) / (sumT * fillT)) : 1.0;
+    auto scaleFor = [](std::size_t target, double rate, float maxAge) {
+        if (!(rate > 0)) return 1.0;
+        const double seconds = maxAge > 0.0f ? double(maxAge) / 1.02 : 1.0;
+        return std::max(1.0, double(target) / (rate * seconds));
+    };
+    const double kV = scaleFor(targetV, sumV, desc.lifetime.vortonMaxAge);
+    const double kT = scaleFor(targetT, sumT, desc.lifetime.tracerMaxAge);
     for (auto& e : desc.emitters) {
         e.vortonRate = float(e.vortonRate * kV);
         e.tracerRate = float(e.tracerRate * kT);
+        e.vortonRadius = float(e.vortonRadius / std::cbrt(kV));
     }
 
     Simulation sim(desc);
