@@ -1,6 +1,7 @@
 // Kill stage: remove particles past their lifetime, beyond the escape radius, or whose state
-// is no longer finite; compaction keeps the survivors' order (a parallel gather into spare
-// storage, then a swap, so no allocation once warmed up).
+// is no longer finite (vortons every substep, tracers once per frame); compaction keeps the
+// survivors' order (a parallel gather into spare storage, then a swap, so no allocation once
+// warmed up).
 #include <cmath>
 
 #include "pyrograph/core/parallel.h"
@@ -73,6 +74,10 @@ void killStage(State& s, float /*dt*/) {
         compact(v, s.spareVortons, s.scratchIndex);
         s.positionsChanged();
     }
+    // Tracers are passive: nothing reads them between substeps but advection, so they are culled
+    // once per frame, after the last substep (each cull moves every surviving tracer, and the
+    // oldest, which die first, sit at the front).
+    if (!s.lastSubstep) return;
     Tracers& t = s.tracers;
     const std::size_t nt = t.size();
     const std::size_t keptT = survivors(nt, s.scratchIndex, [&](std::size_t i) {
