@@ -187,24 +187,28 @@ echo
 # ---- scaling ----
 echo "## Scaling with tracers (2048 vortons, $THREADS threads)"
 echo
-echo "Linear cost means a constant time per tracer."
+echo "Linear cost means a constant time per tracer. The chaotic flow asks for a different number"
+echo "of CFL substeps in each run, and advection runs every substep, so the last column divides"
+echo "advection by the substeps (the transfer runs once per frame)."
 echo
-echo "| tracers | ms per step | ns per tracer (advect + transfer) |"
-echo "|---:|---:|---:|"
+echo "| tracers | ms per step | substeps | ns per tracer (advect + transfer) | ns per tracer (advect per substep + transfer) |"
+echo "|---:|---:|---:|---:|---:|"
 for t in 65536 131072 262144 524288 1048576; do
   j=$(bench "$CAMPFIRE" 2048 "$t" "$THREADS")
-  echo "| $t | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq '.tracer_pass_ms * 1e6 / .tracers' <<<"$j")") |"
+  echo "| $t | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq .substeps <<<"$j")") | $(f2 "$(jq '.tracer_pass_ms * 1e6 / .tracers' <<<"$j")") | $(f2 "$(jq '(.stages.advect / .substeps + .stages.tracerTransfer) * 1e6 / .tracers' <<<"$j")") |"
 done
 echo
 echo "## Scaling with vortons (65536 tracers, $THREADS threads)"
 echo
-echo "N log N cost means a constant velocity time / (N log2 N)."
+echo "N log N cost means a constant velocity time per substep / (N log2 N). The velocity grid has"
+echo "4 points per vorton up to the preset's cap of 32 points along its longest axis (grid points"
+echo "column, last step), so past the cap the fill stops growing with the vortons."
 echo
-echo "| vortons | ms per step | velocity ms | velocity ns / (N log2 N) |"
-echo "|---:|---:|---:|---:|"
+echo "| vortons | ms per step | substeps | grid points | velocity ms per substep | velocity ns / (N log2 N) | diffuse ms per substep |"
+echo "|---:|---:|---:|---:|---:|---:|---:|"
 for v in 1024 2048 4096 8192 16384 32768; do
   j=$(bench "$CAMPFIRE" "$v" 65536 "$THREADS")
-  echo "| $v | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq .stages.velocity <<<"$j")") | $(f3 "$(jq '.stages.velocity * 1e6 / (.vortons * (.vortons|log2))' <<<"$j")") |"
+  echo "| $v | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq .substeps <<<"$j")") | $(jq .grid_points <<<"$j") | $(f2 "$(jq '.stages.velocity / .substeps' <<<"$j")") | $(f3 "$(jq '.stages.velocity / .substeps * 1e6 / (.vortons * (.vortons|log2))' <<<"$j")") | $(f2 "$(jq '.stages.diffuse / .substeps' <<<"$j")") |"
 done
 echo
 

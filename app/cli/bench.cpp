@@ -459,6 +459,7 @@ int runBench(int argc, char** argv) {
     j["bytes_per_tracer"] = bpt;
     j["tracer_pass_ms"] = tracerPassMs;
     j["peak_rss_mb"] = double(peakRssBytes()) / 1048576.0;
+    j["grid_points"] = sim.velocityGrid().shape().pointCount();  // the last step's velocity grid
     double boundMs = 0;
     if (bw) {
         // Bound: every tracer field read and written once per step at the triad bandwidth.
