@@ -37,9 +37,12 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
     nx_ = coord(box.max.x, origin_.x) + 1;
     ny_ = coord(box.max.y, origin_.y) + 1;
     nz_ = coord(box.max.z, origin_.z) + 1;
-    // A dense table while it costs at most a few entries per point (and stays addressable).
+    // A dense table while it costs at most 32 entries per point (or 1 MiB) and 64 MiB in all.
+    // A plume is mostly empty space around its particles: at the campfire's 4,096 vortons the
+    // box holds about 28 cells per vorton, and the sparse table's binary search per row of
+    // cells made the neighbour rows 1.7x slower to build than the dense table's lookups.
     const double cells = double(nx_) * double(ny_) * double(nz_);
-    dense_ = cells <= std::max(8.0 * double(n), 65536.0) && cells < 4.0e9;
+    dense_ = cells <= std::max(32.0 * double(n), 262144.0) && cells <= 16777216.0;
     order_.resize(n);
     if (dense_) {
         // Counting sort by cell: O(n), stable, so each cell keeps its points in index order.
