@@ -255,7 +255,7 @@ void migrateFrom1(json& doc, const Reader& r) {
 // Version 3 added the solver's subgrid model ("subgrid_constant", default 0.3). A version 2
 // solver without the key ran without one, so migration writes 0 there: an old file keeps its
 // look, and a new solver node gets the model.
-void migrateFrom2(json& doc, const Reader& r) {
+void migrateFrom2(json& doc) {
     if (json* nodes = doc.contains("nodes") ? &doc["nodes"] : nullptr; nodes && nodes->is_array()) {
         for (json& n : *nodes) {
             if (!n.is_object() || !n.contains("type") || n["type"] != "solver") continue;
@@ -264,7 +264,6 @@ void migrateFrom2(json& doc, const Reader& r) {
             if (params.is_object() && !params.contains("subgrid_constant")) params["subgrid_constant"] = 0.0;
         }
     }
-    (void)r;
     doc["version"] = 3;
 }
 
@@ -282,7 +281,7 @@ void migratePreset(json& doc, const std::string& file) {
                                std::to_string(kPresetVersion) + "; update Pyrograph");
     if (version < 1) r.fail("/version", "version " + std::to_string(version) + " does not exist (versions start at 1)");
     if (version == 1) migrateFrom1(doc, r);
-    if (version <= 2) migrateFrom2(doc, r);
+    if (version <= 2) migrateFrom2(doc);
 }
 
 Graph graphFromJson(const json& input, const std::string& file) {
