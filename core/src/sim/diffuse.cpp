@@ -6,7 +6,6 @@
 // into scales the vortons cannot resolve, where nothing drains it (docs/physics.md).
 #include <cmath>
 
-#include "pyrograph/core/velocity.h"
 #include "sim/pse.h"
 
 namespace pyro::sim {
@@ -19,10 +18,7 @@ void diffuseStage(State& s, float dt) {
         pseDiffuse(s, v.vorticity, s.scratchVec, so.viscosity, dt, "viscosity");
         return;
     }
-    if (!s.gradientValid) {
-        velocityGradient(s.velocityGrid, s.gradientGrid);
-        s.gradientValid = true;
-    }
+    s.ensureGradient();
     s.ensureCells();  // fills s.spacing
     std::vector<float>& eddy = s.scratchFloat2;
     eddy.resize(n);

@@ -46,6 +46,12 @@ void State::ensureCells() {
     cellsValid = true;
 }
 
+void State::ensureGradient() {
+    if (gradientValid) return;
+    velocityGradient(velocityGrid, gradientGrid);
+    gradientValid = true;
+}
+
 bool State::pseRowsWanted() const {
     auto runs = [&](StageId id) { return std::find(desc.stages.begin(), desc.stages.end(), id) != desc.stages.end(); };
     return ((desc.solver.viscosity > 0.0f || desc.solver.subgridConstant > 0.0f) && runs(StageId::Diffuse)) ||

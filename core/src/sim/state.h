@@ -84,6 +84,8 @@ struct State {
     void ensureCells();
     // Make the PSE neighbour weights current (builds the cell list if needed).
     void ensurePseWeights();
+    // Make `gradientGrid` the central-difference gradient of the current velocity grid.
+    void ensureGradient();
     // True when a PSE diffusion (viscosity or heat) runs this substep, so the rows are worth storing.
     bool pseRowsWanted() const;
     // Calls f(q, w) for every PSE neighbour q of vorton p with w = V_q C exp(-r^2/eps^2)/eps^5

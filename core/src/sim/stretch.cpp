@@ -136,10 +136,7 @@ void stretchStage(State& s, float dt) {
         return;
     }
     if (s.velocityGrid.empty()) return;
-    if (!s.gradientValid) {
-        velocityGradient(s.velocityGrid, s.gradientGrid);
-        s.gradientValid = true;
-    }
+    s.ensureGradient();
     const UniformGrid<Mat3>& grad = s.gradientGrid;
     // The fastest flow a frame can carry stably is U = maxSubsteps cfl h_grid / timeStep; a
     // vorton of core sigma whose |omega| sigma exceeds U could not be advected, so stretching
