@@ -82,40 +82,39 @@ for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 
 done
 echo
 
-# ---- previous design, side by side ----
-# The previous design used a fixed 32^3 velocity grid (about 33 points per vorton at 1k vortons),
-# so the CFL limit asked for ~3x more substeps and every grid pass was 33x larger.
-FIXED="$(mktemp --suffix=.json)"
-jq '(.nodes[] | select(.type == "solver") | .params.grid_sizing) = "fixed"' "$CAMPFIRE" > "$FIXED"
-echo "## Against the previous design: fixed 32-point grid vs a grid sized per vorton ($THREADS threads)"
-echo
-echo "| scene | vortons | tracers | fixed 32 ms per step | substeps | per vorton ms per step | substeps | speed-up |"
-echo "|---|---:|---:|---:|---:|---:|---:|---:|"
-for row in "small 1000 50000" "campfire 4096 262144"; do
-  read -r name v t <<<"$row"
-  a=$(bench "$FIXED" "$v" "$t" "$THREADS")
-  b="${RESULT[$name]}"
-  echo "| $name | $v | $t | $(f2 "$(jq .ms_per_step <<<"$a")") | $(f2 "$(jq .substeps <<<"$a")") | $(f2 "$(jq .ms_per_step <<<"$b")") | $(f2 "$(jq .substeps <<<"$b")") | $(f2 "$(jq -n "$(jq .ms_per_step <<<"$a") / $(jq .ms_per_step <<<"$b")")") |"
-done
-rm -f "$FIXED"
-echo
+# ---- previous designs, side by side ----
+# versus FILTER TITLE OLD_LABEL NEW_LABEL ROW...: the campfire changed by the jq FILTER (the
+# previous design) against this run's target rows, one table row per "name vortons tracers".
+versus() {
+  local filter="$1" title="$2" old="$3" new="$4"; shift 4
+  local preset; preset="$(mktemp --suffix=.json)"
+  jq "$filter" "$CAMPFIRE" > "$preset"
+  echo "## $title"
+  echo
+  echo "| scene | vortons | tracers | $old ms per step | substeps | $new ms per step | substeps | speed-up |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+  local row name v t a b
+  for row in "$@"; do
+    read -r name v t <<<"$row"
+    a=$(bench "$preset" "$v" "$t" "$THREADS")
+    b="${RESULT[$name]}"
+    echo "| $name | $v | $t | $(f2 "$(jq .ms_per_step <<<"$a")") | $(f2 "$(jq .substeps <<<"$a")") | $(f2 "$(jq .ms_per_step <<<"$b")") | $(f2 "$(jq .substeps <<<"$b")") | $(f2 "$(jq -n "$(jq .ms_per_step <<<"$a") / $(jq .ms_per_step <<<"$b")")") |"
+  done
+  rm -f "$preset"
+  echo
+}
+
+# The previous grid design used a fixed 32^3 velocity grid (about 33 points per vorton at 1k
+# vortons), so the CFL limit asked for ~3x more substeps and every grid pass was 33x larger.
+versus '(.nodes[] | select(.type == "solver") | .params.grid_sizing) = "fixed"' \
+  "Against the previous design: fixed 32-point grid vs a grid sized per vorton ($THREADS threads)" "fixed 32" "per vorton" \
+  "small 1000 50000" "campfire 4096 262144"
 
 # The design before the subgrid model: the same campfire with subgrid_constant 0, whose
 # unresolved vorticity drove the particles to 15-28 m/s and the CFL limit to 3-5 substeps.
-NOSGS="$(mktemp --suffix=.json)"
-jq '(.nodes[] | select(.type == "solver") | .params.subgrid_constant) = 0' "$CAMPFIRE" > "$NOSGS"
-echo "## Against the design without the subgrid model (campfire with subgrid_constant 0, $THREADS threads)"
-echo
-echo "| scene | vortons | tracers | without: ms per step | substeps | with (0.3): ms per step | substeps | speed-up |"
-echo "|---|---:|---:|---:|---:|---:|---:|---:|"
-for row in "small 1000 50000" "large 2000 100000" "campfire 4096 262144"; do
-  read -r name v t <<<"$row"
-  a=$(bench "$NOSGS" "$v" "$t" "$THREADS")
-  b="${RESULT[$name]}"
-  echo "| $name | $v | $t | $(f2 "$(jq .ms_per_step <<<"$a")") | $(f2 "$(jq .substeps <<<"$a")") | $(f2 "$(jq .ms_per_step <<<"$b")") | $(f2 "$(jq .substeps <<<"$b")") | $(f2 "$(jq -n "$(jq .ms_per_step <<<"$a") / $(jq .ms_per_step <<<"$b")")") |"
-done
-rm -f "$NOSGS"
-echo
+versus '(.nodes[] | select(.type == "solver") | .params.subgrid_constant) = 0' \
+  "Against the design without the subgrid model (campfire with subgrid_constant 0, $THREADS threads)" "without:" "with (0.3):" \
+  "small 1000 50000" "large 2000 100000" "campfire 4096 262144"
 
 # ---- per-stage breakdown ----
 echo "## Per-stage milliseconds ($THREADS threads)"
