@@ -42,7 +42,9 @@ find_package(TBB CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-set(PYROGRAPH_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+# -Wno-psabi: GCC notes that an 8-float vector returned by value (the padded samplers in
+# grid.h, always inlined) would be passed differently with AVX; no such value crosses a call.
+set(PYROGRAPH_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-psabi)
 
 add_subdirectory(core)
 add_subdirectory(nodes)

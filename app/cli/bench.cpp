@@ -281,6 +281,7 @@ int runBench(int argc, char** argv) {
          {"--tracers", "M", "tracer count (raise the cap to M and fill)"},
          {"--warmup", "W", "untimed steps after filling (default 10)"},
          {"--max-fill", "F", "frames allowed for filling (default 600)"},
+         {"--grid-fill", "G", "velocity-grid points computed: around (default; those particles read) or whole"},
          {"--json", "", "print JSON instead of a table"},
          {"--velocity", "", "velocity-solver benchmark"},
          {"--theta", "X", "treecode opening angle for --velocity (default 0.5)"},
@@ -346,11 +347,15 @@ int runBench(int argc, char** argv) {
     const int frames = int(args.integer("--frames", 1, 10000000).value_or(100));
     const int warmup = int(args.integer("--warmup", 0, 10000000).value_or(10));
     const int maxFill = int(args.integer("--max-fill", 0, 10000000).value_or(600));
+    const std::string gridFill = args.value("--grid-fill").value_or("around");
+    if (gridFill != "around" && gridFill != "whole")
+        throw UsageError("--grid-fill: expected around or whole, got '" + gridFill + "'");
     const auto vArg = args.integer("--vortons", 1, 100000000);
     const auto tArg = args.integer("--tracers", 0, 1000000000);
 
     LoadedScene s = loadScene(args.positional()[0]);
     SimulationDesc desc = s.scene.simulation;
+    desc.solver.gridFill = gridFill == "whole" ? VelocityGridFill::Whole : VelocityGridFill::AroundParticles;
     if (vArg) desc.solver.maxVortons = std::uint32_t(*vArg);
     if (tArg) desc.solver.maxTracers = std::uint32_t(*tArg);
     const std::size_t targetV = desc.solver.maxVortons;
@@ -425,7 +430,7 @@ int runBench(int argc, char** argv) {
         if (gInterrupted) return kExitInterrupted;
     }
     std::array<double, kStageCount> stageSum{};
-    double totalMs = 0, vSum = 0, tSum = 0, subSum = 0;
+    double totalMs = 0, vSum = 0, tSum = 0, subSum = 0, pointSum = 0, computedSum = 0, lateSum = 0;
     for (int f = 0; f < frames; ++f) {
         const auto t0 = Clock::now();
         sim.step();
@@ -435,6 +440,9 @@ int runBench(int argc, char** argv) {
         vSum += double(d.vortons);
         tSum += double(d.tracers);
         subSum += d.substeps;
+        pointSum += double(d.gridPoints);
+        computedSum += double(d.gridPointsComputed);
+        lateSum += double(d.farMidpoints);
         bar.update(double(maxFill + warmup + f + 1), "timing");
         if (gInterrupted) return kExitInterrupted;
     }
@@ -459,7 +467,10 @@ int runBench(int argc, char** argv) {
     j["bytes_per_tracer"] = bpt;
     j["tracer_pass_ms"] = tracerPassMs;
     j["peak_rss_mb"] = double(peakRssBytes()) / 1048576.0;
-    j["grid_points"] = sim.velocityGrid().shape().pointCount();  // the last step's velocity grid
+    j["grid_fill"] = gridFill;
+    j["grid_points"] = pointSum / nF;                   // per step, of the last substep's velocity grid
+    j["grid_points_computed"] = computedSum / nF;       // of those, computed by the velocity stage
+    j["far_midpoints"] = lateSum / nF;                  // particles per step advected after completing the grid
     double boundMs = 0;
     if (bw) {
         // Bound: every tracer field read and written once per step at the triad bandwidth.

@@ -37,6 +37,8 @@ struct SimulationController::Worker {
     std::uint64_t stepsDone = 0;   // steps completed since the controller was made
     std::uint64_t failures = 0;    // scene or step errors since the controller was made
     bool simulationExists = false;
+    bool velocityWanted = false;  // copy the velocity grid into snapshots (velocity-slice view)
+    bool republish = false;       // publish the current frame again (it now needs the velocity)
     std::thread::id workerId;
 
     // ---- published, read by any thread ----
@@ -55,7 +57,7 @@ struct SimulationController::Worker {
 
     void run();
     void fail(const QString& message, bool stopPlaying);
-    void publish();
+    void publish(bool withVelocity);
 };
 
 void SimulationController::Worker::fail(const QString& message, bool stopPlaying) {
@@ -74,8 +76,8 @@ void SimulationController::Worker::fail(const QString& message, bool stopPlaying
     if (wasPlaying) Q_EMIT owner->playingChanged(false);
 }
 
-void SimulationController::Worker::publish() {
-    auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs);
+void SimulationController::Worker::publish(bool withVelocity) {
+    auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity);
     frame.store(snap->frame);
     {
         std::lock_guard lk(snapshotMutex);
@@ -88,12 +90,12 @@ void SimulationController::Worker::run() {
     Clock::time_point nextFrame = Clock::now();
     for (;;) {
         std::optional<pyro::nodes::CompiledScene> scene;
-        bool doReset = false, doStep = false, requestedStep = false;
+        bool doReset = false, doStep = false, requestedStep = false, doRepublish = false, withVelocity = false;
         int newThreads = -1;
         {
             std::unique_lock lk(m);
             auto commandWaiting = [&] {
-                return quit || pendingScene || pendingReset || threadsChanged || stepRequests > 0;
+                return quit || pendingScene || pendingReset || threadsChanged || republish || stepRequests > 0;
             };
             if (playing && sim) {
                 wake.wait_until(lk, nextFrame, commandWaiting);
@@ -107,6 +109,9 @@ void SimulationController::Worker::run() {
             }
             doReset = pendingReset;
             pendingReset = false;
+            doRepublish = republish;
+            republish = false;
+            withVelocity = velocityWanted;
             if (threadsChanged) {
                 newThreads = threads;
                 threadsChanged = false;
@@ -182,9 +187,9 @@ void SimulationController::Worker::run() {
             std::lock_guard lk(m);
             if (!playing) nextFrame = Clock::now();
         }
-        if (changed && sim) {
+        if ((changed || doRepublish) && sim) {
             try {
-                publish();
+                publish(withVelocity);
             } catch (const std::exception& e) {  // e.g. std::bad_alloc copying a huge frame
                 fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
             }
@@ -311,8 +316,19 @@ bool SimulationController::hasSimulation() const {
     return w_->simulationExists;
 }
 
+void SimulationController::setVelocityWanted(bool wanted) {
+    {
+        std::lock_guard lk(w_->m);
+        if (w_->velocityWanted == wanted) return;
+        w_->velocityWanted = wanted;
+        if (wanted) w_->republish = true;  // the frame on screen was copied without it
+    }
+    w_->wake.notify_all();
+}
+
 std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
-    const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers, double simMs) {
+    const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers, double simMs,
+    bool withVelocity) {
     auto s = std::make_shared<FrameSnapshot>();
     const pyro::Diagnostics& d = sim.diagnostics();
     s->diagnostics = d;
@@ -327,7 +343,9 @@ std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
     s->vortonPosition = v.position;
     s->vortonVorticity = v.vorticity;
     s->bodies = sim.bodies();
-    s->velocity = sim.velocityGrid();
+    // Only the velocity-slice view reads the grid: copying it asks the simulation to compute the
+    // points it left out (Simulation::velocityGrid), so frames without that view skip it.
+    if (withVelocity) s->velocity = sim.velocityGrid();
     s->layers = layers;
     s->simMs = d.stepMs > 0.0 ? d.stepMs : simMs;
     return s;

@@ -22,7 +22,7 @@ struct FrameSnapshot {
     std::vector<float> tracerFuel, tracerFlame, tracerSmoke, tracerTemperature;
     std::vector<pyro::Vec3> vortonPosition, vortonVorticity;
     std::vector<pyro::BodyState> bodies;
-    pyro::UniformGrid<pyro::Vec3> velocity;  // for the velocity-slice debug view
+    pyro::UniformGrid<pyro::Vec3> velocity;  // for the velocity-slice debug view (empty unless asked for)
     std::vector<pyro::nodes::RenderLayer> layers;
     double simMs = 0.0;  // wall time of the last step
 };
@@ -55,10 +55,15 @@ public:
     // True once a scene has been accepted and a Simulation built from it.
     bool hasSimulation() const;
 
+    // Whether snapshots carry the velocity grid (the velocity-slice view; off by default, as
+    // the whole grid costs a second solve of the points no particle reads). Turning it on
+    // publishes the current frame again with the grid.
+    void setVelocityWanted(bool wanted);
+
     // Builds a snapshot of `sim` (worker-side copy; also used by tools that step on their own).
     static std::shared_ptr<const FrameSnapshot> makeSnapshot(const pyro::Simulation& sim,
                                                              const std::vector<pyro::nodes::RenderLayer>& layers,
-                                                             double simMs);
+                                                             double simMs, bool withVelocity = true);
 
 Q_SIGNALS:
     void frameReady(quint64 frame);

@@ -633,6 +633,7 @@ void ViewportWidget::setController(SimulationController* controller) {
     if (d_->controller) disconnect(d_->controller, nullptr, this, nullptr);
     d_->controller = controller;
     if (!controller) return;
+    controller->setVelocityWanted(d_->debug == DebugView::VelocitySlice);
     connect(controller, &SimulationController::frameReady, this, [this] {
         if (!d_->controller) return;
         auto s = d_->controller->latest();
@@ -655,6 +656,7 @@ std::shared_ptr<const FrameSnapshot> ViewportWidget::snapshot() const { return d
 void ViewportWidget::setDebugView(DebugView view) {
     if (view == d_->debug) return;
     d_->debug = view;
+    if (d_->controller) d_->controller->setVelocityWanted(view == DebugView::VelocitySlice);
     d_->requestPrep();
     update();
 }

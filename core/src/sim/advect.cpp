@@ -2,7 +2,14 @@
 // Euler or the midpoint rule. Tracers are sampled, moved, aged and kept out of bodies in this
 // one pass; vortons use the velocity the velocity stage sampled for the first evaluation.
 // The fastest particle's speed is kept for the next frame's CFL substep count.
+//
+// When the velocity stage computed only the grid points around the particles, a midpoint more
+// than a cell away from its particle may fall outside them: such particles are left for a
+// second pass that runs after the rest of the grid has been computed (rare: the CFL limit asks
+// for half a cell per substep).
 #include <cmath>
+
+#include <tbb/enumerable_thread_specific.h>
 
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
@@ -19,9 +26,17 @@ struct Mover {
     bool haveGrid, midpoint;
     float dt;
     Vec3 wind0, windHalf;
+    // Per-axis speed (m/s) below which the midpoint x + u0 dt/2 stays within 0.99 of a cell of
+    // x, i.e. inside the computed points; infinite when every point is computed.
+    float reach;
 
     Vec3 field(Vec3 p, Vec3 wind) const { return haveGrid ? grid(p) + wind : wind; }
     Vec3 moveVelocity(Vec3 x, Vec3 u0) const { return midpoint ? field(x + u0 * (0.5f * dt), windHalf) : u0; }
+    // False when the midpoint may lie outside the computed points (a non-finite u0 counts as
+    // covered: the kill stage removes that particle).
+    bool covered(Vec3 u0) const {
+        return !(std::fabs(u0.x) >= reach || std::fabs(u0.y) >= reach || std::fabs(u0.z) >= reach);
+    }
 };
 
 // Squared speed, with a non-finite one counted as zero: such a particle is removed by the kill
@@ -31,38 +46,66 @@ inline float speed2(Vec3 u) {
     return q < 3.0e38f ? q : 0.0f;
 }
 
+auto fastest = [](float a, float b) { return std::max(a, b); };
+
 }  // namespace
 
 void advectStage(State& s, float dt) {
     const UniformGrid<Vec3>& grid = s.velocityGrid;
     const bool haveGrid = !grid.empty();
     if (haveGrid) s.velocitySampler.assign(grid);
-    const Mover mover{s.velocitySampler.view(), haveGrid, s.desc.solver.advection == AdvectionScheme::Midpoint, dt,
-                      s.windAt(s.time), s.windAt(s.time + 0.5 * dt)};
-    // The fastest particle's squared speed is reduced as the particles move.
-    auto fastest = [](float a, float b) { return std::max(a, b); };
+    const bool midpoint = s.desc.solver.advection == AdvectionScheme::Midpoint;
+    const bool partial = haveGrid && midpoint && !s.velocityComplete;
+    const float reach = partial ? 0.99f * grid.shape().spacing.x / (0.5f * dt) : INFINITY;
+    Mover mover{s.velocitySampler.view(), haveGrid, midpoint, dt, s.windAt(s.time), s.windAt(s.time + 0.5 * dt), reach};
+    tbb::enumerable_thread_specific<std::vector<std::uint32_t>> deferredVortons, deferredTracers;
+
     Vortons& v = s.vortons;
-    const float vortonMax2 = parallelReduce(v.size(), 0.0f, [&](std::size_t b, std::size_t e) {
+    auto moveVorton = [&v](const Mover& m, std::size_t p) {
+        const Vec3 u = m.moveVelocity(v.position[p], v.velocity[p]);
+        v.position[p] = v.position[p] + u * m.dt;
+        v.age[p] += m.dt;
+        return speed2(u);
+    };
+    float vortonMax2 = parallelReduce(v.size(), 0.0f, [&](std::size_t b, std::size_t e) {
         const Mover m = mover;
         float top = 0.0f;
         for (std::size_t p = b; p < e; ++p) {
-            const Vec3 u = m.moveVelocity(v.position[p], v.velocity[p]);
-            top = std::max(top, speed2(u));
-            v.position[p] = v.position[p] + u * m.dt;
-            v.age[p] += m.dt;
+            if (!m.covered(v.velocity[p])) {
+                deferredVortons.local().push_back(std::uint32_t(p));
+                continue;
+            }
+            top = std::max(top, moveVorton(m, p));
         }
         return top;
     }, fastest);
+
     Tracers& t = s.tracers;
     const std::vector<BodyState>& bodies = s.bodies;
     Vec3* position = t.position.data();
     Vec3* velocity = t.velocity.data();
     float* age = t.age.data();
+    // Moves tracer p with start velocity u0 and move velocity u.
+    auto placeTracer = [&](const Mover& m, std::size_t p, Vec3 u0, Vec3 u) {
+        Vec3 x = position[p] + u * m.dt;
+        for (const BodyState& body : bodies) {  // no flow through bodies
+            const Vec3 r = x - body.position;
+            const float d2 = lengthSquared(r);
+            if (d2 < body.radius * body.radius) {
+                const float d = std::sqrt(d2);
+                x = body.position + (d > 0.0f ? r / d : Vec3{0, 1, 0}) * body.radius;
+            }
+        }
+        position[p] = x;
+        velocity[p] = u0;
+        age[p] += m.dt;
+        return speed2(u);
+    };
     // Tracers go in batches: first every start velocity of the batch, then every midpoint
     // sample. The samples of a phase are independent, so the processor overlaps several
     // (each is a chain of dependent loads and interpolations); tracer by tracer, the midpoint
     // sample waits for the start sample. 1.5x faster per tracer in a micro-benchmark.
-    const float tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
+    float tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
         const Mover m = mover;
         constexpr std::size_t kBatch = 16;
         Vec3 u0[kBatch], u[kBatch];
@@ -72,24 +115,44 @@ void advectStage(State& s, float dt) {
             for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(position[b0 + l], m.wind0);
             for (std::size_t l = 0; l < n; ++l) u[l] = m.moveVelocity(position[b0 + l], u0[l]);
             for (std::size_t l = 0; l < n; ++l) {
-                const std::size_t p = b0 + l;
-                top = std::max(top, speed2(u[l]));
-                Vec3 x = position[p] + u[l] * m.dt;
-                for (const BodyState& body : bodies) {  // no flow through bodies
-                    const Vec3 r = x - body.position;
-                    const float d2 = lengthSquared(r);
-                    if (d2 < body.radius * body.radius) {
-                        const float d = std::sqrt(d2);
-                        x = body.position + (d > 0.0f ? r / d : Vec3{0, 1, 0}) * body.radius;
-                    }
+                if (!m.covered(u0[l])) {
+                    deferredTracers.local().push_back(std::uint32_t(b0 + l));
+                    continue;
                 }
-                position[p] = x;
-                velocity[p] = u0[l];
-                age[p] += m.dt;
+                top = std::max(top, placeTracer(m, b0 + l, u0[l], u[l]));
             }
         }
         return top;
     }, fastest);
+
+    // Particles whose midpoint may lie outside the computed points: complete the grid, then
+    // move them exactly as the first pass would have with the whole grid.
+    auto gather = [](tbb::enumerable_thread_specific<std::vector<std::uint32_t>>& lists) {
+        std::vector<std::uint32_t> all;
+        for (auto& l : lists) all.insert(all.end(), l.begin(), l.end());
+        return all;
+    };
+    const std::vector<std::uint32_t> lateV = gather(deferredVortons), lateT = gather(deferredTracers);
+    s.diag.farMidpoints += lateV.size() + lateT.size();
+    if (!lateV.empty() || !lateT.empty()) {
+        s.completeVelocityGrid();
+        s.velocitySampler.assign(grid);
+        mover.grid = s.velocitySampler.view();
+        mover.reach = INFINITY;
+        auto late = [&](const std::vector<std::uint32_t>& list, auto&& move) {
+            return parallelReduce(list.size(), 0.0f, [&](std::size_t b, std::size_t e) {
+                const Mover m = mover;
+                float top = 0.0f;
+                for (std::size_t i = b; i < e; ++i) top = std::max(top, move(m, list[i]));
+                return top;
+            }, fastest);
+        };
+        vortonMax2 = std::max(vortonMax2, late(lateV, moveVorton));
+        tracerMax2 = std::max(tracerMax2, late(lateT, [&](const Mover& m, std::size_t p) {
+            const Vec3 u0 = m.field(position[p], m.wind0);
+            return placeTracer(m, p, u0, m.moveVelocity(position[p], u0));
+        }));
+    }
     s.maxSpeed = std::sqrt(std::max(vortonMax2, tracerMax2));
     s.positionsChanged();
 }

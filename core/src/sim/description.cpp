@@ -81,6 +81,8 @@ void validateDescription(const SimulationDesc& d) {
     if (s.gridResolution < 4 || s.gridResolution > 512) refuse("solver.gridResolution", "must lie in [4, 512]");
     if (int(s.gridSizing) < 0 || int(s.gridSizing) > int(GridSizing::PerVorton))
         refuse("solver.gridSizing", "is not a grid sizing");
+    if (int(s.gridFill) < 0 || int(s.gridFill) > int(VelocityGridFill::Whole))
+        refuse("solver.gridFill", "is not a grid fill");
     if (!(s.gridPointsPerVorton >= 0.01f && s.gridPointsPerVorton <= 1000.0f))
         refuse("solver.gridPointsPerVorton", "must lie in [0.01, 1000]");
     range("solver.viscosity", s.viscosity, 0.0f, 1.0e3f);

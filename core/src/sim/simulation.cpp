@@ -52,6 +52,16 @@ void State::ensureGradient() {
     gradientValid = true;
 }
 
+void State::completeVelocityGrid() {
+    if (velocityComplete) return;
+    velocityComplete = true;
+    if (!solver || velocityGrid.empty() || velocityComputed.size() != velocityGrid.size()) return;
+    for (std::uint8_t& c : velocityComputed) c = c ? 0 : 1;  // now: the points still to compute
+    solver->fillGridPoints(velocityGrid.shape(), velocityComputed, velocityGrid);
+    std::fill(velocityComputed.begin(), velocityComputed.end(), std::uint8_t{1});
+    gradientValid = false;
+}
+
 bool State::pseRowsWanted() const {
     auto runs = [&](StageId id) { return std::find(desc.stages.begin(), desc.stages.end(), id) != desc.stages.end(); };
     return ((desc.solver.viscosity > 0.0f || desc.solver.subgridConstant > 0.0f) && runs(StageId::Diffuse)) ||
@@ -208,6 +218,7 @@ struct Simulation::Impl {
         s.maxSpeed = 0.0f;
         s.gridSpacing = 0.0f;
         s.velocityGrid = UniformGrid<Vec3>{};
+        s.velocityComplete = true;
         s.gradientGrid = UniformGrid<Mat3>{};
         s.fluidGrid = UniformGrid<FluidSample>{};
         s.gradientValid = false;
@@ -245,6 +256,7 @@ struct Simulation::Impl {
         const auto t0 = Clock::now();
         s.diag.warnings.clear();
         s.diag.stageMs.fill(0.0);
+        s.diag.farMidpoints = 0;
         if (!(dt > 0.0f) || !std::isfinite(dt)) {
             s.warn("advance: ignored a non-positive or non-finite time step");
             return;
@@ -294,6 +306,7 @@ void Simulation::advance(float dt) { impl_->advance(dt); }
 void Simulation::updateDescription(const SimulationDesc& desc) {
     validateDescription(desc);
     sim::State& s = impl_->s;
+    s.completeVelocityGrid();  // while the solver still holds the vortons of the last velocity stage
     const SimulationDesc old = s.desc;
     s.desc = desc;
     const VelocitySettings vs = sim::velocitySettingsOf(desc.solver);
@@ -337,7 +350,10 @@ const Vortons& Simulation::vortons() const { return impl_->s.vortons; }
 const Tracers& Simulation::tracers() const { return impl_->s.tracers; }
 const std::vector<BodyState>& Simulation::bodies() const { return impl_->s.bodies; }
 const Diagnostics& Simulation::diagnostics() const { return impl_->s.diag; }
-const UniformGrid<Vec3>& Simulation::velocityGrid() const { return impl_->s.velocityGrid; }
+const UniformGrid<Vec3>& Simulation::velocityGrid() const {
+    impl_->s.completeVelocityGrid();
+    return impl_->s.velocityGrid;
+}
 const UniformGrid<FluidSample>& Simulation::fluidGrid() const { return impl_->s.fluidGrid; }
 
 Vortons& Simulation::mutableVortons() {

@@ -40,7 +40,13 @@ struct State {
     UniformGrid<Mat3> gradientGrid;       // 1/s
     PaddedVec3Sampler velocitySampler;    // copy of velocityGrid for the advection loops
     UniformGrid<FluidSample> fluidGrid;   // from the tracer-transfer stage
+    PaddedSampler<FluidSample, 8> fluidSampler;  // copy of fluidGrid for the tracers' samples
     bool gradientValid = false;
+    // Velocity-grid points computed this substep, one flag per point (VelocityGridFill): the
+    // rest hold zero until completeVelocityGrid() computes them.
+    std::vector<std::uint8_t> velocityComputed;
+    bool velocityComplete = true;
+    std::vector<std::uint8_t> cellOccupied;  // scratch: grid cells holding a particle or a body centre
 
     double time = 0.0;            // s, simulated time at the start of the current substep
     bool lastSubstep = true;      // the substep running is the frame's last (tracers are sampled then)
@@ -86,6 +92,9 @@ struct State {
     void ensurePseWeights();
     // Make `gradientGrid` the central-difference gradient of the current velocity grid.
     void ensureGradient();
+    // Compute the velocity-grid points the velocity stage left out (the solver still holds the
+    // vortons of that stage), so every point holds its velocity.
+    void completeVelocityGrid();
     // True when a PSE diffusion (viscosity or heat) runs this substep, so the rows are worth storing.
     bool pseRowsWanted() const;
     // Calls f(q, w) for every PSE neighbour q of vorton p with w = V_q C exp(-r^2/eps^2)/eps^5

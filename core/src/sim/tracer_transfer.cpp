@@ -96,11 +96,15 @@ void tracerTransferStage(State& s, float /*dt*/) {
     // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
     // last substep; the fluid grid itself is rebuilt every substep for the bodies.
     if (!s.lastSubstep) return;
-    const GridSampler<FluidSample> sampler(s.fluidGrid);
+    // The five scalars are interpolated together, padded to eight floats (one 8-wide operation
+    // per corner instead of five scalar ones).
+    s.fluidSampler.assign(s.fluidGrid);
+    const PaddedSampler<FluidSample, 8>::View sampler = s.fluidSampler.view();
     Tracers& tr = s.tracers;
     parallelFor(tr.size(), [&](std::size_t b, std::size_t e) {
+        const PaddedSampler<FluidSample, 8>::View f8 = sampler;
         for (std::size_t p = b; p < e; ++p) {
-            const FluidSample f = sampler(tr.position[p]);
+            const FluidSample f = f8(tr.position[p]);
             tr.density[p] = f.density;
             tr.temperature[p] = f.temperature;
             tr.fuel[p] = f.fuel;

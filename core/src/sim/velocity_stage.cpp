@@ -1,6 +1,18 @@
 // Velocity stage: vorticity -> velocity on a grid spanning every particle and body ->
 // velocity at each vorton (plus wind). Tracers sample the same grid when they are advected.
+//
+// With VelocityGridFill::AroundParticles only the points particles can read are computed: the
+// corners of every cell within one cell of a vorton, a tracer or a body centre. That covers
+//  - the trilinear samples at vortons, tracers and body centres (their own cell's corners),
+//    and at vortons the bodies stage moves to just outside a body (the body's whole box),
+//  - the velocity gradient at the vortons (central differences reach one point further out),
+//  - the midpoint samples of advection for every particle moving less than a cell per axis in
+//    half a substep (the CFL limit asks for half a cell per substep); the advect stage completes
+//    the grid first for any particle that moves further.
+// The grid's bounding box holds every particle, but a plume leaves much of it empty: about half
+// of the points are left out at the bench's steady states (docs/performance.md).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -8,6 +20,85 @@
 #include "sim/state.h"
 
 namespace pyro::sim {
+namespace {
+
+// Marks in s.velocityComputed the points to compute, as described above.
+void markWantedPoints(State& s, const GridShape& shape) {
+    const int cx = std::max(shape.nx - 1, 1), cy = std::max(shape.ny - 1, 1), cz = std::max(shape.nz - 1, 1);
+    std::vector<std::uint8_t>& occ = s.cellOccupied;
+    occ.assign(std::size_t(cx) * std::size_t(cy) * std::size_t(cz), 0);
+    const GridCells cells(shape);
+    auto mark = [&](const std::vector<Vec3>& pts) {
+        parallelFor(pts.size(), [&](std::size_t b, std::size_t e) {
+            // The cell search is GridCells::cellOf written out as straight-line arithmetic on
+            // runs of points, which the compiler turns into SIMD code; the stores follow.
+            const Vec3 o = cells.o, inv = cells.inv;
+            const float mx = float(cx) - 0.5f, my = float(cy) - 0.5f, mz = float(cz) - 0.5f;
+            const int sy = cx, sz = cx * cy;
+            const Vec3* x = pts.data();
+            std::uint8_t* occupied = occ.data();
+            constexpr std::size_t kRun = 256;
+            std::uint32_t cell[kRun];
+            for (std::size_t r = b; r < e; r += kRun) {
+                const std::size_t n = std::min(kRun, e - r);
+                for (std::size_t l = 0; l < n; ++l) {
+                    const Vec3 q = x[r + l];
+                    // max(0, NaN) is 0: a NaN coordinate goes to cell 0, as in GridCells.
+                    const float u = std::min(std::max(0.0f, (q.x - o.x) * inv.x), mx);
+                    const float v = std::min(std::max(0.0f, (q.y - o.y) * inv.y), my);
+                    const float w = std::min(std::max(0.0f, (q.z - o.z) * inv.z), mz);
+                    cell[l] = std::uint32_t(int(w) * sz + int(v) * sy + int(u));
+                }
+                for (std::size_t l = 0; l < n; ++l)
+                    std::atomic_ref<std::uint8_t>(occupied[cell[l]]).store(1, std::memory_order_relaxed);
+            }
+        });
+    };
+    mark(s.vortons.position);
+    mark(s.tracers.position);
+    // Bodies: the bodies stage samples the flow at each centre and moves vortons in contact to
+    // at most one core radius outside the surface, so every cell of the sphere's box grown by
+    // the largest core radius counts as occupied.
+    if (!s.bodies.empty()) {
+        const std::vector<float>& radius = s.vortons.radius;
+        const float sigmaMax = parallelReduce(radius.size(), 0.0f, [&](std::size_t b, std::size_t e) {
+            float m = 0.0f;
+            for (std::size_t p = b; p < e; ++p) m = std::max(m, radius[p]);
+            return m;
+        }, [](float a, float b) { return std::max(a, b); });
+        for (const BodyState& b : s.bodies) {
+            const float r = b.radius + (std::isfinite(sigmaMax) ? sigmaMax : 0.0f);
+            int i0, j0, k0, i1, j1, k1;
+            cells.cellOf(b.position - Vec3{r, r, r}, i0, j0, k0);
+            cells.cellOf(b.position + Vec3{r, r, r}, i1, j1, k1);
+            for (int k = std::max(k0, 0); k <= std::min(k1, cz - 1); ++k)
+                for (int j = std::max(j0, 0); j <= std::min(j1, cy - 1); ++j)
+                    for (int i = std::max(i0, 0); i <= std::min(i1, cx - 1); ++i)
+                        occ[(std::size_t(k) * std::size_t(cy) + std::size_t(j)) * std::size_t(cx) + std::size_t(i)] = 1;
+        }
+    }
+    // Point i is a corner of cells i-1 and i; those lie within one cell of an occupied cell when
+    // one of the cells i-2 .. i+1 is occupied. The test separates into one pass per axis.
+    auto dilate = [](const std::vector<std::uint8_t>& in, int nIn, int nOut, std::size_t inner, std::size_t outer,
+                     std::vector<std::uint8_t>& out) {
+        out.assign(inner * std::size_t(nOut) * outer, 0);
+        parallelFor(outer, [&](std::size_t b, std::size_t e) {
+            for (std::size_t o = b; o < e; ++o)
+                for (int p = 0; p < nOut; ++p)
+                    for (int c = std::max(p - 2, 0); c <= std::min(p + 1, nIn - 1); ++c) {
+                        const std::uint8_t* src = &in[(o * std::size_t(nIn) + std::size_t(c)) * inner];
+                        std::uint8_t* dst = &out[(o * std::size_t(nOut) + std::size_t(p)) * inner];
+                        for (std::size_t q = 0; q < inner; ++q) dst[q] |= src[q];
+                    }
+        });
+    };
+    std::vector<std::uint8_t> ax, ay;
+    dilate(occ, cx, shape.nx, 1, std::size_t(cy) * std::size_t(cz), ax);                      // nx * cy * cz
+    dilate(ax, cy, shape.ny, std::size_t(shape.nx), std::size_t(cz), ay);                      // nx * ny * cz
+    dilate(ay, cz, shape.nz, std::size_t(shape.nx) * std::size_t(shape.ny), 1, s.velocityComputed);  // points
+}
+
+}  // namespace
 
 void velocityStage(State& s, float /*dt*/) {
     bool overBudget = false;
@@ -19,10 +110,28 @@ void velocityStage(State& s, float /*dt*/) {
     if (v.size() > 0 && s.solver) {
         VortonSource src{v.position, v.vorticity, v.radius, v.volume};
         s.solver->update(src);
-        s.solver->fillGrid(shape, s.velocityGrid);
+        if (s.desc.solver.gridFill == VelocityGridFill::Whole) {
+            s.solver->fillGrid(shape, s.velocityGrid);
+            s.velocityComplete = true;
+        } else {
+            markWantedPoints(s, shape);
+            s.velocityGrid.reset(shape, Vec3{});
+            s.solver->fillGridPoints(shape, s.velocityComputed, s.velocityGrid);
+            s.velocityComplete = false;
+        }
+        const std::vector<std::uint8_t>& c = s.velocityComputed;
+        s.diag.gridPointsComputed = s.velocityComplete ? shape.pointCount()
+                                                       : parallelReduce(c.size(), std::size_t{0}, [&](std::size_t b, std::size_t e) {
+                                                             std::size_t k = 0;
+                                                             for (std::size_t i = b; i < e; ++i) k += c[i];
+                                                             return k;
+                                                         }, [](std::size_t a, std::size_t b) { return a + b; });
     } else {
         s.velocityGrid.reset(shape, Vec3{});
+        s.velocityComplete = true;
+        s.diag.gridPointsComputed = 0;
     }
+    s.diag.gridPoints = shape.pointCount();
     s.gradientValid = false;
     s.gridSpacing = shape.spacing.x;
     const Vec3 wind = s.windAt(s.time);

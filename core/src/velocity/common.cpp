@@ -98,7 +98,33 @@ void fillGridByPoints(const VelocitySolver& solver, const GridShape& shape, Unif
     solver.velocityAt(pts, std::span<Vec3>(out.values()));
 }
 
+void checkGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted, const UniformGrid<Vec3>& out) {
+    const GridShape& o = out.shape();
+    if (o.nx != shape.nx || o.ny != shape.ny || o.nz != shape.nz || out.values().size() != shape.pointCount())
+        throw Error("fillGridPoints: the output grid does not have the given shape");
+    if (wanted.size() != shape.pointCount()) throw Error("fillGridPoints: one wanted flag per grid point is needed");
+}
+
 }  // namespace velocity_detail
+
+void VelocitySolver::fillGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted,
+                                    UniformGrid<Vec3>& out) const {
+    velocity_detail::checkGridPoints(shape, wanted, out);
+    std::vector<std::uint32_t> index;
+    for (std::size_t i = 0; i < wanted.size(); ++i)
+        if (wanted[i]) index.push_back(std::uint32_t(i));
+    std::vector<Vec3> pts(index.size()), vel(index.size());
+    const std::size_t nx = std::size_t(shape.nx), ny = std::size_t(shape.ny);
+    parallelFor(index.size(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            const std::size_t idx = index[p];
+            pts[p] = shape.position(int(idx % nx), int(idx / nx % ny), int(idx / (nx * ny)));
+        }
+    });
+    velocityAt(pts, vel);
+    Vec3* d = out.data();
+    for (std::size_t p = 0; p < index.size(); ++p) d[index[p]] = vel[p];
+}
 
 std::unique_ptr<VelocitySolver> makeVelocitySolver(const VelocitySettings& settings) {
     using namespace velocity_detail;

@@ -102,6 +102,10 @@ public:
     // Velocity at every point of `shape`, evaluated in blocks of 4x4x4 points that share one
     // tree walk (see treecode.cpp).
     void fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const;
+    // The same at the points whose `wanted` entry is non-zero (others untouched); `out` must
+    // already have `shape`. Blocks with no wanted point are skipped, and each computed value is
+    // the one fillGrid gives there (a block's walk does not depend on which points it serves).
+    void fillGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted, UniformGrid<Vec3>& out) const;
     const PackedVortons& vortons() const { return sorted_; }
     const std::vector<Node>& nodes() const { return nodes_; }
     KernelKind kernel() const { return kernel_; }
@@ -121,6 +125,8 @@ void validate(const VelocitySettings& s);
 
 // Fills `out` over `shape` by evaluating solver.velocityAt at every point (parallel).
 void fillGridByPoints(const VelocitySolver& solver, const GridShape& shape, UniformGrid<Vec3>& out);
+// Throws Error unless `out` has `shape` and `wanted` one entry per point (fillGridPoints).
+void checkGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted, const UniformGrid<Vec3>& out);
 
 std::unique_ptr<VelocitySolver> makeDirectSolver(const VelocitySettings& s);
 std::unique_ptr<VelocitySolver> makeTreecodeSolver(const VelocitySettings& s);

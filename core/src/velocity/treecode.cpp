@@ -14,9 +14,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cmath>
 #include <limits>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_sort.h>
 
 #include "pyrograph/core/errors.h"
@@ -533,37 +533,64 @@ Vec3 evaluateList(const InteractionList& list, Vec3 x) {
 
 }  // namespace
 
-void Treecode::fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const {
-    out.reset(shape);
-    if (shape.pointCount() == 0) return;
-    std::span<Vec3> values(out.values());
-    if (nodes_.empty()) {
-        std::fill(values.begin(), values.end(), Vec3{});
-        return;
-    }
+// Blocks of B^3 grid points, each walking the tree once for its bounding box and then summing
+// the interaction list at its points; with `wanted`, blocks without a wanted point are skipped
+// and only wanted points are summed. A block's list depends only on the block, so every value
+// is the same whichever points are asked for. One list per thread, reused (the lists grow to
+// their largest size once, instead of being allocated for every task).
+namespace {
+
+template <class Kern>
+void fillBlocks(const Treecode& tree, const GridShape& shape, const std::uint8_t* wanted, Vec3* values) {
     constexpr int B = 4;  // block edge, grid points
     const int bx = (shape.nx + B - 1) / B, by = (shape.ny + B - 1) / B, bz = (shape.nz + B - 1) / B;
     const std::size_t blocks = std::size_t(bx) * std::size_t(by) * std::size_t(bz);
-    dispatchKernel(kernel_, [&](auto kern) {
-        using Kern = decltype(kern);
-        parallelFor(blocks, [&](std::size_t b, std::size_t e) {
-            InteractionList list;
-            for (std::size_t blk = b; blk < e; ++blk) {
-                const int i0 = int(blk % std::size_t(bx)) * B;
-                const int j0 = int(blk / std::size_t(bx) % std::size_t(by)) * B;
-                const int k0 = int(blk / (std::size_t(bx) * std::size_t(by))) * B;
-                const int i1 = std::min(i0 + B, shape.nx), j1 = std::min(j0 + B, shape.ny), k1 = std::min(k0 + B, shape.nz);
-                Box box;
-                box.include(shape.position(i0, j0, k0));
-                box.include(shape.position(i1 - 1, j1 - 1, k1 - 1));
-                buildInteractionList<Kern>(*this, box, list);
-                for (int k = k0; k < k1; ++k)
-                    for (int j = j0; j < j1; ++j)
-                        for (int i = i0; i < i1; ++i)
-                            values[shape.index(i, j, k)] = evaluateList<Kern>(list, shape.position(i, j, k));
+    tbb::enumerable_thread_specific<InteractionList> lists;
+    parallelFor(blocks, [&](std::size_t b, std::size_t e) {
+        InteractionList& list = lists.local();
+        for (std::size_t blk = b; blk < e; ++blk) {
+            const int i0 = int(blk % std::size_t(bx)) * B;
+            const int j0 = int(blk / std::size_t(bx) % std::size_t(by)) * B;
+            const int k0 = int(blk / (std::size_t(bx) * std::size_t(by))) * B;
+            const int i1 = std::min(i0 + B, shape.nx), j1 = std::min(j0 + B, shape.ny), k1 = std::min(k0 + B, shape.nz);
+            if (wanted) {
+                bool any = false;
+                for (int k = k0; k < k1 && !any; ++k)
+                    for (int j = j0; j < j1 && !any; ++j)
+                        for (int i = i0; i < i1 && !any; ++i) any = wanted[shape.index(i, j, k)] != 0;
+                if (!any) continue;
             }
-        }, 4);
-    });
+            Box box;
+            box.include(shape.position(i0, j0, k0));
+            box.include(shape.position(i1 - 1, j1 - 1, k1 - 1));
+            buildInteractionList<Kern>(tree, box, list);
+            for (int k = k0; k < k1; ++k)
+                for (int j = j0; j < j1; ++j)
+                    for (int i = i0; i < i1; ++i) {
+                        const std::size_t idx = shape.index(i, j, k);
+                        if (!wanted || wanted[idx]) values[idx] = evaluateList<Kern>(list, shape.position(i, j, k));
+                    }
+        }
+    }, 4);
+}
+
+}  // namespace
+
+void Treecode::fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const {
+    out.reset(shape);
+    if (shape.pointCount() == 0 || nodes_.empty()) return;  // reset() zeroes every point
+    dispatchKernel(kernel_, [&](auto kern) { fillBlocks<decltype(kern)>(*this, shape, nullptr, out.data()); });
+}
+
+void Treecode::fillGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted, UniformGrid<Vec3>& out) const {
+    checkGridPoints(shape, wanted, out);
+    if (shape.pointCount() == 0) return;
+    if (nodes_.empty()) {
+        for (std::size_t i = 0; i < wanted.size(); ++i)
+            if (wanted[i]) out.data()[i] = Vec3{};
+        return;
+    }
+    dispatchKernel(kernel_, [&](auto kern) { fillBlocks<decltype(kern)>(*this, shape, wanted.data(), out.data()); });
 }
 
 void Treecode::velocities(std::span<const Vec3> points, std::span<Vec3> out) const {
@@ -589,6 +616,10 @@ public:
         tree_.velocities(points, out);
     }
     void fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const override { tree_.fillGrid(shape, out); }
+    void fillGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted,
+                        UniformGrid<Vec3>& out) const override {
+        tree_.fillGridPoints(shape, wanted, out);
+    }
     const char* name() const override { return "treecode"; }
 
 private:

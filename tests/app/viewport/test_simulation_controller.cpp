@@ -79,6 +79,27 @@ private Q_SLOTS:
         QCOMPARE(c.latest()->frame, std::uint64_t(2));
     }
 
+    // Frames carry the velocity grid only while the velocity-slice view asks for it (the whole
+    // grid costs the simulation a second solve of the points no particle reads); asking for it
+    // while paused publishes the frame on screen again, with the whole grid.
+    void framesCarryTheVelocityGridOnlyWhenAskedFor() {
+        SimulationController c;
+        c.setScene(smallScene(), true);
+        QVERIFY(c.runFramesBlocking(4, 60000));
+        QVERIFY(c.latest()->velocity.empty());
+        c.setVelocityWanted(true);
+        QTRY_VERIFY_WITH_TIMEOUT(!c.latest()->velocity.empty(), 60000);
+        const auto s = c.latest();
+        QCOMPARE(s->frame, std::uint64_t(4));  // the same frame, not a new step
+        QCOMPARE(s->velocity.size(), s->diagnostics.gridPoints);
+        QVERIFY(s->diagnostics.gridPointsComputed <= s->diagnostics.gridPoints);
+        QVERIFY(c.runFramesBlocking(1, 60000));
+        QVERIFY(!c.latest()->velocity.empty());
+        c.setVelocityWanted(false);
+        QVERIFY(c.runFramesBlocking(1, 60000));
+        QVERIFY(c.latest()->velocity.empty());
+    }
+
     void aBadSceneBecomesASimulationErrorSignal() {
         SimulationController c;
         QSignalSpy errors(&c, &SimulationController::simulationError);

@@ -3,6 +3,8 @@ set(_sim ${CMAKE_CURRENT_LIST_DIR})
 pyrograph_add_test(NAME sim_pse_diffuses_at_the_parameter_rate SOURCES ${_sim}/test_pse.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_the_subgrid_model_drains_enstrophy_and_conserves_vorticity SOURCES ${_sim}/test_subgrid.cpp
                    LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_computing_only_the_grid_points_particles_read_changes_no_result
+                   SOURCES ${_sim}/test_grid_fill.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_stretching_conserves_total_vorticity SOURCES ${_sim}/test_stretch.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_combustion_follows_its_rate_laws SOURCES ${_sim}/test_combustion.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_hot_fluid_and_heated_bodies_rise SOURCES ${_sim}/test_buoyancy.cpp LIBS pyrograph::core)

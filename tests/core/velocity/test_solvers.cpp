@@ -3,6 +3,7 @@
 #include <QtTest/QtTest>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "pyrograph/core/errors.h"
@@ -84,6 +85,52 @@ private Q_SLOTS:
         const Vec3 p = shape.position(3, 4, 5);
         direct->velocityAt(std::span<const Vec3>(&p, 1), u);
         QCOMPARE(b.at(3, 4, 5), u[0]);
+    }
+
+    // Filling only some points computes exactly what a whole fill computes there, for every
+    // solver, and leaves the other points as they were; a grid or mask of the wrong size is
+    // refused.
+    void aPartialFillComputesTheWholeFillsValuesAtTheWantedPoints() {
+        const pyrotest::VortonSet set = pyrotest::smoothBlob(pyrotest::smallSizes() ? 512 : 2048, 9);
+        Box box;
+        for (const Vec3& p : set.position) box.include(p);
+        const GridShape shape = GridShape::spanning(box, 18);
+        std::vector<std::uint8_t> wanted(shape.pointCount(), 0);
+        for (int k = 0; k < shape.nz; ++k)  // a ball of points and a sprinkle of single ones
+            for (int j = 0; j < shape.ny; ++j)
+                for (int i = 0; i < shape.nx; ++i) {
+                    const int di = i - shape.nx / 3, dj = j - shape.ny / 2, dk = k - shape.nz / 2;
+                    wanted[shape.index(i, j, k)] = di * di + dj * dj + dk * dk < 16 || (i * 7 + j * 3 + k) % 29 == 0;
+                }
+        for (VelocityMethod m : {VelocityMethod::Treecode, VelocityMethod::Direct, VelocityMethod::Poisson}) {
+            VelocitySettings s;
+            s.method = m;
+            auto solver = makeVelocitySolver(s);
+            solver->update(set.source());
+            UniformGrid<Vec3> whole, part;
+            solver->fillGrid(shape, whole);
+            const Vec3 marker{1e9f, -2e9f, 3e9f};
+            part.reset(shape, marker);
+            solver->fillGridPoints(shape, wanted, part);
+            std::size_t same = 0, untouched = 0, asked = 0;
+            for (std::size_t i = 0; i < wanted.size(); ++i) {
+                if (wanted[i]) {
+                    ++asked;
+                    same += std::memcmp(&part.values()[i], &whole.values()[i], sizeof(Vec3)) == 0;
+                } else {
+                    untouched += part.values()[i] == marker;
+                }
+            }
+            QVERIFY(asked > 0 && asked < wanted.size());
+            QVERIFY2(same == asked, qPrintable(QString("%1: %2 of %3 wanted points differ from the whole fill")
+                                                   .arg(solver->name()).arg(asked - same).arg(asked)));
+            // The Poisson solver may compute more than it was asked for; the others may not.
+            if (m != VelocityMethod::Poisson) QCOMPARE(untouched, wanted.size() - asked);
+            std::vector<std::uint8_t> shortMask(wanted.size() - 1, 1);
+            QVERIFY_THROWS_EXCEPTION(pyro::Error, solver->fillGridPoints(shape, shortMask, part));
+            UniformGrid<Vec3> other;
+            QVERIFY_THROWS_EXCEPTION(pyro::Error, solver->fillGridPoints(shape, wanted, other));
+        }
     }
 
     // The Poisson route discretises lap(psi) = -omega with second-order differences and

@@ -25,7 +25,6 @@ enum class KernelKind {
     TopHat,              // the seed's kernel: solid-body inside the core, singular outside
 };
 
-// How particles are moved through the velocity field.
 // How the velocity (and fluid) grid is sized each substep.
 enum class GridSizing {
     Fixed,      // gridResolution points along the longest axis of the domain
@@ -33,6 +32,16 @@ enum class GridSizing {
                 // gridResolution along the longest axis
 };
 
+// Which velocity-grid points the solver computes each substep. The grid spans every particle,
+// but a plume leaves much of that box empty; the points no particle or body can read are then
+// computed only when something asks for the whole grid (a bake, the viewport's velocity slice).
+// Both give the same values, bit for bit, wherever particles read them.
+enum class VelocityGridFill {
+    AroundParticles,  // the corners of every cell within one cell of a vorton, tracer or body
+    Whole,            // every point, every substep (the previous design; for comparisons)
+};
+
+// How particles are moved through the velocity field.
 enum class AdvectionScheme {
     Euler,     // x += dt u(x)
     Midpoint,  // x += dt u(x + dt/2 u(x)) (second order; the default)
@@ -65,6 +74,7 @@ struct SolverSettings {
     int gridResolution = 32;      // velocity grid points along the longest axis of the domain
                                   // (the maximum, when gridSizing is PerVorton)
     GridSizing gridSizing = GridSizing::PerVorton;
+    VelocityGridFill gridFill = VelocityGridFill::AroundParticles;
     float gridPointsPerVorton = 4.0f;  // target grid points per vorton for GridSizing::PerVorton
     float viscosity = 0.0f;       // kinematic viscosity nu, m^2/s
     // Smagorinsky constant C_s of the subgrid model (dimensionless, 0 = off): each vorton gets

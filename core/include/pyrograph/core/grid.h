@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "pyrograph/core/vec3.h"
@@ -139,6 +141,14 @@ struct GridCells {
         return c0 + (c1 - c0) * tz;
     }
 
+    // The cell interpolate() reads for p (its corners are (i..i+1, j..j+1, k..k+1)).
+    void cellOf(Vec3 p, int& i, int& j, int& k) const {
+        float t;
+        i = axis(p.x, o.x, inv.x, max.x, ci[0], t);
+        j = axis(p.y, o.y, inv.y, max.y, ci[1], t);
+        k = axis(p.z, o.z, inv.z, max.z, ci[2], t);
+    }
+
 private:
     static int axis(float v, float o, float inv, float maxU, int maxCell, float& t) {
         float u = (v - o) * inv;
@@ -163,43 +173,60 @@ private:
     GridCells cells_;
 };
 
-// Trilinear sampling of a Vec3 grid from a copy padded to four floats per point, for the
-// per-particle loops (advection): each corner is one aligned 16-byte load and each
-// interpolation one 4-wide operation (GCC vector extensions: SSE on any x86-64). Same cells
-// as GridSampler; results agree with it to rounding. Loops take a View (a pointer and the
+// Trilinear sampling of a grid of small float structs (a Vec3, the fluid scalars) from a copy
+// padded to `Lanes` floats per point, for the per-particle loops: each corner is one aligned
+// load and each interpolation one `Lanes`-wide operation (GCC vector extensions: SSE for 4
+// lanes on any x86-64; AVX for 8 in the x86-64-v3 build, two SSE operations otherwise). Same
+// cells as GridSampler; results agree with it to rounding. Loops take a View (a pointer and the
 // constants, copied into registers) so stores to particle arrays cannot make the compiler
 // reload the constants.
-class PaddedVec3Sampler {
+template <class T, int Lanes>
+class PaddedSampler {
+    static_assert(std::is_trivially_copyable_v<T> && sizeof(T) <= Lanes * sizeof(float) && sizeof(T) % sizeof(float) == 0,
+                  "T must be a struct of at most Lanes floats");
+
 public:
-    typedef float Lane4 __attribute__((vector_size(16)));
+    typedef float Lane __attribute__((vector_size(Lanes * sizeof(float))));
+    // One padded point (a struct, so that std::vector keeps the vector type and its alignment).
+    struct Point {
+        Lane v;
+    };
 
     struct View {
-        const Lane4* d = nullptr;
+        const Lane* d = nullptr;
         GridCells cells;
 
-        Vec3 operator()(Vec3 p) const {
-            const Lane4 r = cells.interpolate(d, p);
-            return {r[0], r[1], r[2]};
+        T operator()(Vec3 p) const {
+            const Lane r = cells.interpolate(d, p);
+            T out;
+            std::memcpy(static_cast<void*>(&out), &r, sizeof(T));
+            return out;
         }
     };
 
-    PaddedVec3Sampler() = default;
-    explicit PaddedVec3Sampler(const UniformGrid<Vec3>& g) { assign(g); }
+    PaddedSampler() = default;
+    explicit PaddedSampler(const UniformGrid<T>& g) { assign(g); }
     // Copies the grid (reusing the buffer) and takes its constants.
-    void assign(const UniformGrid<Vec3>& g) {
+    void assign(const UniformGrid<T>& g) {
         data_.resize(g.values().size());
-        const Vec3* src = g.data();
-        for (std::size_t i = 0; i < data_.size(); ++i) data_[i] = Lane4{src[i].x, src[i].y, src[i].z, 0.0f};
-        view_.d = data_.data();
+        const T* src = g.data();
+        for (std::size_t i = 0; i < data_.size(); ++i) {
+            Lane l = {};
+            std::memcpy(&l, static_cast<const void*>(&src[i]), sizeof(T));
+            data_[i].v = l;
+        }
+        view_.d = reinterpret_cast<const Lane*>(data_.data());  // Point is its Lane (standard layout)
         view_.cells = GridCells(g.shape());
     }
     bool empty() const { return data_.empty(); }
     View view() const { return view_; }
-    Vec3 operator()(Vec3 p) const { return view_(p); }
+    T operator()(Vec3 p) const { return view_(p); }
 
 private:
-    std::vector<Lane4> data_;  // std::allocator honours the 16-byte alignment (C++17)
+    std::vector<Point> data_;  // std::allocator honours the vector type's alignment (C++17)
     View view_;
 };
+
+using PaddedVec3Sampler = PaddedSampler<Vec3, 4>;
 
 }  // namespace pyro

@@ -28,6 +28,10 @@ struct Diagnostics {
     double totalHeat = 0.0;       // sum rho0 c_p (T - T_amb) V, J
     float maxTemperature = 0.0f;  // K
     int substeps = 1;             // substeps the last frame used (CFL may raise it)
+    std::size_t gridPoints = 0;          // points of the last substep's velocity grid
+    std::size_t gridPointsComputed = 0;  // of those, computed by its velocity stage (VelocityGridFill)
+    std::size_t farMidpoints = 0;        // particles of the last frame whose advection midpoint lay
+                                         // beyond those points (the rest of the grid was computed for them)
     double stepMs = 0.0;          // wall time of the last frame
     std::array<double, kStageCount> stageMs{};  // wall time per stage in the last frame
     std::vector<std::string> warnings;          // graceful degradation notes (clamps, CFL, caps)
@@ -73,7 +77,10 @@ public:
     const Tracers& tracers() const;
     const std::vector<BodyState>& bodies() const;
     const Diagnostics& diagnostics() const;
-    const UniformGrid<Vec3>& velocityGrid() const;        // m/s, from the last Velocity stage
+    // m/s, from the last Velocity stage. When that stage computed only the points around the
+    // particles (VelocityGridFill::AroundParticles), the first call after a step computes the
+    // rest, so the grid is always whole; the cost is skipped by simulations nobody asks.
+    const UniformGrid<Vec3>& velocityGrid() const;
     const UniformGrid<FluidSample>& fluidGrid() const;    // from the last TracerTransfer stage
 
     // Direct access for tests and custom set-ups (e.g. a game placing its own vortons).

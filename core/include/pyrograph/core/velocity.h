@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -51,6 +52,12 @@ public:
     virtual void velocityAt(std::span<const Vec3> points, std::span<Vec3> out) const = 0;
     // Fill a uniform grid spanning `shape` with velocity at its points.
     virtual void fillGrid(const GridShape& shape, UniformGrid<Vec3>& out) const = 0;
+    // Velocity at the points of `out` (which must already have `shape`) whose entry in `wanted`
+    // (one per point, in grid order) is non-zero; other points are left as they are. Each
+    // computed value equals the one fillGrid gives at that point, bit for bit. Throws Error when
+    // the sizes disagree. The default evaluates velocityAt at the wanted points.
+    virtual void fillGridPoints(const GridShape& shape, std::span<const std::uint8_t> wanted,
+                                UniformGrid<Vec3>& out) const;
     // Human readable name, e.g. "treecode".
     virtual const char* name() const = 0;
 };

@@ -1,0 +1,152 @@
+// Computing only the velocity-grid points particles read changes no result.
+//
+// Law: every stage reads the velocity grid only at the corners of cells within one cell of a
+// vorton, a tracer or a body (trilinear samples, the central-difference gradient, midpoints of
+// particles moving less than a cell), and the rest of the grid is computed before anything else
+// reads it. So a simulation that computes only those points (VelocityGridFill::AroundParticles)
+// must give the same particles, bodies and (whole) velocity grid, bit for bit, as one that
+// computes every point every substep (VelocityGridFill::Whole), for every velocity solver; and
+// this must hold when particles outrun the CFL limit, whose midpoints leave the computed points.
+#include <QtTest>
+
+#include <cstring>
+
+#include "sim_test_util.h"
+
+using namespace pyro;
+
+namespace {
+
+// A plume from an emitter, a noise blob, a free body in its path and a gusting wind.
+SimulationDesc plume(VelocityMethod method) {
+    SimulationDesc d;
+    d.solver.velocityMethod = method;
+    d.solver.viscosity = 0.0005f;
+    d.solver.subgridConstant = 0.3f;
+    d.solver.seed = 3;
+    d.fluid.thermalDiffusivity = 0.0005f;
+    d.combustion.enabled = true;
+    d.flameToSmoke.enabled = true;
+    EmitterDesc e;
+    e.fuel = 0.6f;
+    e.temperature = 900.0f;
+    e.vortonRate = 300.0f;
+    e.tracerRate = 30000.0f;
+    e.jitter = 0.3f;
+    e.vorticity = 2.0f;
+    d.emitters = {e};
+    InitialShapeDesc noise;
+    noise.kind = InitialShapeKind::Noise;
+    noise.center = {1.5f, 0.5f, 0};
+    noise.vortons = simtest::reducedSize() ? 300 : 800;
+    noise.tracers = simtest::reducedSize() ? 3000 : 10000;
+    d.initialShapes = {noise};
+    SphereBodyDesc ball;
+    ball.center = {0, 0.8f, 0};
+    ball.radius = 0.2f;
+    ball.free = true;
+    d.bodies = {ball};
+    WindDesc w;
+    w.velocity = {0.3f, 0, 0};
+    w.gust = 0.1f;
+    d.winds = {w};
+    d.lifetime.tracerMaxAge = 0.5f;
+    return d;
+}
+
+template <class P>
+bool sameBits(const P& a, const P& b) {
+    std::vector<std::pair<const void*, std::size_t>> fa, fb;
+    a.forEachField([&](const auto& f) { fa.push_back({f.data(), f.size() * sizeof(f[0])}); });
+    b.forEachField([&](const auto& f) { fb.push_back({f.data(), f.size() * sizeof(f[0])}); });
+    for (std::size_t i = 0; i < fa.size(); ++i)
+        if (fa[i].second != fb[i].second || std::memcmp(fa[i].first, fb[i].first, fa[i].second) != 0) return false;
+    return true;
+}
+
+bool sameBodies(const std::vector<BodyState>& a, const std::vector<BodyState>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (!(a[i].position == b[i].position) || !(a[i].velocity == b[i].velocity) ||
+            !(a[i].angularVelocity == b[i].angularVelocity) || a[i].temperature != b[i].temperature)
+            return false;
+    return true;
+}
+
+struct Outcome {
+    Vortons vortons;
+    Tracers tracers;
+    std::vector<BodyState> bodies;
+    UniformGrid<Vec3> velocity;
+    std::size_t leftOut = 0;       // grid points not computed by the velocity stages, summed
+    std::size_t farMidpoints = 0;  // particles advected after the rest was computed, summed
+};
+
+Outcome run(SimulationDesc d, VelocityGridFill fill, int frames, int gridEvery) {
+    d.solver.gridFill = fill;
+    Simulation sim(d);
+    Outcome o;
+    for (int f = 1; f <= frames; ++f) {
+        sim.step();
+        const Diagnostics& g = sim.diagnostics();
+        o.leftOut += g.gridPoints - g.gridPointsComputed;
+        o.farMidpoints += g.farMidpoints;
+        // Asking for the grid mid-run computes the rest; the run must go on unchanged.
+        if (f % gridEvery == 0) o.velocity = sim.velocityGrid();
+    }
+    o.vortons = sim.vortons();
+    o.tracers = sim.tracers();
+    o.bodies = sim.bodies();
+    o.velocity = sim.velocityGrid();
+    return o;
+}
+
+void compare(const Outcome& whole, const Outcome& part, const char* what) {
+    QVERIFY2(whole.vortons.size() > 100 && whole.tracers.size() > 1000, what);
+    QVERIFY2(sameBits(whole.vortons, part.vortons), qPrintable(QString("%1: vortons differ").arg(what)));
+    QVERIFY2(sameBits(whole.tracers, part.tracers), qPrintable(QString("%1: tracers differ").arg(what)));
+    QVERIFY2(sameBodies(whole.bodies, part.bodies), qPrintable(QString("%1: bodies differ").arg(what)));
+    QCOMPARE(part.velocity.size(), whole.velocity.size());
+    QVERIFY2(std::memcmp(part.velocity.data(), whole.velocity.data(), whole.velocity.size() * sizeof(Vec3)) == 0,
+             qPrintable(QString("%1: the velocity grid differs").arg(what)));
+    QCOMPARE(whole.leftOut, std::size_t(0));
+}
+
+}  // namespace
+
+class GridFill : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void computingOnlyThePointsParticlesReadChangesNoResult() {
+        for (VelocityMethod m : {VelocityMethod::Treecode, VelocityMethod::Direct, VelocityMethod::Poisson}) {
+            if (m == VelocityMethod::Direct && simtest::reducedSize()) continue;  // O(N M): slow under ASan
+            const SimulationDesc d = plume(m);
+            const int frames = simtest::reducedSize() ? 12 : 30;
+            const Outcome whole = run(d, VelocityGridFill::Whole, frames, 7);
+            const Outcome part = run(d, VelocityGridFill::AroundParticles, frames, 7);
+            compare(whole, part, m == VelocityMethod::Treecode ? "treecode" : m == VelocityMethod::Direct ? "direct" : "poisson");
+            // The plume leaves part of its box empty: the partial fill must have left points out,
+            // or this test compared two whole fills.
+            QVERIFY2(part.leftOut > 0, "no grid point was left out");
+        }
+    }
+
+    // With one substep allowed and fast flow the particles move several cells per substep, so
+    // the midpoints of many lie beyond the computed points: they are advected after the rest
+    // of the grid is computed, with the same result as from the whole grid.
+    void particlesOutrunningTheComputedPointsMoveAsWithTheWholeGrid() {
+        SimulationDesc d = plume(VelocityMethod::Treecode);
+        d.solver.maxSubsteps = 1;
+        d.winds[0].velocity = {25.0f, 0, 0};  // m/s: several cells per 1/60 s step
+        d.solver.escapeRadius = 1000.0f;
+        const int frames = simtest::reducedSize() ? 8 : 20;
+        const Outcome whole = run(d, VelocityGridFill::Whole, frames, 1000);
+        const Outcome part = run(d, VelocityGridFill::AroundParticles, frames, 1000);
+        compare(whole, part, "fast flow");
+        QVERIFY2(part.farMidpoints > 0, "no midpoint left the computed points: the late pass was not exercised");
+        QCOMPARE(whole.farMidpoints, std::size_t(0));
+    }
+};
+
+QTEST_APPLESS_MAIN(GridFill)
+#include "test_grid_fill.moc"
