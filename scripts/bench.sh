@@ -69,8 +69,8 @@ echo
 # ---- targets ----
 echo "## Targets ($THREADS threads, steady state)"
 echo
-echo "| scene | vortons | tracers | ms per step | target ms | met | substeps | ms per substep |"
-echo "|---|---:|---:|---:|---:|---|---:|---:|"
+echo "| scene | vortons | tracers | ms per step | target ms | met | substeps | ms per substep | grid points computed |"
+echo "|---|---:|---:|---:|---:|---|---:|---:|---:|"
 declare -A RESULT
 for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 12"; do
   read -r name v t target <<<"$row"
@@ -78,15 +78,17 @@ for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 
   RESULT[$name]="$j"
   ms=$(jq '.ms_per_step' <<<"$j")
   met=$(awk -v a="$ms" -v b="$target" 'BEGIN{print (a<=b)?"yes":"no"}')
-  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") | $(f2 "$(jq '.ms_per_step / .substeps' <<<"$j")") |"
+  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") | $(f2 "$(jq '.ms_per_step / .substeps' <<<"$j")") | $(jq '.grid_points_computed|round' <<<"$j") of $(jq '.grid_points|round' <<<"$j") |"
 done
 echo
 
 # ---- previous designs, side by side ----
 # versus FILTER TITLE OLD_LABEL NEW_LABEL ROW...: the campfire changed by the jq FILTER (the
 # previous design) against this run's target rows, one table row per "name vortons tracers".
+# VERSUS_ARGS adds bench arguments to the previous design's runs.
 versus() {
   local filter="$1" title="$2" old="$3" new="$4"; shift 4
+  local -a extra; read -r -a extra <<<"${VERSUS_ARGS:-}"
   local preset; preset="$(mktemp --suffix=.json)"
   jq "$filter" "$CAMPFIRE" > "$preset"
   echo "## $title"
@@ -96,7 +98,7 @@ versus() {
   local row name v t a b
   for row in "$@"; do
     read -r name v t <<<"$row"
-    a=$(bench "$preset" "$v" "$t" "$THREADS")
+    a=$(bench "$preset" "$v" "$t" "$THREADS" "${extra[@]}")
     b="${RESULT[$name]}"
     echo "| $name | $v | $t | $(f2 "$(jq .ms_per_step <<<"$a")") | $(f2 "$(jq .substeps <<<"$a")") | $(f2 "$(jq .ms_per_step <<<"$b")") | $(f2 "$(jq .substeps <<<"$b")") | $(f2 "$(jq -n "$(jq .ms_per_step <<<"$a") / $(jq .ms_per_step <<<"$b")")") |"
   done
@@ -109,6 +111,12 @@ versus() {
 versus '(.nodes[] | select(.type == "solver") | .params.grid_sizing) = "fixed"' \
   "Against the previous design: fixed 32-point grid vs a grid sized per vorton ($THREADS threads)" "fixed 32" "per vorton" \
   "small 1000 50000" "campfire 4096 262144"
+
+# The previous velocity grid computed every point each substep; now only the points within a
+# cell of a particle are (VelocityGridFill, bit-identical results).
+VERSUS_ARGS="--grid-fill whole" versus '.' \
+  "Against the previous design: every velocity-grid point vs the points around the particles ($THREADS threads)" "whole grid" "around particles" \
+  "small 1000 50000" "large 2000 100000" "campfire 4096 262144"
 
 # The design before the subgrid model: the same campfire with subgrid_constant 0, whose
 # unresolved vorticity drove the particles to 15-28 m/s and the CFL limit to 3-5 substeps.
@@ -207,7 +215,7 @@ echo "| vortons | ms per step | substeps | grid points | velocity ms per substep
 echo "|---:|---:|---:|---:|---:|---:|---:|"
 for v in 1024 2048 4096 8192 16384 32768; do
   j=$(bench "$CAMPFIRE" "$v" 65536 "$THREADS")
-  echo "| $v | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq .substeps <<<"$j")") | $(jq .grid_points <<<"$j") | $(f2 "$(jq '.stages.velocity / .substeps' <<<"$j")") | $(f3 "$(jq '.stages.velocity / .substeps * 1e6 / (.vortons * (.vortons|log2))' <<<"$j")") | $(f2 "$(jq '.stages.diffuse / .substeps' <<<"$j")") |"
+  echo "| $v | $(f2 "$(jq .ms_per_step <<<"$j")") | $(f2 "$(jq .substeps <<<"$j")") | $(jq '.grid_points|round' <<<"$j") | $(f2 "$(jq '.stages.velocity / .substeps' <<<"$j")") | $(f3 "$(jq '.stages.velocity / .substeps * 1e6 / (.vortons * (.vortons|log2))' <<<"$j")") | $(f2 "$(jq '.stages.diffuse / .substeps' <<<"$j")") |"
 done
 echo
 

@@ -1,7 +1,8 @@
 // Kill stage: remove particles past their lifetime, beyond the escape radius, or whose state
 // is no longer finite (vortons every substep, tracers once per frame); compaction keeps the
 // survivors' order (a parallel gather into spare storage, then a swap, so no allocation once
-// warmed up).
+// warmed up; a block copy when the survivors are one run).
+#include <algorithm>
 #include <cmath>
 
 #include "pyrograph/core/parallel.h"
@@ -42,9 +43,18 @@ template <class P>
 void compact(P& particles, P& spare, const std::vector<std::uint32_t>& keep) {
     const std::size_t m = keep.size();
     spare.resize(m);
+    // Usually only the oldest die, and they sit at the front: the survivors are then one run,
+    // copied as a block (no index per element).
+    const bool oneRun = m > 0 && std::size_t(keep[m - 1] - keep[0]) + 1 == m;
+    const std::size_t first = oneRun ? keep[0] : 0;
     auto gather = [&](auto& src, auto& dst) {
         parallelFor(m, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) dst[i] = src[keep[i]];
+            if (oneRun) {
+                std::copy(src.begin() + std::ptrdiff_t(first + b), src.begin() + std::ptrdiff_t(first + e),
+                          dst.begin() + std::ptrdiff_t(b));
+            } else {
+                for (std::size_t i = b; i < e; ++i) dst[i] = src[keep[i]];
+            }
         });
     };
     // Walk both objects' fields in the same order (forEachField lists them once).
