@@ -38,6 +38,15 @@ std::uint64_t spreadBits(std::uint64_t v) {
     return v;
 }
 
+// Morton code of p in a box with corner lo, `scale` cells per metre along every axis (21 bits).
+std::uint64_t mortonCode(Vec3 p, Vec3 lo, double scale) {
+    auto q = [&](float v, float l) {
+        const double t = std::clamp(double(v - l) * scale, 0.0, double((1u << 21) - 1));
+        return std::uint64_t(t);
+    };
+    return spreadBits(q(p.x, lo.x)) | spreadBits(q(p.y, lo.y)) << 1 | spreadBits(q(p.z, lo.z)) << 2;
+}
+
 // Distance (in core radii) a target must keep from a cluster's vortons before the cluster's
 // expansion may replace them, when one core radius cannot stand for all: beyond 5 sigma the
 // Gaussian kernel is the singular law to 1e-5 and WL to 3e-3 (covered by the regularised
@@ -70,16 +79,7 @@ void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, in
     const double scale = double((1u << 21) - 1) / double(longest);
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
     parallelFor(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const Vec3 p = src.position[valid[i]];
-            auto q = [&](float v, float lo) {
-                const double t = std::clamp(double(v - lo) * scale, 0.0, double((1u << 21) - 1));
-                return std::uint64_t(t);
-            };
-            const std::uint64_t code =
-                spreadBits(q(p.x, box.min.x)) | spreadBits(q(p.y, box.min.y)) << 1 | spreadBits(q(p.z, box.min.z)) << 2;
-            keys[i] = {code, valid[i]};
-        }
+        for (std::size_t i = b; i < e; ++i) keys[i] = {mortonCode(src.position[valid[i]], box.min, scale), valid[i]};
     });
     tbb::parallel_sort(keys.begin(), keys.end());
     std::vector<std::uint32_t> order(n);
@@ -599,10 +599,47 @@ void Treecode::velocities(std::span<const Vec3> points, std::span<Vec3> out) con
         std::fill(out.begin(), out.end(), Vec3{});
         return;
     }
-    dispatchKernel(kernel_, [&](auto k) {
-        parallelFor(points.size(), [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) out[i] = velocityT(k, points[i]);
-        }, 64);
+    // Few points (a body's contact points): one walk each. Many: the points in Morton order,
+    // in runs of kRun that share one walk and one interaction list, as the grid fill's blocks
+    // do (the run's box passes a node's test only if every point in it would). Non-finite
+    // points have no Morton code and take the per-point walk.
+    constexpr std::size_t kRun = 16, kBlockedFrom = 256;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
+    if (points.size() >= kBlockedFrom && points.size() < std::numeric_limits<std::uint32_t>::max()) {
+        Box box;
+        for (const Vec3& p : points)
+            if (isFinite(p)) box.include(p);
+        if (!box.empty()) {
+            const Vec3 ext = box.extent();
+            const double scale = double((1u << 21) - 1) / double(std::max({ext.x, ext.y, ext.z, 1e-30f}));
+            keys.reserve(points.size());
+            for (std::size_t i = 0; i < points.size(); ++i)
+                if (isFinite(points[i])) keys.push_back({mortonCode(points[i], box.min, scale), std::uint32_t(i)});
+            tbb::parallel_sort(keys.begin(), keys.end());
+        }
+    }
+    dispatchKernel(kernel_, [&](auto kern) {
+        using Kern = decltype(kern);
+        if (keys.empty()) {
+            parallelFor(points.size(), [&](std::size_t b, std::size_t e) {
+                for (std::size_t i = b; i < e; ++i) out[i] = velocityT(kern, points[i]);
+            }, 64);
+            return;
+        }
+        for (std::size_t i = 0; i < points.size(); ++i)
+            if (!isFinite(points[i])) out[i] = velocityT(kern, points[i]);
+        const std::size_t runs = (keys.size() + kRun - 1) / kRun;
+        tbb::enumerable_thread_specific<InteractionList> lists;
+        parallelFor(runs, [&](std::size_t b, std::size_t e) {
+            InteractionList& list = lists.local();
+            for (std::size_t r = b; r < e; ++r) {
+                const std::size_t k0 = r * kRun, k1 = std::min(keys.size(), k0 + kRun);
+                Box box;
+                for (std::size_t k = k0; k < k1; ++k) box.include(points[keys[k].second]);
+                buildInteractionList<Kern>(*this, box, list);
+                for (std::size_t k = k0; k < k1; ++k) out[keys[k].second] = evaluateList<Kern>(list, points[keys[k].second]);
+            }
+        }, 4);
     });
 }
 

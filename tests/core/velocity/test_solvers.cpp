@@ -256,6 +256,17 @@ private Q_SLOTS:
             const auto z = evaluate(m, KernelKind::Gaussian, 0.5f, pyrotest::VortonSet{}, pts);
             QCOMPARE(z[0], Vec3{});
         }
+        // Many points (the treecode then sorts them into runs sharing a walk): a non-finite
+        // point among them is set aside, and every other point keeps the treecode's accuracy.
+        std::vector<Vec3> many(good.position.begin(), good.position.end());
+        while (many.size() < 400) many.push_back(many[many.size() % 64] * 1.5f);
+        many[17] = Vec3{NAN, 0, 0};
+        auto tree = evaluate(VelocityMethod::Treecode, KernelKind::Gaussian, 0.5f, good, many);
+        auto direct = evaluate(VelocityMethod::Direct, KernelKind::Gaussian, 0.5f, good, many);
+        tree.erase(tree.begin() + 17);
+        direct.erase(direct.begin() + 17);
+        const double err = pyrotest::relativeL2(tree, direct);
+        QVERIFY2(err <= 0.01, qPrintable(QString("relative L2 error %1 with a NaN point among them").arg(err)));
     }
 };
 
