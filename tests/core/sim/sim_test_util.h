@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <utility>
 #include <vector>
 
 #include "pyrograph/core/simulation.h"
@@ -17,6 +19,17 @@ inline bool reducedSize() {
 #else
     return false;
 #endif
+}
+
+// True when every field of the particle sets a and b (Vortons, Tracers) holds the same bytes.
+template <class P>
+bool sameBits(const P& a, const P& b) {
+    std::vector<std::pair<const void*, std::size_t>> fa, fb;
+    a.forEachField([&](const auto& f) { fa.push_back({f.data(), f.size() * sizeof(f[0])}); });
+    b.forEachField([&](const auto& f) { fb.push_back({f.data(), f.size() * sizeof(f[0])}); });
+    for (std::size_t i = 0; i < fa.size(); ++i)
+        if (fa[i].second != fb[i].second || std::memcmp(fa[i].first, fb[i].first, fa[i].second) != 0) return false;
+    return true;
 }
 
 // A description that runs only the given stages.

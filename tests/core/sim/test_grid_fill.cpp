@@ -54,16 +54,6 @@ SimulationDesc plume(VelocityMethod method) {
     return d;
 }
 
-template <class P>
-bool sameBits(const P& a, const P& b) {
-    std::vector<std::pair<const void*, std::size_t>> fa, fb;
-    a.forEachField([&](const auto& f) { fa.push_back({f.data(), f.size() * sizeof(f[0])}); });
-    b.forEachField([&](const auto& f) { fb.push_back({f.data(), f.size() * sizeof(f[0])}); });
-    for (std::size_t i = 0; i < fa.size(); ++i)
-        if (fa[i].second != fb[i].second || std::memcmp(fa[i].first, fb[i].first, fa[i].second) != 0) return false;
-    return true;
-}
-
 bool sameBodies(const std::vector<BodyState>& a, const std::vector<BodyState>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i)
@@ -103,8 +93,8 @@ Outcome run(SimulationDesc d, VelocityGridFill fill, int frames, int gridEvery) 
 
 void compare(const Outcome& whole, const Outcome& part, const char* what) {
     QVERIFY2(whole.vortons.size() > 100 && whole.tracers.size() > 1000, what);
-    QVERIFY2(sameBits(whole.vortons, part.vortons), qPrintable(QString("%1: vortons differ").arg(what)));
-    QVERIFY2(sameBits(whole.tracers, part.tracers), qPrintable(QString("%1: tracers differ").arg(what)));
+    QVERIFY2(simtest::sameBits(whole.vortons, part.vortons), qPrintable(QString("%1: vortons differ").arg(what)));
+    QVERIFY2(simtest::sameBits(whole.tracers, part.tracers), qPrintable(QString("%1: tracers differ").arg(what)));
     QVERIFY2(sameBodies(whole.bodies, part.bodies), qPrintable(QString("%1: bodies differ").arg(what)));
     QCOMPARE(part.velocity.size(), whole.velocity.size());
     QVERIFY2(std::memcmp(part.velocity.data(), whole.velocity.data(), whole.velocity.size() * sizeof(Vec3)) == 0,

@@ -46,16 +46,6 @@ SimulationDesc everything(VelocityMethod method) {
     return d;
 }
 
-template <class P>
-bool sameBits(const P& a, const P& b) {
-    std::vector<std::pair<const void*, std::size_t>> fa, fb;
-    a.forEachField([&](const auto& f) { fa.push_back({f.data(), f.size() * sizeof(f[0])}); });
-    b.forEachField([&](const auto& f) { fb.push_back({f.data(), f.size() * sizeof(f[0])}); });
-    for (std::size_t i = 0; i < fa.size(); ++i)
-        if (fa[i].second != fb[i].second || std::memcmp(fa[i].first, fb[i].first, fa[i].second) != 0) return false;
-    return true;
-}
-
 }  // namespace
 
 class Threads : public QObject {
@@ -76,8 +66,8 @@ private Q_SLOTS:
                 b.push_back(sim.bodies());
             }
             QVERIFY(v[0].size() > 2048);  // more than one chunk
-            QVERIFY2(sameBits(v[0], v[1]), "vortons differ between 1 and 2 threads");
-            QVERIFY2(sameBits(t[0], t[1]), "tracers differ between 1 and 2 threads");
+            QVERIFY2(simtest::sameBits(v[0], v[1]), "vortons differ between 1 and 2 threads");
+            QVERIFY2(simtest::sameBits(t[0], t[1]), "tracers differ between 1 and 2 threads");
             QCOMPARE(b[0].size(), b[1].size());
             QVERIFY(std::memcmp(&b[0][0].position, &b[1][0].position, sizeof(Vec3)) == 0);
             QVERIFY(std::memcmp(&b[0][0].velocity, &b[1][0].velocity, sizeof(Vec3)) == 0);
