@@ -42,3 +42,8 @@ add_executable(pyrograph-soak soak.cpp)
 target_link_libraries(pyrograph-soak PRIVATE pyrograph_reliability_support)
 target_compile_definitions(pyrograph-soak PRIVATE
   PYROGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PYROGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The sanitizer builds exist for ctest; there the soak tool is built only on request
+# (cmake --build build-asan --target pyrograph-soak).
+if(PYROGRAPH_SANITIZE)
+  set_target_properties(pyrograph-soak PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()

@@ -54,11 +54,22 @@ void State::ensureGradient() {
 
 void State::completeVelocityGrid() {
     if (velocityComplete) return;
-    velocityComplete = true;
-    if (!solver || velocityGrid.empty() || velocityComputed.size() != velocityGrid.size()) return;
-    for (std::uint8_t& c : velocityComputed) c = c ? 0 : 1;  // now: the points still to compute
-    solver->fillGridPoints(velocityGrid.shape(), velocityComputed, velocityGrid);
+    if (!solver || velocityGrid.empty() || velocityComputed.size() != velocityGrid.size()) {
+        velocityComplete = true;
+        return;
+    }
+    auto invert = [&] {
+        for (std::uint8_t& c : velocityComputed) c = c ? 0 : 1;
+    };
+    invert();  // now: the points still to compute
+    try {
+        solver->fillGridPoints(velocityGrid.shape(), velocityComputed, velocityGrid);
+    } catch (...) {
+        invert();  // back to the points computed, so that a later call computes the same rest
+        throw;
+    }
     std::fill(velocityComputed.begin(), velocityComputed.end(), std::uint8_t{1});
+    velocityComplete = true;
     gradientValid = false;
 }
 
