@@ -15,6 +15,9 @@
 namespace pyro::sim {
 
 void tracerTransferStage(State& s, float /*dt*/) {
+    // Bodies read the fluid grid every substep; without them only the tracers' samples after a
+    // frame's last substep (and callers between frames) do.
+    if (!s.lastSubstep && s.bodies.empty()) return;
     const GridShape shape = s.velocityGrid.empty() ? domainGridShape(s) : s.velocityGrid.shape();
     Vortons& v = s.vortons;
     const std::size_t n = v.size();
@@ -94,7 +97,7 @@ void tracerTransferStage(State& s, float /*dt*/) {
         },
         512);
     // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
-    // last substep; the fluid grid itself is rebuilt every substep for the bodies.
+    // last substep; the fluid grid itself is rebuilt every substep when there are bodies.
     if (!s.lastSubstep) return;
     // The five scalars are interpolated together, padded to eight floats (one 8-wide operation
     // per corner instead of five scalar ones).

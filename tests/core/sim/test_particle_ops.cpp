@@ -3,6 +3,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <limits>
 
 #include "sim_test_util.h"
 
@@ -151,6 +152,45 @@ private Q_SLOTS:
         bool warned = false;
         for (const std::string& w : sim.diagnostics().warnings) warned = warned || w.find("128^3") != std::string::npos;
         QVERIFY2(warned, "no diagnostics warning about the grid budget");
+    }
+
+    void theVelocityGridSpansEveryFiniteParticleAndNoNonFiniteOne() {
+        // The grid spans the bounding box of the finite particles (GridShape::spanning of that
+        // box); a particle with a NaN or infinite coordinate is left out whole. The counts are
+        // not multiples of the 8-point runs the box is computed in, and the non-finite
+        // particles sit inside runs, at their ends and in the remainder.
+        SimulationDesc d = simtest::onlyStages({StageId::Velocity});
+        d.solver.gridSizing = GridSizing::Fixed;
+        d.solver.gridResolution = 32;
+        std::uint32_t seed = 12345u;
+        auto uniform = [&seed](float lo, float hi) {
+            seed = seed * 1664525u + 1013904223u;
+            return lo + (hi - lo) * float(seed >> 8) / float(1u << 24);
+        };
+        for (std::size_t n : {std::size_t(1), std::size_t(7), std::size_t(1003), std::size_t(20011)}) {
+            Simulation sim(d);
+            Tracers& t = sim.mutableTracers();
+            t.resize(n);
+            for (std::size_t i = 0; i < n; ++i)
+                t.position[i] = {uniform(-2.0f, 3.0f), uniform(0.5f, 4.0f), uniform(-1.0f, 1.5f)};
+            const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+            for (std::size_t i : {std::size_t(0), std::size_t(7), n / 2, n - 1}) {
+                if (i >= n || (i == 0 && n == 1)) continue;  // keep one finite particle
+                t.position[i] = i % 2 ? Vec3{0.0f, inf, 0.0f} : Vec3{nan, 100.0f, -100.0f};
+            }
+            Box want;
+            for (const Vec3& x : t.position)
+                if (std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z)) want.include(x);
+            sim.step();
+            const GridShape got = sim.velocityGrid().shape(), expect = GridShape::spanning(want, 32);
+            QCOMPARE(got.origin.x, expect.origin.x);
+            QCOMPARE(got.origin.y, expect.origin.y);
+            QCOMPARE(got.origin.z, expect.origin.z);
+            QCOMPARE(got.spacing.x, expect.spacing.x);
+            QCOMPARE(got.nx, expect.nx);
+            QCOMPARE(got.ny, expect.ny);
+            QCOMPARE(got.nz, expect.nz);
+        }
     }
 };
 
