@@ -1,7 +1,7 @@
 // Kill stage: remove particles past their lifetime, beyond the escape radius, or whose state
 // is no longer finite (vortons every substep, tracers once per frame); compaction keeps the
 // survivors' order (a parallel gather into spare storage, then a swap, so no allocation once
-// warmed up; a block copy when the survivors are one run).
+// warmed up; a block copy, with no index list, when the survivors are one run).
 #include <algorithm>
 #include <cmath>
 
@@ -11,49 +11,76 @@
 namespace pyro::sim {
 namespace {
 
-// Survivor indices, in order, from a keep predicate evaluated per chunk in parallel.
+// The particles a keep predicate keeps, evaluated per chunk in parallel. Usually only the oldest
+// die, and they sit at the front: the survivors are then one run [first, first + count) and no
+// index list is written. Otherwise `index` lists them in order.
+struct Survivors {
+    std::size_t count = 0;
+    bool oneRun = true;
+    std::size_t first = 0;
+    std::vector<std::uint32_t>* index = nullptr;
+};
+
 template <class Keep>
-std::size_t survivors(std::size_t n, std::vector<std::uint32_t>& out, Keep&& keep) {
+Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, std::vector<std::uint32_t>& scratch, Keep&& keep) {
     constexpr std::size_t grain = 4096;
     const std::size_t chunks = (n + grain - 1) / grain;
-    std::vector<std::uint32_t> counts(chunks + 1, 0);
-    out.resize(n);
+    struct Chunk {
+        std::uint32_t count = 0, first = 0, last = 0;  // kept in this chunk: how many, the first and last index
+    };
+    std::vector<Chunk> chunk(chunks);
+    scratch.resize(n);  // chunk c's kept indices, at c * grain
     parallelFor(
         chunks,
         [&](std::size_t c0, std::size_t c1) {
             for (std::size_t c = c0; c < c1; ++c) {
                 std::uint32_t k = 0;
+                std::uint32_t* out = scratch.data() + c * grain;
                 for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i)
-                    if (keep(i)) out[c * grain + k++] = std::uint32_t(i);
-                counts[c + 1] = k;
+                    if (keep(i)) out[k++] = std::uint32_t(i);
+                chunk[c] = {k, k ? out[0] : 0u, k ? out[k - 1] : 0u};
             }
         },
         1);
-    std::size_t total = 0;
-    for (std::size_t c = 0; c < chunks; ++c) {  // close the gaps between chunks, in order
-        const std::size_t k = counts[c + 1];
-        for (std::size_t j = 0; j < k; ++j) out[total + j] = out[c * grain + j];
-        total += k;
+    Survivors r;
+    r.index = &index;
+    std::vector<std::size_t> offset(chunks + 1, 0);
+    bool any = false;
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t c = 0; c < chunks; ++c) {
+        offset[c + 1] = offset[c] + chunk[c].count;
+        if (chunk[c].count == 0) continue;
+        if (!any) lo = chunk[c].first;
+        hi = chunk[c].last;
+        any = true;
     }
-    out.resize(total);
-    return total;
+    r.count = offset[chunks];
+    r.first = lo;
+    r.oneRun = !any || hi - lo + 1 == r.count;
+    if (r.oneRun) return r;
+    index.resize(r.count);
+    parallelFor(
+        chunks,
+        [&](std::size_t c0, std::size_t c1) {
+            for (std::size_t c = c0; c < c1; ++c)
+                std::copy_n(scratch.data() + c * grain, chunk[c].count, index.data() + offset[c]);
+        },
+        1);
+    return r;
 }
 
 template <class P>
-void compact(P& particles, P& spare, const std::vector<std::uint32_t>& keep) {
-    const std::size_t m = keep.size();
+void compact(P& particles, P& spare, const Survivors& keep) {
+    const std::size_t m = keep.count;
     spare.resize(m);
-    // Usually only the oldest die, and they sit at the front: the survivors are then one run,
-    // copied as a block (no index per element).
-    const bool oneRun = m > 0 && std::size_t(keep[m - 1] - keep[0]) + 1 == m;
-    const std::size_t first = oneRun ? keep[0] : 0;
+    const std::uint32_t* index = keep.oneRun ? nullptr : keep.index->data();
     auto gather = [&](auto& src, auto& dst) {
         parallelFor(m, [&](std::size_t b, std::size_t e) {
-            if (oneRun) {
-                std::copy(src.begin() + std::ptrdiff_t(first + b), src.begin() + std::ptrdiff_t(first + e),
+            if (!index) {
+                std::copy(src.begin() + std::ptrdiff_t(keep.first + b), src.begin() + std::ptrdiff_t(keep.first + e),
                           dst.begin() + std::ptrdiff_t(b));
             } else {
-                for (std::size_t i = b; i < e; ++i) dst[i] = src[keep[i]];
+                for (std::size_t i = b; i < e; ++i) dst[i] = src[index[i]];
             }
         });
     };
@@ -75,13 +102,13 @@ void killStage(State& s, float /*dt*/) {
     const float vMax = s.desc.lifetime.vortonMaxAge, tMax = s.desc.lifetime.tracerMaxAge;
     Vortons& v = s.vortons;
     const std::size_t nv = v.size();
-    const std::size_t keptV = survivors(nv, s.scratchIndex, [&](std::size_t i) {
+    const Survivors keptV = survivors(nv, s.scratchIndex, s.scratchIndex2, [&](std::size_t i) {
         if (vMax > 0.0f && v.age[i] > vMax) return false;
         const Vec3 x = v.position[i];
         return isFinite(x) && lengthSquared(x) <= esc2 && isFinite(v.vorticity[i]) && std::isfinite(v.temperature[i]);
     });
-    if (keptV != nv) {
-        compact(v, s.spareVortons, s.scratchIndex);
+    if (keptV.count != nv) {
+        compact(v, s.spareVortons, keptV);
         s.positionsChanged();
     }
     // Tracers are passive: nothing reads them between substeps but advection, so they are culled
@@ -90,12 +117,12 @@ void killStage(State& s, float /*dt*/) {
     if (!s.lastSubstep) return;
     Tracers& t = s.tracers;
     const std::size_t nt = t.size();
-    const std::size_t keptT = survivors(nt, s.scratchIndex, [&](std::size_t i) {
+    const Survivors keptT = survivors(nt, s.scratchIndex, s.scratchIndex2, [&](std::size_t i) {
         if (tMax > 0.0f && t.age[i] > tMax) return false;
         const Vec3 x = t.position[i];
         return isFinite(x) && lengthSquared(x) <= esc2;
     });
-    if (keptT != nt) compact(t, s.spareTracers, s.scratchIndex);
+    if (keptT.count != nt) compact(t, s.spareTracers, keptT);
 }
 
 }  // namespace pyro::sim

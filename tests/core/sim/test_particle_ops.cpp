@@ -99,6 +99,45 @@ private Q_SLOTS:
         for (float a : sim.tracers().age) QVERIFY(a <= 0.5f + 1e-6f);
     }
 
+    void theKillStageKeepsExactlyTheSurvivorsInTheirOrder() {
+        // Over several of the kill stage's 4096-particle chunks: the oldest at the front die
+        // (the survivors are one run), then also particles scattered through the set that left
+        // the escape radius or are not finite (the survivors are many runs). Every other
+        // particle survives, in its order, with all its fields.
+        SimulationDesc d = simtest::onlyStages({StageId::Kill});
+        d.lifetime.tracerMaxAge = 10.0f;
+        d.solver.escapeRadius = 50.0f;
+        const std::size_t n = 3 * 4096 + 77;
+        for (bool scattered : {false, true}) {
+            Simulation sim(d);
+            Tracers& t = sim.mutableTracers();
+            t.resize(n);
+            std::vector<std::size_t> expected;
+            for (std::size_t i = 0; i < n; ++i) {
+                t.age[i] = i < 1000 ? 20.0f : 1.0f;      // the first 1000 are past their age
+                t.smoke[i] = float(i);                   // identifies the particle
+                t.position[i] = {0.0f, float(i % 40), 0.0f};
+                bool dies = i < 1000;
+                if (scattered && i % 997 == 3) {
+                    t.position[i] = {60.0f, 0.0f, 0.0f};  // beyond the escape radius
+                    dies = true;
+                }
+                if (scattered && (i == 4095 || i == 8192 || i == n - 1)) {
+                    t.position[i].z = std::numeric_limits<float>::quiet_NaN();
+                    dies = true;
+                }
+                if (!dies) expected.push_back(i);
+            }
+            sim.step();
+            const Tracers& r = sim.tracers();
+            QCOMPARE(r.size(), expected.size());
+            for (std::size_t k = 0; k < expected.size(); ++k) {
+                QCOMPARE(r.smoke[k], float(expected[k]));
+                QCOMPARE(r.position[k].y, float(expected[k] % 40));
+            }
+        }
+    }
+
     void resetRestartsAndUpdateDescriptionKeepsParticles() {
         SimulationDesc d = simtest::onlyStages({StageId::Emit});
         EmitterDesc e;
