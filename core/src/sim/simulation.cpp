@@ -2,9 +2,9 @@
 #include "pyrograph/core/simulation.h"
 
 #include <algorithm>
-#include <cstring>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "pyrograph/core/errors.h"
 #include "pyrograph/core/parallel.h"
