@@ -18,15 +18,7 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
     sz_.clear();
     dense_ = false;
     if (n == 0 || !(cutoff > 0.0f) || !std::isfinite(cutoff)) return;
-    Box box = parallelReduce(
-        n, Box{},
-        [&](std::size_t b, std::size_t e) {
-            Box bx;
-            for (std::size_t i = b; i < e; ++i)
-                if (isFinite(points[i])) bx.include(points[i]);
-            return bx;
-        },
-        [](Box a, const Box& b) { a.include(b); return a; });
+    Box box = finiteBounds(points);
     if (box.empty()) box.include(Vec3{});
     const Vec3 ext = box.extent();
     const float longest = std::max({ext.x, ext.y, ext.z});

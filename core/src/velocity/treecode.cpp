@@ -47,6 +47,23 @@ std::uint64_t mortonCode(Vec3 p, Vec3 lo, double scale) {
     return spreadBits(q(p.x, lo.x)) | spreadBits(q(p.y, lo.y)) << 1 | spreadBits(q(p.z, lo.z)) << 2;
 }
 
+// (Morton code, index) of the points position[i], i in `indices` (finite points), in their
+// bounding box at 21 bits per axis, sorted: the index breaks ties, so the order is unique and
+// independent of the thread count.
+std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedMortonKeys(std::span<const Vec3> position,
+                                                                       std::span<const std::uint32_t> indices) {
+    Box box;
+    for (std::uint32_t i : indices) box.include(position[i]);
+    const Vec3 ext = box.extent();
+    const double scale = double((1u << 21) - 1) / double(std::max({ext.x, ext.y, ext.z, 1e-30f}));
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(indices.size());
+    parallelFor(indices.size(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) keys[k] = {mortonCode(position[indices[k]], box.min, scale), indices[k]};
+    });
+    tbb::parallel_sort(keys.begin(), keys.end());
+    return keys;
+}
+
 // Distance (in core radii) a target must keep from a cluster's vortons before the cluster's
 // expansion may replace them, when one core radius cannot stand for all: beyond 5 sigma the
 // Gaussian kernel is the singular law to 1e-5 and WL to 3e-3 (covered by the regularised
@@ -70,18 +87,8 @@ void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, in
     }
     if (n >= std::numeric_limits<std::uint32_t>::max() / 2) throw Error("Treecode: too many vortons");
 
-    // 1. Morton codes in the bounding box (21 bits per axis), sorted with the index as a
-    //    tie-break so the order is unique and independent of the thread count.
-    Box box;
-    for (std::uint32_t i : valid) box.include(src.position[i]);
-    const Vec3 ext = box.extent();
-    const float longest = std::max({ext.x, ext.y, ext.z, 1e-30f});
-    const double scale = double((1u << 21) - 1) / double(longest);
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
-    parallelFor(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) keys[i] = {mortonCode(src.position[valid[i]], box.min, scale), valid[i]};
-    });
-    tbb::parallel_sort(keys.begin(), keys.end());
+    // 1. The vortons in Morton order.
+    const std::vector<std::pair<std::uint64_t, std::uint32_t>> keys = sortedMortonKeys(src.position, valid);
     std::vector<std::uint32_t> order(n);
     std::vector<std::uint64_t> codes(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -606,17 +613,11 @@ void Treecode::velocities(std::span<const Vec3> points, std::span<Vec3> out) con
     constexpr std::size_t kRun = 16, kBlockedFrom = 256;
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
     if (points.size() >= kBlockedFrom && points.size() < std::numeric_limits<std::uint32_t>::max()) {
-        Box box;
-        for (const Vec3& p : points)
-            if (isFinite(p)) box.include(p);
-        if (!box.empty()) {
-            const Vec3 ext = box.extent();
-            const double scale = double((1u << 21) - 1) / double(std::max({ext.x, ext.y, ext.z, 1e-30f}));
-            keys.reserve(points.size());
-            for (std::size_t i = 0; i < points.size(); ++i)
-                if (isFinite(points[i])) keys.push_back({mortonCode(points[i], box.min, scale), std::uint32_t(i)});
-            tbb::parallel_sort(keys.begin(), keys.end());
-        }
+        std::vector<std::uint32_t> finite;
+        finite.reserve(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i)
+            if (isFinite(points[i])) finite.push_back(std::uint32_t(i));
+        keys = sortedMortonKeys(points, finite);
     }
     dispatchKernel(kernel_, [&](auto kern) {
         using Kern = decltype(kern);

@@ -6,12 +6,15 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
+
+#include "pyrograph/core/vec3.h"
 
 namespace pyro {
 
@@ -62,6 +65,10 @@ T parallelReduce(std::size_t count, T identity, ChunkFn&& chunkFn, Combine&& com
     for (auto& p : partial) acc = combine(std::move(acc), p);
     return acc;
 }
+
+// Bounding box of the finite points (a point with a NaN or infinite coordinate is left out
+// whole): a parallelReduce whose chunks take 8 points at a time in SIMD. Empty if none is finite.
+Box finiteBounds(std::span<const Vec3> points);
 
 // Limits the number of worker threads for its lifetime (0 = leave TBB's default).
 class ThreadLimit {
