@@ -45,6 +45,11 @@ const Names<AdvectionScheme>& names(AdvectionScheme*) {
     static const Names<AdvectionScheme> n = {{AdvectionScheme::Euler, "euler"}, {AdvectionScheme::Midpoint, "midpoint"}};
     return n;
 }
+const Names<TracerAdvection>& names(TracerAdvection*) {
+    static const Names<TracerAdvection> n = {{TracerAdvection::AsVortons, "as_vortons"},
+                                             {TracerAdvection::AdamsBashforth2, "adams_bashforth"}};
+    return n;
+}
 const Names<EmitterShape>& names(EmitterShape*) {
     static const Names<EmitterShape> n = {{EmitterShape::Sphere, "sphere"}, {EmitterShape::Box, "box"},
                                           {EmitterShape::Disc, "disc"}};
@@ -87,6 +92,7 @@ template <class V> void describe(V& v, SolverSettings& s) {
     v("substeps", s.substeps); v("max_substeps", s.maxSubsteps); v("cfl", s.cfl);
     v("max_vortons", s.maxVortons); v("max_tracers", s.maxTracers); v("seed", s.seed);
     v("escape_radius", s.escapeRadius); v("advection", s.advection);
+    v("tracer_advection", s.tracerAdvection, kOptional);
 }
 template <class V> void describe(V& v, FluidSettings& f) {
     v("ambient_temperature", f.ambientTemperature); v("ambient_density", f.ambientDensity);

@@ -1,7 +1,19 @@
 // Advect stage: move vortons and tracers through the velocity grid (plus wind), by forward
-// Euler or the midpoint rule. Tracers are sampled, moved, aged and kept out of bodies in this
-// one pass; vortons use the velocity the velocity stage sampled for the first evaluation.
-// The fastest particle's speed is kept for the next frame's CFL substep count.
+// Euler or the midpoint rule, and tracers optionally by Adams-Bashforth 2 (TracerAdvection).
+// Tracers are sampled, moved, aged and kept out of bodies in this one pass; vortons use the
+// velocity the velocity stage sampled for the first evaluation. The fastest particle's speed
+// is kept for the next frame's CFL substep count.
+//
+// Adams-Bashforth 2 for the tracers, with the step ratio r = dt_n / dt_(n-1):
+//   x_(n+1) = x_n + dt_n ((1 + r/2) u_n - (r/2) u_(n-1)),  u_n = u(x_n, t_n),
+// where u_(n-1) is the start velocity the tracer stored in its last substep. It is the
+// integral over [t_n, t_n + dt_n] of the line through (t_(n-1), u_(n-1)) and (t_n, u_n), so
+// it is second order in dt for a field that changes in time (the midpoint rule here samples
+// the grid of t_n twice, freezing the field over the substep), with one grid sample per
+// tracer and substep instead of two. On a rotation (imaginary eigenvalue i w) both schemes
+// gain |g| - 1 = O((w dt)^4) per substep: the same weak growth. A tracer that has not moved
+// yet (age 0) has no u_(n-1) and takes a midpoint step; so does every tracer when the substep
+// is more than twice the last (the extrapolation would amplify u_n - u_(n-1) by more than 2).
 //
 // When the velocity stage computed only the grid points around the particles, a midpoint more
 // than a cell away from its particle may fall outside them: such particles are left for a
@@ -29,6 +41,9 @@ struct Mover {
     // Per-axis speed (m/s) below which the midpoint x + u0 dt/2 stays within 0.99 of a cell of
     // x, i.e. inside the computed points; infinite when every point is computed.
     float reach;
+    // Tracers by Adams-Bashforth 2: move velocity now * u_n - previous * u_(n-1).
+    bool extrapolate;
+    float now, previous;
 
     Vec3 field(Vec3 p, Vec3 wind) const { return haveGrid ? grid(p) + wind : wind; }
     Vec3 moveVelocity(Vec3 x, Vec3 u0) const { return midpoint ? field(x + u0 * (0.5f * dt), windHalf) : u0; }
@@ -37,7 +52,38 @@ struct Mover {
     bool covered(Vec3 u0) const {
         return !(std::fabs(u0.x) >= reach || std::fabs(u0.y) >= reach || std::fabs(u0.z) >= reach);
     }
+    // A tracer's move velocity from its start velocity u0, the start velocity uPrev it stored in
+    // its last substep and its age (s); and whether that needs no grid point beyond its own cell.
+    bool extrapolates(float age) const { return extrapolate && age > 0.0f; }
+    Vec3 tracerVelocity(Vec3 x, Vec3 u0, Vec3 uPrev, float age) const {
+        return extrapolates(age) ? u0 * now - uPrev * previous : moveVelocity(x, u0);
+    }
+    bool tracerCovered(Vec3 u0, float age) const { return extrapolates(age) || covered(u0); }
 };
+
+// Largest step ratio dt_n / dt_(n-1) the tracers' Adams-Bashforth step takes (above it, the
+// midpoint rule): beyond 2 the extrapolation weights (1 + r/2, r/2) amplify the difference of
+// the two samples, and their errors, more than twofold.
+constexpr float kMaxStepRatio = 2.0f;
+
+// The tracers' mover for a substep of dt seconds: the vortons' one, or under Adams-Bashforth 2
+// the midpoint rule for tracers without a last velocity and the extrapolation for the rest.
+// Records dt as the tracers' last step.
+Mover tracerMover(State& s, Mover m, float dt, float cellReach) {
+    const float last = s.tracerLastDt;
+    s.tracerLastDt = dt;
+    m.extrapolate = false;
+    if (s.desc.solver.tracerAdvection != TracerAdvection::AdamsBashforth2) return m;
+    m.midpoint = true;
+    m.reach = cellReach;
+    const float r = last > 0.0f ? dt / last : INFINITY;
+    if (r <= kMaxStepRatio) {
+        m.extrapolate = true;
+        m.now = 1.0f + 0.5f * r;
+        m.previous = 0.5f * r;
+    }
+    return m;
+}
 
 // Squared speed, with a non-finite one counted as zero: such a particle is removed by the kill
 // stage and must not drive the substep count.
@@ -55,9 +101,11 @@ void advectStage(State& s, float dt) {
     const bool haveGrid = !grid.empty();
     if (haveGrid) s.velocitySampler.assign(grid);
     const bool midpoint = s.desc.solver.advection == AdvectionScheme::Midpoint;
-    const bool partial = haveGrid && midpoint && !s.velocityComplete;
-    const float reach = partial ? 0.99f * grid.shape().spacing.x / (0.5f * dt) : INFINITY;
-    Mover mover{s.velocitySampler.view(), haveGrid, midpoint, dt, s.windAt(s.time), s.windAt(s.time + 0.5 * dt), reach};
+    const bool partial = haveGrid && !s.velocityComplete;
+    const float cellReach = partial ? 0.99f * grid.shape().spacing.x / (0.5f * dt) : INFINITY;
+    Mover mover{s.velocitySampler.view(), haveGrid, midpoint, dt, s.windAt(s.time), s.windAt(s.time + 0.5 * dt),
+                midpoint ? cellReach : INFINITY, false, 1.0f, 0.0f};
+    Mover forTracers = tracerMover(s, mover, dt, cellReach);
     tbb::enumerable_thread_specific<std::vector<std::uint32_t>> deferredVortons, deferredTracers;
 
     Vortons& v = s.vortons;
@@ -105,17 +153,20 @@ void advectStage(State& s, float dt) {
     // sample. The samples of a phase are independent, so the processor overlaps several
     // (each is a chain of dependent loads and interpolations); tracer by tracer, the midpoint
     // sample waits for the start sample. 1.5x faster per tracer in a micro-benchmark.
+    // Under Adams-Bashforth 2 the second phase reads each tracer's stored velocity instead of a
+    // second sample (except for tracers in their first substep).
     float tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
-        const Mover m = mover;
+        const Mover m = forTracers;
         constexpr std::size_t kBatch = 16;
         Vec3 u0[kBatch], u[kBatch];
         float top = 0.0f;
         for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
             const std::size_t n = std::min(kBatch, e - b0);
             for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(position[b0 + l], m.wind0);
-            for (std::size_t l = 0; l < n; ++l) u[l] = m.moveVelocity(position[b0 + l], u0[l]);
+            for (std::size_t l = 0; l < n; ++l)
+                u[l] = m.tracerVelocity(position[b0 + l], u0[l], velocity[b0 + l], age[b0 + l]);
             for (std::size_t l = 0; l < n; ++l) {
-                if (!m.covered(u0[l])) {
+                if (!m.tracerCovered(u0[l], age[b0 + l])) {
                     deferredTracers.local().push_back(std::uint32_t(b0 + l));
                     continue;
                 }
@@ -137,20 +188,20 @@ void advectStage(State& s, float dt) {
     if (!lateV.empty() || !lateT.empty()) {
         s.completeVelocityGrid();
         s.velocitySampler.assign(grid);
-        mover.grid = s.velocitySampler.view();
-        mover.reach = INFINITY;
-        auto late = [&](const std::vector<std::uint32_t>& list, auto&& move) {
+        mover.grid = forTracers.grid = s.velocitySampler.view();
+        mover.reach = forTracers.reach = INFINITY;
+        auto late = [&](const std::vector<std::uint32_t>& list, const Mover& with, auto&& move) {
             return parallelReduce(list.size(), 0.0f, [&](std::size_t b, std::size_t e) {
-                const Mover m = mover;
+                const Mover m = with;
                 float top = 0.0f;
                 for (std::size_t i = b; i < e; ++i) top = std::max(top, move(m, list[i]));
                 return top;
             }, fastest);
         };
-        vortonMax2 = std::max(vortonMax2, late(lateV, moveVorton));
-        tracerMax2 = std::max(tracerMax2, late(lateT, [&](const Mover& m, std::size_t p) {
+        vortonMax2 = std::max(vortonMax2, late(lateV, mover, moveVorton));
+        tracerMax2 = std::max(tracerMax2, late(lateT, forTracers, [&](const Mover& m, std::size_t p) {
             const Vec3 u0 = m.field(position[p], m.wind0);
-            return placeTracer(m, p, u0, m.moveVelocity(position[p], u0));
+            return placeTracer(m, p, u0, m.tracerVelocity(position[p], u0, velocity[p], age[p]));
         }));
     }
     s.maxSpeed = std::sqrt(std::max(vortonMax2, tracerMax2));

@@ -77,6 +77,8 @@ void validateDescription(const SimulationDesc& d) {
     if (int(s.kernel) < 0 || int(s.kernel) > int(KernelKind::TopHat)) refuse("solver.kernel", "unknown kernel");
     if (int(s.advection) < 0 || int(s.advection) > int(AdvectionScheme::Midpoint))
         refuse("solver.advection", "unknown scheme");
+    if (int(s.tracerAdvection) < 0 || int(s.tracerAdvection) > int(TracerAdvection::AdamsBashforth2))
+        refuse("solver.tracerAdvection", "unknown scheme");
     range("solver.theta", s.theta, 0.0f, 2.0f);
     if (s.gridResolution < 4 || s.gridResolution > 512) refuse("solver.gridResolution", "must lie in [4, 512]");
     if (int(s.gridSizing) < 0 || int(s.gridSizing) > int(GridSizing::PerVorton))

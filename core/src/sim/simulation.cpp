@@ -217,6 +217,7 @@ struct Simulation::Impl {
         s.emitted = 0;
         s.maxSpeed = 0.0f;
         s.gridSpacing = 0.0f;
+        s.tracerLastDt = 0.0f;
         s.velocityGrid = UniformGrid<Vec3>{};
         s.velocityComplete = true;
         s.gradientGrid = UniformGrid<Mat3>{};

@@ -56,6 +56,9 @@ struct State {
     // moved, so the CFL limit counts how far particles travel, not how fast empty grid points flow.
     float maxSpeed = 0.0f;
     float gridSpacing = 0.0f;     // m, spacing of the last velocity grid
+    // s, length of the substep in which the tracers last moved (0: none yet, or since a
+    // restart): the step ratio of the tracers' Adams-Bashforth scheme.
+    float tracerLastDt = 0.0f;
 
     // Neighbour search over vortons, rebuilt lazily when positions changed.
     CellList cells;

@@ -61,7 +61,16 @@ NodeDecl declareSolver() {
         .tooltip("Seed of every random choice: same seed, same fire.");
     b.addEnum("advection", "Advection")
         .option("euler", "Euler (first order)").option("midpoint", "Midpoint (second order)")
-        .defaultValue(std::string("midpoint")).tooltip("How particles are moved through the velocity field.");
+        .defaultValue(std::string("midpoint"))
+        .tooltip("How vortons (and tracers, with 'Tracer advection' set to 'Same as vortons') are moved through "
+                 "the velocity field.");
+    b.addEnum("tracer_advection", "Tracer advection")
+        .option("adams_bashforth", "Adams-Bashforth 2 (second order, one sample)")
+        .option("as_vortons", "Same as vortons").defaultValue(std::string("adams_bashforth"))
+        .tooltip("How tracers are moved. Adams-Bashforth 2 reuses each tracer's velocity from its last substep, "
+                 "so it samples the flow once per substep where the midpoint rule samples twice: about half "
+                 "the cost of moving the tracers, at second order as well. Tracers are passive, so this "
+                 "changes where the smoke and flame are drawn, never the flow.");
     b.addFloat("escape_radius", "Escape radius").unit("m").range(0.01, 100000).softRange(1, 200).defaultValue(100.0)
         .tooltip("Particles farther than this from the origin are removed.");
     b.compile([](const Node& n, CompileContext& ctx) {
@@ -89,6 +98,8 @@ NodeDecl declareSolver() {
         s.seed = static_cast<std::uint64_t>(n.getInt("seed"));
         s.escapeRadius = f(n, "escape_radius");
         s.advection = n.getEnum("advection") == "euler" ? pyro::AdvectionScheme::Euler : pyro::AdvectionScheme::Midpoint;
+        s.tracerAdvection = n.getEnum("tracer_advection") == "as_vortons" ? pyro::TracerAdvection::AsVortons
+                                                                          : pyro::TracerAdvection::AdamsBashforth2;
         if (s.maxSubsteps < s.substeps)
             ctx.issues.push_back({Severity::Error, n.id, "max_substeps",
                                   "max substeps (" + std::to_string(s.maxSubsteps) + ") is below substeps (" +

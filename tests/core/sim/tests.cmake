@@ -15,3 +15,5 @@ pyrograph_add_test(NAME sim_invalid_descriptions_are_refused_naming_the_field SO
                    LIBS pyrograph::core)
 # The PSE test also checks the core-internal neighbour search it stands on.
 target_include_directories(sim_pse_diffuses_at_the_parameter_rate PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+pyrograph_add_test(NAME sim_tracers_by_adams_bashforth_converge_at_second_order SOURCES ${_sim}/test_advection.cpp
+                   LIBS pyrograph::core)

@@ -47,6 +47,18 @@ enum class AdvectionScheme {
     Midpoint,  // x += dt u(x + dt/2 u(x)) (second order; the default)
 };
 
+// How tracers are moved. They are passive (nothing reads their paths back into the flow), so
+// they may use a scheme the vortons do not.
+enum class TracerAdvection {
+    AsVortons,        // the vortons' scheme (SolverSettings::advection)
+    // Adams-Bashforth 2 with variable steps: x += dt ((1 + r/2) u_n - (r/2) u_(n-1)),
+    // r = dt_n / dt_(n-1), u_(n-1) being the start velocity the tracer stored in its last
+    // substep. Second order, with one velocity sample per substep instead of the midpoint
+    // rule's two. A tracer's first substep, and a substep more than twice its predecessor,
+    // takes the midpoint rule instead.
+    AdamsBashforth2,
+};
+
 // The processes of a step, in the order the default pipeline runs them.
 enum class StageId : int {
     Emit,
@@ -90,6 +102,7 @@ struct SolverSettings {
     std::uint64_t seed = 1;       // random seed for emitters and noise
     float escapeRadius = 100.0f;  // m; particles farther than this from the origin are removed
     AdvectionScheme advection = AdvectionScheme::Midpoint;
+    TracerAdvection tracerAdvection = TracerAdvection::AsVortons;
 };
 
 struct FluidSettings {
