@@ -270,7 +270,8 @@ int runBench(int argc, char** argv) {
         "--json prints {\"ms_per_step\":..,\"vortons\":..,\"tracers\":..,\"threads\":..,\"stages\":{..},..}.\n"
         "With FILE, --bandwidth also measures the triad in the same run and reports the tracer\n"
         "passes (advect + tracer_transfer) against two bounds: reading and writing every tracer\n"
-        "field once per step, and the bytes the passes move (44 per tracer and substep, 32 per frame).\n"
+        "field once per step, and the bytes the passes move (44 per tracer and substep, 56 under\n"
+        "Adams-Bashforth tracer advection, and 32 per frame).\n"
         "--velocity times direct summation, the treecode and the Poisson solver on V vortons\n"
         "(default 16384) in a ball, with the relative L2 error of each against direct summation;\n"
         "--field solenoidal (default) gives the ball a smooth divergence-free vorticity, --field\n"
@@ -479,10 +480,12 @@ int runBench(int argc, char** argv) {
         j["tracer_bound_ms"] = boundMs;
         j["tracer_pass_vs_bound"] = boundMs > 0 ? tracerPassMs / boundMs : 0.0;
         // Bound from the bytes the two passes actually move per tracer and step: advection reads
-        // position and age and writes position, velocity and age every substep (16 + 28 bytes);
-        // the transfer reads the position and writes the five sampled scalars once per frame
-        // (12 + 20 bytes).
-        const double moved = 44.0 * (subSum / nF) + 32.0;
+        // position and age (and, under Adams-Bashforth, the stored velocity) and writes
+        // position, velocity and age every substep (16 or 28, + 28 bytes); the transfer reads the
+        // position and writes the five sampled scalars once per frame (12 + 20 bytes).
+        const bool extrapolating = desc.solver.tracerAdvection == pyro::TracerAdvection::AdamsBashforth2;
+        const double advectBytes = extrapolating ? 56.0 : 44.0;
+        const double moved = advectBytes * (subSum / nF) + 32.0;
         const double movedMs = tSum / nF * moved / (bw->gbPerS * 1e9) * 1e3;
         j["tracer_bytes_moved_per_step"] = moved;
         j["tracer_moved_bound_ms"] = movedMs;
