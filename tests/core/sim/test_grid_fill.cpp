@@ -119,22 +119,33 @@ private Q_SLOTS:
             // or this test compared two whole fills.
             QVERIFY2(part.leftOut > 0, "no grid point was left out");
         }
+        // Tracers by Adams-Bashforth 2 read only their own cell, except in their first substep.
+        SimulationDesc d = plume(VelocityMethod::Treecode);
+        d.solver.tracerAdvection = TracerAdvection::AdamsBashforth2;
+        const int frames = simtest::reducedSize() ? 12 : 30;
+        compare(run(d, VelocityGridFill::Whole, frames, 7), run(d, VelocityGridFill::AroundParticles, frames, 7),
+                "treecode, Adams-Bashforth tracers");
     }
 
     // With one substep allowed and fast flow the particles move several cells per substep, so
     // the midpoints of many lie beyond the computed points: they are advected after the rest
     // of the grid is computed, with the same result as from the whole grid.
+    // Under Adams-Bashforth 2 the late pass holds the vortons and the tracers in their first
+    // substep.
     void particlesOutrunningTheComputedPointsMoveAsWithTheWholeGrid() {
-        SimulationDesc d = plume(VelocityMethod::Treecode);
-        d.solver.maxSubsteps = 1;
-        d.winds[0].velocity = {25.0f, 0, 0};  // m/s: several cells per 1/60 s step
-        d.solver.escapeRadius = 1000.0f;
-        const int frames = simtest::reducedSize() ? 8 : 20;
-        const Outcome whole = run(d, VelocityGridFill::Whole, frames, 1000);
-        const Outcome part = run(d, VelocityGridFill::AroundParticles, frames, 1000);
-        compare(whole, part, "fast flow");
-        QVERIFY2(part.farMidpoints > 0, "no midpoint left the computed points: the late pass was not exercised");
-        QCOMPARE(whole.farMidpoints, std::size_t(0));
+        for (TracerAdvection scheme : {TracerAdvection::AsVortons, TracerAdvection::AdamsBashforth2}) {
+            SimulationDesc d = plume(VelocityMethod::Treecode);
+            d.solver.maxSubsteps = 1;
+            d.solver.tracerAdvection = scheme;
+            d.winds[0].velocity = {25.0f, 0, 0};  // m/s: several cells per 1/60 s step
+            d.solver.escapeRadius = 1000.0f;
+            const int frames = simtest::reducedSize() ? 8 : 20;
+            const Outcome whole = run(d, VelocityGridFill::Whole, frames, 1000);
+            const Outcome part = run(d, VelocityGridFill::AroundParticles, frames, 1000);
+            compare(whole, part, scheme == TracerAdvection::AsVortons ? "fast flow" : "fast flow, Adams-Bashforth tracers");
+            QVERIFY2(part.farMidpoints > 0, "no midpoint left the computed points: the late pass was not exercised");
+            QCOMPARE(whole.farMidpoints, std::size_t(0));
+        }
     }
 };
 
