@@ -343,56 +343,94 @@ enum FarField : int {
 // Near-field vorton data, likewise padded with zero-strength vortons.
 enum NearField : int { nPx, nPy, nPz, nAx, nAy, nAz, nIs2, nCoef, nNearCount };
 
+// Structure-of-arrays storage for `Fields` fields of one kind of list entry: field f of entry
+// j at data[f * stride + j], one buffer, so appending an entry is Fields plain stores (the
+// walk appends a few hundred entries per block; one vector per field made it a quarter of the
+// fill). The capacity stays a multiple of kLanes, so padding never reallocates. The stride is
+// the capacity plus one cache line, so that the fields, read side by side by the lane loops,
+// do not fall on the same cache sets (a power-of-two stride made the sums twice as slow).
+template <int Fields>
+struct FieldArrays {
+    std::vector<float> data;
+    std::size_t size = 0, capacity = 0, stride = 0, padded = 0;  // entries: stored, room for, after pad()
+
+    void clear() { size = padded = 0; }
+    const float* field(int f) const { return data.data() + std::size_t(f) * stride; }
+    void append(const float (&values)[Fields]) {
+        if (size == capacity) grow();
+        float* d = data.data() + size;
+        for (int f = 0; f < Fields; ++f) d[std::size_t(f) * stride] = values[f];
+        ++size;
+    }
+    // Pads to a multiple of kLanes with pad[f] in field f.
+    void pad(const float (&padValues)[Fields]) {
+        padded = (size + kLanes - 1) / kLanes * kLanes;
+        for (int f = 0; f < Fields; ++f)
+            std::fill(data.begin() + std::ptrdiff_t(std::size_t(f) * stride + size),
+                      data.begin() + std::ptrdiff_t(std::size_t(f) * stride + padded), padValues[f]);
+    }
+
+private:
+    void grow() {
+        constexpr std::size_t kLine = 16;  // floats per 64-byte cache line
+        const std::size_t next = std::max<std::size_t>(2 * capacity, 8 * kLanes), nextStride = next + kLine;
+        std::vector<float> bigger(nextStride * std::size_t{Fields});
+        for (int f = 0; f < Fields; ++f)
+            std::copy_n(data.begin() + std::ptrdiff_t(std::size_t(f) * stride), size,
+                        bigger.begin() + std::ptrdiff_t(std::size_t(f) * nextStride));
+        data.swap(bigger);
+        capacity = next;
+        stride = nextStride;
+    }
+};
+
 // One list of interactions, evaluated with one form of the kernel.
 struct ListPart {
-    std::vector<float> far[fFarCount];
-    std::vector<float> near[nNearCount];
+    FieldArrays<fFarCount> far;
+    FieldArrays<nNearCount> near;
     std::size_t farCount = 0, nearCount = 0;  // padded lengths
 
     void clear() {
-        for (auto& f : far) f.clear();
-        for (auto& f : near) f.clear();
+        far.clear();
+        near.clear();
         farCount = nearCount = 0;
     }
     void addFar(const Treecode::Node& nd) {
-        const float values[fFarCount] = {
-            nd.cx, nd.cy, nd.cz, nd.ax, nd.ay, nd.az, nd.invSigma2, nd.coef, nd.coef2, nd.coef3,
-            nd.m[0], nd.m[1], nd.m[2], nd.m[3], nd.m[4], nd.m[5], nd.m[6], nd.m[7], nd.m[8],
-            nd.vx, nd.vy, nd.vz,
-            nd.q[0], nd.q[1], nd.q[2], nd.q[3], nd.q[4], nd.q[5], nd.q[6], nd.q[7], nd.q[8],
-            nd.q[9], nd.q[10], nd.q[11], nd.q[12], nd.q[13], nd.q[14], nd.q[15], nd.q[16], nd.q[17],
-            nd.tx, nd.ty, nd.tz};
-        for (int f = 0; f < fFarCount; ++f) far[f].push_back(values[f]);
+        far.append({nd.cx, nd.cy, nd.cz, nd.ax, nd.ay, nd.az, nd.invSigma2, nd.coef, nd.coef2, nd.coef3,
+                    nd.m[0], nd.m[1], nd.m[2], nd.m[3], nd.m[4], nd.m[5], nd.m[6], nd.m[7], nd.m[8],
+                    nd.vx, nd.vy, nd.vz,
+                    nd.q[0], nd.q[1], nd.q[2], nd.q[3], nd.q[4], nd.q[5], nd.q[6], nd.q[7], nd.q[8],
+                    nd.q[9], nd.q[10], nd.q[11], nd.q[12], nd.q[13], nd.q[14], nd.q[15], nd.q[16], nd.q[17],
+                    nd.tx, nd.ty, nd.tz});
     }
     void addNear(const PackedVortons& v, std::uint32_t i) {
-        near[nPx].push_back(v.px[i]);
-        near[nPy].push_back(v.py[i]);
-        near[nPz].push_back(v.pz[i]);
-        near[nAx].push_back(v.ax[i]);
-        near[nAy].push_back(v.ay[i]);
-        near[nAz].push_back(v.az[i]);
-        near[nIs2].push_back(v.invSigma2[i]);
-        near[nCoef].push_back(v.coef[i]);
+        near.append({v.px[i], v.py[i], v.pz[i], v.ax[i], v.ay[i], v.az[i], v.invSigma2[i], v.coef[i]});
     }
     // Pads to a multiple of kLanes with entries that contribute exactly zero: zero strengths
     // and coefficients at a far-away point with unit 1/sigma^2, so every kernel value stays
     // finite (the singular law included).
     void pad() {
         constexpr float kFarAway = 1e18f;  // m
-        farCount = (far[0].size() + kLanes - 1) / kLanes * kLanes;
-        for (int f = 0; f < fFarCount; ++f)
-            far[f].resize(farCount, f <= fCz ? kFarAway : f == fIs2 ? 1.0f : 0.0f);
-        nearCount = (near[0].size() + kLanes - 1) / kLanes * kLanes;
-        for (int f = 0; f < nNearCount; ++f)
-            near[f].resize(nearCount, f <= nPz ? kFarAway : f == nIs2 ? 1.0f : 0.0f);
+        float farPad[fFarCount] = {};
+        farPad[fCx] = farPad[fCy] = farPad[fCz] = kFarAway;
+        farPad[fIs2] = 1.0f;
+        far.pad(farPad);
+        farCount = far.padded;
+        float nearPad[nNearCount] = {};
+        nearPad[nPx] = nearPad[nPy] = nearPad[nPz] = kFarAway;
+        nearPad[nIs2] = 1.0f;
+        near.pad(nearPad);
+        nearCount = near.padded;
     }
 };
 
 // Interactions of a target block: `core` with the regularised kernel, `outside` with the
 // singular law, for interactions that stay beyond the kernel's singular range from every
-// point of the block (where the regularised kernel equals the singular law).
+// point of the block (where the regularised kernel equals the singular law). `separated`
+// (grid blocks only) holds far nodes that are well separated from the block's sample lattice:
+// their summed field is sampled at the lattice and interpolated (see SampleLattice).
 struct InteractionList {
-    ListPart core, outside;
+    ListPart core, outside, separated;
 };
 
 // Squared distance from (x, y, z) to the nearest point of the box.
@@ -403,11 +441,59 @@ inline float distance2ToBox(const Box& b, float x, float y, float z) {
     return dx * dx + dy * dy + dz * dz;
 }
 
-// Walks the tree once for all targets inside the box.
+// Separation (in lattice half-widths a) beyond which a far node's field is interpolated from
+// the block's 3x3x3 sample lattice instead of being summed at every point.
+//
+// Error bound. Along one axis, the quadratic through the samples at t = -1, 0, 1 (t = local
+// coordinate / a) misses f at the block's points t = +-1/3 by at most
+//     |w(t)| a^3 max|f^(3)| / 3!,   w(t) = (t + 1) t (t - 1),  |w(+-1/3)| = 8/27,
+// and is exact at t = +-1 (those points are samples). The tensor-product interpolant adds the
+// three axes' errors, the later ones amplified by the Lebesgue sum at t = 1/3,
+// 1/9 + 8/9 + 2/9 = 11/9, so |e| <= (4/81) a^3 (1 + 11/9 + 121/81) M = 0.184 a^3 M, with M
+// the largest third axial derivative of the node's field over the lattice box. The far field
+// of a node of total strength A at distance >= d is dominated by its monopole,
+// u = grad(1/(4 pi r)) x A, whose third derivatives are fourth derivatives of 1/(4 pi r):
+// along an axis d^n/dz^n (1/r) = (-1)^n n! P_n(cos) / r^(n+1), |P_n| <= 1, so
+// M <= 4! |A| / (4 pi d^5) while the node's own velocity there is |A| / (4 pi d^2). Hence the
+// interpolation error relative to the node's contribution is at most
+//     eps <= 0.184 * 24 (a/d)^3 = 4.4 (a/d)^3
+// (the dipole and quadrupole terms, smaller by the node's rho/d < theta, obey the same law
+// with larger constants but are themselves at most theta of the monopole). The separation
+// d >= kSeparation a below makes eps <= 4.4 / 5^3 = 3.5% of each such node's (already small)
+// contribution. Measured on the campfire at 4096 vortons (grid blocks of 3 h, so d >= 7.5 h):
+// the fill moves by 2.2e-4 (relative L2) from the per-point sums, against the treecode's own
+// 2.0e-3 from direct summation, while about half of the far nodes are interpolated (each
+// sampled at 27 points instead of summed at 64). kSeparation = 4 moves it by 4.6e-4 (the
+// bound's (a/d)^3 law: (5/4)^3 = 2), 6 by 1.2e-4 with a third fewer nodes interpolated.
+constexpr float kSeparation = 5.0f;
+
+// The block's sample lattice: the box of the 4x4x4 block's nominal points (grid points that
+// lie past the grid's end included, so the lattice is the same for every block) and its
+// largest half-width (m).
+struct SampleLattice {
+    Box box;
+    float halfWidth = 0.0f;
+};
+
+// Whether far node nd may be interpolated from the lattice: it is at least kSeparation
+// half-widths from every lattice point, and the lattice itself passes the node's opening test
+// and lies beyond the kernel's singular range (so sampling it with the singular law is what
+// the per-point sum would do).
 template <class Kern>
-void buildInteractionList(const Treecode& tree, const Box& targets, InteractionList& list) {
+bool wellSeparated(const SampleLattice& lattice, const Treecode::Node& nd) {
+    const float d2 = distance2ToBox(lattice.box, nd.cx, nd.cy, nd.cz);
+    const float s = kSeparation * lattice.halfWidth;
+    return d2 >= s * s && d2 > nd.accept2 && d2 * nd.invSigma2 >= Kern::singularBeyond;
+}
+
+// Walks the tree once for all targets inside the box. With a lattice (grid blocks), far nodes
+// well separated from it go to list.separated.
+template <class Kern>
+void buildInteractionList(const Treecode& tree, const Box& targets, InteractionList& list,
+                          const SampleLattice* lattice = nullptr) {
     list.core.clear();
     list.outside.clear();
+    list.separated.clear();
     const auto& nodes = tree.nodes();
     const PackedVortons& v = tree.vortons();
     const std::uint32_t count = std::uint32_t(nodes.size());
@@ -416,7 +502,9 @@ void buildInteractionList(const Treecode& tree, const Box& targets, InteractionL
         const Treecode::Node& nd = nodes[i];
         const float d2 = distance2ToBox(targets, nd.cx, nd.cy, nd.cz);
         if (d2 > nd.accept2) {
-            (d2 * nd.invSigma2 >= Kern::singularBeyond ? list.outside : list.core).addFar(nd);
+            if (d2 * nd.invSigma2 < Kern::singularBeyond) list.core.addFar(nd);
+            else if (lattice && wellSeparated<Kern>(*lattice, nd)) list.separated.addFar(nd);
+            else list.outside.addFar(nd);
             i = nd.next;
         } else if (nd.leaf) {
             for (std::uint32_t j = nd.begin; j < nd.end; ++j) {
@@ -430,6 +518,7 @@ void buildInteractionList(const Treecode& tree, const Box& targets, InteractionL
     }
     list.core.pad();
     list.outside.pad();
+    list.separated.pad();
 }
 
 // Adds the velocity at x from one list part, evaluated with kernel form Kern, to the lane sums.
@@ -443,26 +532,26 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         uz[l] = uzOut[l];
     }
     {
-        const float* cx = list.far[fCx].data();
-        const float* cy = list.far[fCy].data();
-        const float* cz = list.far[fCz].data();
-        const float* Ax = list.far[fAx].data();
-        const float* Ay = list.far[fAy].data();
-        const float* Az = list.far[fAz].data();
-        const float* is2 = list.far[fIs2].data();
-        const float* c1 = list.far[fCoef].data();
-        const float* c2 = list.far[fCoef2].data();
-        const float* c3 = list.far[fCoef3].data();
+        const float* cx = list.far.field(fCx);
+        const float* cy = list.far.field(fCy);
+        const float* cz = list.far.field(fCz);
+        const float* Ax = list.far.field(fAx);
+        const float* Ay = list.far.field(fAy);
+        const float* Az = list.far.field(fAz);
+        const float* is2 = list.far.field(fIs2);
+        const float* c1 = list.far.field(fCoef);
+        const float* c2 = list.far.field(fCoef2);
+        const float* c3 = list.far.field(fCoef3);
         const float* M[9];
-        for (int j = 0; j < 9; ++j) M[j] = list.far[fM0 + j].data();
-        const float* Vx = list.far[fV0].data();
-        const float* Vy = list.far[fV0 + 1].data();
-        const float* Vz = list.far[fV0 + 2].data();
+        for (int j = 0; j < 9; ++j) M[j] = list.far.field(fM0 + j);
+        const float* Vx = list.far.field(fV0);
+        const float* Vy = list.far.field(fV0 + 1);
+        const float* Vz = list.far.field(fV0 + 2);
         const float* Q[18];
-        for (int j = 0; j < 18; ++j) Q[j] = list.far[fQ0 + j].data();
-        const float* Tx = list.far[fT0].data();
-        const float* Ty = list.far[fT0 + 1].data();
-        const float* Tz = list.far[fT0 + 2].data();
+        for (int j = 0; j < 18; ++j) Q[j] = list.far.field(fQ0 + j);
+        const float* Tx = list.far.field(fT0);
+        const float* Ty = list.far.field(fT0 + 1);
+        const float* Tz = list.far.field(fT0 + 2);
         for (std::size_t base = 0; base < list.farCount; base += kLanes) {
             for (std::size_t l = 0; l < kLanes; ++l) {
                 const std::size_t j = base + l;
@@ -498,14 +587,14 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         }
     }
     {
-        const float* px = list.near[nPx].data();
-        const float* py = list.near[nPy].data();
-        const float* pz = list.near[nPz].data();
-        const float* ax = list.near[nAx].data();
-        const float* ay = list.near[nAy].data();
-        const float* az = list.near[nAz].data();
-        const float* is2 = list.near[nIs2].data();
-        const float* cf = list.near[nCoef].data();
+        const float* px = list.near.field(nPx);
+        const float* py = list.near.field(nPy);
+        const float* pz = list.near.field(nPz);
+        const float* ax = list.near.field(nAx);
+        const float* ay = list.near.field(nAy);
+        const float* az = list.near.field(nAz);
+        const float* is2 = list.near.field(nIs2);
+        const float* cf = list.near.field(nCoef);
         for (std::size_t base = 0; base < list.nearCount; base += kLanes) {
             for (std::size_t l = 0; l < kLanes; ++l) {
                 const std::size_t j = base + l;
@@ -538,12 +627,60 @@ Vec3 evaluateList(const InteractionList& list, Vec3 x) {
     return {total(ux), total(uy), total(uz)};
 }
 
+// The sum of one list part at x, with the singular law (m/s).
+Vec3 sumSingularPart(const ListPart& part, Vec3 x) {
+    float ux[kLanes] = {}, uy[kLanes] = {}, uz[kLanes] = {};
+    accumulatePart<SingularLanes>(part, x, ux, uy, uz);
+    auto total = [](const float* a) {
+        return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+    };
+    return {total(ux), total(uy), total(uz)};
+}
+
+// Lagrange weights of the lattice samples at t = -1, 0, 1 for the block's four points along
+// an axis, at t = -1, -1/3, 1/3, 1: L_-1 = t (t - 1) / 2, L_0 = 1 - t^2, L_1 = t (t + 1) / 2.
+constexpr float kLatticeWeight[4][3] = {
+    {1.0f, 0.0f, 0.0f}, {2.0f / 9.0f, 8.0f / 9.0f, -1.0f / 9.0f}, {-1.0f / 9.0f, 8.0f / 9.0f, 2.0f / 9.0f}, {0.0f, 0.0f, 1.0f}};
+
+// The separated nodes' velocity at the block's 4x4x4 nominal points (m/s): sampled at the
+// 3x3x3 lattice, then interpolated with the tensor-product quadratic, one axis at a time.
+// Depends only on the block (its list and lattice), never on which points are wanted.
+struct SeparatedField {
+    Vec3 u[4][4][4];  // [k][j][i], block-local point indices
+
+    void compute(const ListPart& part, const SampleLattice& lattice) {
+        const Box& b = lattice.box;
+        const Vec3 c = b.center();
+        const float xs[3] = {b.min.x, c.x, b.max.x}, ys[3] = {b.min.y, c.y, b.max.y}, zs[3] = {b.min.z, c.z, b.max.z};
+        Vec3 s[3][3][3];  // [z][y][x] samples
+        for (int z = 0; z < 3; ++z)
+            for (int y = 0; y < 3; ++y)
+                for (int x = 0; x < 3; ++x) s[z][y][x] = sumSingularPart(part, Vec3{xs[x], ys[y], zs[z]});
+        Vec3 sx[3][3][4];  // interpolated along x
+        for (int z = 0; z < 3; ++z)
+            for (int y = 0; y < 3; ++y)
+                for (int i = 0; i < 4; ++i) sx[z][y][i] = blend(kLatticeWeight[i], s[z][y][0], s[z][y][1], s[z][y][2]);
+        Vec3 sy[3][4][4];  // then along y
+        for (int z = 0; z < 3; ++z)
+            for (int j = 0; j < 4; ++j)
+                for (int i = 0; i < 4; ++i) sy[z][j][i] = blend(kLatticeWeight[j], sx[z][0][i], sx[z][1][i], sx[z][2][i]);
+        for (int k = 0; k < 4; ++k)  // then along z
+            for (int j = 0; j < 4; ++j)
+                for (int i = 0; i < 4; ++i) u[k][j][i] = blend(kLatticeWeight[k], sy[0][j][i], sy[1][j][i], sy[2][j][i]);
+    }
+
+private:
+    static Vec3 blend(const float* w, Vec3 a, Vec3 b, Vec3 c) { return a * w[0] + b * w[1] + c * w[2]; }
+};
+
 }  // namespace
 
 // Blocks of B^3 grid points, each walking the tree once for its bounding box and then summing
 // the interaction list at its points; with `wanted`, blocks without a wanted point are skipped
-// and only wanted points are summed. A block's list depends only on the block, so every value
-// is the same whichever points are asked for. One list per thread, reused (the lists grow to
+// and only wanted points are summed. Far nodes well separated from the block are sampled at
+// the block's 3x3x3 lattice and interpolated (SeparatedField), whatever points are wanted. A
+// block's list and samples depend only on the block, so every value is the same whichever
+// points are asked for. One list per thread, reused (the lists grow to
 // their largest size once, instead of being allocated for every task).
 namespace {
 
@@ -555,6 +692,7 @@ void fillBlocks(const Treecode& tree, const GridShape& shape, const std::uint8_t
     tbb::enumerable_thread_specific<InteractionList> lists;
     parallelFor(blocks, [&](std::size_t b, std::size_t e) {
         InteractionList& list = lists.local();
+        SeparatedField separated;
         for (std::size_t blk = b; blk < e; ++blk) {
             const int i0 = int(blk % std::size_t(bx)) * B;
             const int j0 = int(blk / std::size_t(bx) % std::size_t(by)) * B;
@@ -570,12 +708,22 @@ void fillBlocks(const Treecode& tree, const GridShape& shape, const std::uint8_t
             Box box;
             box.include(shape.position(i0, j0, k0));
             box.include(shape.position(i1 - 1, j1 - 1, k1 - 1));
-            buildInteractionList<Kern>(tree, box, list);
+            SampleLattice lattice;
+            lattice.box.include(shape.position(i0, j0, k0));
+            lattice.box.include(shape.position(i0 + B - 1, j0 + B - 1, k0 + B - 1));
+            const Vec3 ext = lattice.box.extent();
+            lattice.halfWidth = 0.5f * std::max({ext.x, ext.y, ext.z});
+            buildInteractionList<Kern>(tree, box, list, &lattice);
+            const bool interpolate = list.separated.farCount > 0;
+            if (interpolate) separated.compute(list.separated, lattice);
             for (int k = k0; k < k1; ++k)
                 for (int j = j0; j < j1; ++j)
                     for (int i = i0; i < i1; ++i) {
                         const std::size_t idx = shape.index(i, j, k);
-                        if (!wanted || wanted[idx]) values[idx] = evaluateList<Kern>(list, shape.position(i, j, k));
+                        if (wanted && !wanted[idx]) continue;
+                        Vec3 u = evaluateList<Kern>(list, shape.position(i, j, k));
+                        if (interpolate) u += separated.u[k - k0][j - j0][i - i0];
+                        values[idx] = u;
                     }
         }
     }, 4);
