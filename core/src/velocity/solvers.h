@@ -109,6 +109,7 @@ public:
     const PackedVortons& vortons() const { return sorted_; }
     const std::vector<Node>& nodes() const { return nodes_; }
     KernelKind kernel() const { return kernel_; }
+    float theta() const { return theta_; }  // the opening angle of the last build
     bool empty() const { return sorted_.size() == 0; }
 
 private:
@@ -116,6 +117,7 @@ private:
     template <class Kern> Vec3 potentialT(const Kern& kern, Vec3 x) const;
 
     KernelKind kernel_ = KernelKind::Gaussian;
+    float theta_ = 0.5f;
     PackedVortons sorted_;
     std::vector<Node> nodes_;
 };

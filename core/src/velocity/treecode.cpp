@@ -77,6 +77,7 @@ float coreClearance(KernelKind k, float sigmaMin, float sigmaMax) {
 
 void Treecode::build(const VortonSource& src, KernelKind kernel, float theta, int leafSize) {
     kernel_ = kernel;
+    theta_ = theta;
     nodes_.clear();
     leafSize = std::max(leafSize, 1);
     const std::vector<std::uint32_t> valid = finiteVortons(src);
@@ -441,8 +442,10 @@ inline float distance2ToBox(const Box& b, float x, float y, float z) {
     return dx * dx + dy * dy + dz * dz;
 }
 
-// Separation (in lattice half-widths a) beyond which a far node's field is interpolated from
-// the block's 3x3x3 sample lattice instead of being summed at every point.
+// When a far node's field is interpolated from the block's 3x3x3 sample lattice instead of
+// being summed at every point: when the lattice, seen from the node's centre at distance d
+// (to the lattice's nearest point), has half-width a <= kBlockAngle * theta * d, a symmetric
+// opening-angle test (the node's own is size/d < theta).
 //
 // Error bound. Along one axis, the quadratic through the samples at t = -1, 0, 1 (t = local
 // coordinate / a) misses f at the block's points t = +-1/3 by at most
@@ -456,34 +459,44 @@ inline float distance2ToBox(const Box& b, float x, float y, float z) {
 // along an axis d^n/dz^n (1/r) = (-1)^n n! P_n(cos) / r^(n+1), |P_n| <= 1, so
 // M <= 4! |A| / (4 pi d^5) while the node's own velocity there is |A| / (4 pi d^2). Hence the
 // interpolation error relative to the node's contribution is at most
-//     eps <= 0.184 * 24 (a/d)^3 = 4.4 (a/d)^3
+//     eps <= 0.184 * 24 (a/d)^3 = 4.4 (a/d)^3 <= 4.4 kBlockAngle^3 theta^3 = 0.28 theta^3
 // (the dipole and quadrupole terms, smaller by the node's rho/d < theta, obey the same law
-// with larger constants but are themselves at most theta of the monopole). The separation
-// d >= kSeparation a below makes eps <= 4.4 / 5^3 = 3.5% of each such node's (already small)
-// contribution. Measured on the campfire at 4096 vortons (grid blocks of 3 h, so d >= 7.5 h):
-// the fill moves by 2.2e-4 (relative L2) from the per-point sums, against the treecode's own
+// with larger constants). That is the law of the multipole truncation itself (theta^3), so
+// the interpolation keeps pace with the treecode's accuracy at every theta; a fixed
+// separation would not (at theta = 0.25 a fixed d >= 5a left the fill 2.5 times less
+// accurate than the per-point sums).
+// Measured on the campfire at 4096 vortons, theta 0.5 (blocks of 3 h, so d >= 7.5 h): the
+// fill moves by 2.2e-4 (relative L2) from the per-point sums, against the treecode's own
 // 2.0e-3 from direct summation, while about half of the far nodes are interpolated (each
-// sampled at 27 points instead of summed at 64). kSeparation = 4 moves it by 4.6e-4 (the
-// bound's (a/d)^3 law: (5/4)^3 = 2), 6 by 1.2e-4 with a third fewer nodes interpolated.
-constexpr float kSeparation = 5.0f;
+// sampled at 27 points instead of summed at 64). A separation of 4a moves it by 4.6e-4 (the
+// (a/d)^3 law: (5/4)^3 = 2), 6a by 1.2e-4 with a third fewer nodes interpolated.
+constexpr float kBlockAngle = 0.4f;
 
 // The block's sample lattice: the box of the 4x4x4 block's nominal points (grid points that
-// lie past the grid's end included, so the lattice is the same for every block) and its
-// largest half-width (m).
+// lie past the grid's end included, so the lattice is the same for every block) and the
+// squared distance beyond which a node is well separated from it (m^2).
 struct SampleLattice {
     Box box;
-    float halfWidth = 0.0f;
+    float separation2 = std::numeric_limits<float>::infinity();
+
+    SampleLattice(const Box& b, float theta) : box(b) {
+        const Vec3 ext = b.extent();
+        const float halfWidth = 0.5f * std::max({ext.x, ext.y, ext.z});  // m
+        if (theta > 0.0f) {
+            const float d = halfWidth / (kBlockAngle * theta);
+            separation2 = d * d;
+        }
+    }
 };
 
-// Whether far node nd may be interpolated from the lattice: it is at least kSeparation
-// half-widths from every lattice point, and the lattice itself passes the node's opening test
-// and lies beyond the kernel's singular range (so sampling it with the singular law is what
-// the per-point sum would do).
+// Whether far node nd may be interpolated from the lattice: it is well separated from every
+// lattice point, and the lattice itself passes the node's opening test and lies beyond the
+// kernel's singular range (so sampling it with the singular law is what the per-point sum
+// would do).
 template <class Kern>
 bool wellSeparated(const SampleLattice& lattice, const Treecode::Node& nd) {
     const float d2 = distance2ToBox(lattice.box, nd.cx, nd.cy, nd.cz);
-    const float s = kSeparation * lattice.halfWidth;
-    return d2 >= s * s && d2 > nd.accept2 && d2 * nd.invSigma2 >= Kern::singularBeyond;
+    return d2 >= lattice.separation2 && d2 > nd.accept2 && d2 * nd.invSigma2 >= Kern::singularBeyond;
 }
 
 // Walks the tree once for all targets inside the box. With a lattice (grid blocks), far nodes
@@ -708,11 +721,10 @@ void fillBlocks(const Treecode& tree, const GridShape& shape, const std::uint8_t
             Box box;
             box.include(shape.position(i0, j0, k0));
             box.include(shape.position(i1 - 1, j1 - 1, k1 - 1));
-            SampleLattice lattice;
-            lattice.box.include(shape.position(i0, j0, k0));
-            lattice.box.include(shape.position(i0 + B - 1, j0 + B - 1, k0 + B - 1));
-            const Vec3 ext = lattice.box.extent();
-            lattice.halfWidth = 0.5f * std::max({ext.x, ext.y, ext.z});
+            Box nominal;
+            nominal.include(shape.position(i0, j0, k0));
+            nominal.include(shape.position(i0 + B - 1, j0 + B - 1, k0 + B - 1));
+            const SampleLattice lattice(nominal, tree.theta());
             buildInteractionList<Kern>(tree, box, list, &lattice);
             const bool interpolate = list.separated.farCount > 0;
             if (interpolate) separated.compute(list.separated, lattice);

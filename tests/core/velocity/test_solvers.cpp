@@ -87,6 +87,47 @@ private Q_SLOTS:
         QCOMPARE(b.at(3, 4, 5), u[0]);
     }
 
+    // The grid fill samples far nodes that are at least 5 block half-widths a from a 4x4x4
+    // block at the block's 3x3x3 lattice and interpolates them (tensor quadratic), which by
+    // the bound in treecode.cpp errs by at most 4.4 (a/d)^3 <= 3.5% of those nodes' own
+    // contribution, itself a small part of the velocity there. That error does not shrink
+    // with theta, unlike the multipole truncation (theta^3), so it shows most at small theta.
+    // On a grid reaching well beyond the vortons (where most nodes are far and separated),
+    // the fill must match direct summation as closely as the treecode's per-point sums
+    // (velocityAt, no interpolation) do, to within 10% of their error, at theta 0.5 and 0.25.
+    void theGridFillsInterpolatedFarFieldKeepsTheTreecodesAccuracy() {
+        const pyrotest::VortonSet set = pyrotest::smoothBlob(pyrotest::smallSizes() ? 1024 : 4096, 17);
+        Box box;
+        for (const Vec3& p : set.position) box.include(p);
+        box.inflate(0.5f);  // m, a ball of radius 1 m: grid points out to 1.5 m from the centre
+        const GridShape shape = GridShape::spanning(box, 32);
+        std::vector<Vec3> points(shape.pointCount());
+        for (int k = 0; k < shape.nz; ++k)
+            for (int j = 0; j < shape.ny; ++j)
+                for (int i = 0; i < shape.nx; ++i) points[shape.index(i, j, k)] = shape.position(i, j, k);
+        VelocitySettings s;
+        s.method = VelocityMethod::Direct;
+        auto direct = makeVelocitySolver(s);
+        direct->update(set.source());
+        UniformGrid<Vec3> exact;
+        direct->fillGrid(shape, exact);
+        for (float theta : {0.5f, 0.25f}) {
+            s.method = VelocityMethod::Treecode;
+            s.theta = theta;
+            auto tree = makeVelocitySolver(s);
+            tree->update(set.source());
+            UniformGrid<Vec3> filled;
+            tree->fillGrid(shape, filled);
+            std::vector<Vec3> perPoint(points.size());
+            tree->velocityAt(points, perPoint);
+            const double eFill = pyrotest::relativeL2(filled.values(), exact.values());
+            const double ePoints = pyrotest::relativeL2(perPoint, exact.values());
+            qInfo("theta %.2f, relative L2 vs direct: grid fill %.3g, per-point treecode %.3g", theta, eFill, ePoints);
+            QVERIFY2(eFill <= 1.1 * ePoints,
+                     qPrintable(QString("theta %1: fill %2 vs per-point %3").arg(theta).arg(eFill).arg(ePoints)));
+        }
+    }
+
     // Filling only some points computes exactly what a whole fill computes there, for every
     // solver, and leaves the other points as they were; a grid or mask of the wrong size is
     // refused.
