@@ -346,10 +346,11 @@ enum NearField : int { nPx, nPy, nPz, nAx, nAy, nAz, nIs2, nCoef, nNearCount };
 
 // Structure-of-arrays storage for `Fields` fields of one kind of list entry: field f of entry
 // j at data[f * stride + j], one buffer, so appending an entry is Fields plain stores (the
-// walk appends a few hundred entries per block; one vector per field made it a quarter of the
-// fill). The capacity stays a multiple of kLanes, so padding never reallocates. The stride is
-// the capacity plus one cache line, so that the fields, read side by side by the lane loops,
-// do not fall on the same cache sets (a power-of-two stride made the sums twice as slow).
+// walk appends a few hundred entries per block; with one vector per field, the walk and its
+// appends were a quarter of the fill). The capacity stays a multiple of kLanes, so padding
+// never reallocates. The stride is the capacity plus one cache line, so that the fields, read
+// side by side by the lane loops, do not fall on the same cache sets (a power-of-two stride
+// made the whole fill twice as slow).
 template <int Fields>
 struct FieldArrays {
     std::vector<float> data;
