@@ -10,8 +10,7 @@
 // by at most 0 (counts), 3.4% (the little fuel left, seed-ball), 0.2% (flame, smoke, heat) and
 // 0.8% (hottest temperature, candle). The tolerances are 3-10 times those, so the test catches
 // a change of emission, combustion, lifetimes or heat release, not the rounding of a new
-// compiler. Moving the tracers to Adams-Bashforth 2 and interpolating the treecode's far field
-// (2026-12-17) kept these goldens: the statistics moved by at most 0.5% (seed-ball's fuel 1.3%).
+// compiler.
 #include <cmath>
 #include <cstdlib>
 #include <fstream>

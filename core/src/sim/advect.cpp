@@ -133,13 +133,8 @@ void advectStage(State& s, float dt) {
     Vec3* position = t.position.data();
     Vec3* velocity = t.velocity.data();
     float* age = t.age.data();
-    // Moves tracer p with start velocity u0 and move velocity u; returns its squared CFL speed:
-    // the speed it moved at, except under Adams-Bashforth, whose extrapolation overshoots the
-    // flow by up to (1 + r) |u_n - u_(n-1)| where a tracer turns, and more so after a longer
-    // substep (r > 1), which would raise the next frame's substep count, shorten r below 1 and
-    // so on: there the flow's own speed at the tracer, |u_n|.
+    // Moves tracer p with start velocity u0 and move velocity u.
     auto placeTracer = [&](const Mover& m, std::size_t p, Vec3 u0, Vec3 u) {
-        const float cflSpeed2 = speed2(m.extrapolates(age[p]) ? u0 : u);
         Vec3 x = position[p] + u * m.dt;
         for (const BodyState& body : bodies) {  // no flow through bodies
             const Vec3 r = x - body.position;
@@ -152,7 +147,7 @@ void advectStage(State& s, float dt) {
         position[p] = x;
         velocity[p] = u0;
         age[p] += m.dt;
-        return cflSpeed2;
+        return speed2(u);
     };
     // Tracers go in batches: first every start velocity of the batch, then every midpoint
     // sample. The samples of a phase are independent, so the processor overlaps several
