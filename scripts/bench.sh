@@ -140,8 +140,8 @@ echo "## Tracer passes against the memory-bandwidth bound"
 echo
 echo "Two bounds at the triad bandwidth measured in the same run. \"Fields\": every tracer field"
 echo "read and written once per step (2 x the size of all fields). \"Moved\": the bytes the passes"
-echo "move, 56 per tracer per substep (advection by Adams–Bashforth, which also reads the stored velocity;"
-echo "44 under the midpoint rule) plus 32 per frame (transfer)."
+echo "move, 44 per tracer per substep (advection under the midpoint rule; 56 under Adams–Bashforth,"
+echo "which also reads the stored velocity) plus 32 per frame (transfer)."
 echo
 echo "| scene | tracers | bytes per tracer | bytes moved per step | advect + transfer ms | fields bound ms | ratio | moved bound ms | ratio | triad GB/s |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
