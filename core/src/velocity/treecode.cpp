@@ -390,12 +390,10 @@ private:
 struct ListPart {
     FieldArrays<fFarCount> far;
     FieldArrays<nNearCount> near;
-    std::size_t farCount = 0, nearCount = 0;  // padded lengths
 
     void clear() {
         far.clear();
         near.clear();
-        farCount = nearCount = 0;
     }
     void addFar(const Treecode::Node& nd) {
         far.append({nd.cx, nd.cy, nd.cz, nd.ax, nd.ay, nd.az, nd.invSigma2, nd.coef, nd.coef2, nd.coef3,
@@ -417,12 +415,10 @@ struct ListPart {
         farPad[fCx] = farPad[fCy] = farPad[fCz] = kFarAway;
         farPad[fIs2] = 1.0f;
         far.pad(farPad);
-        farCount = far.padded;
         float nearPad[nNearCount] = {};
         nearPad[nPx] = nearPad[nPy] = nearPad[nPz] = kFarAway;
         nearPad[nIs2] = 1.0f;
         near.pad(nearPad);
-        nearCount = near.padded;
     }
 };
 
@@ -566,7 +562,7 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         const float* Tx = list.far.field(fT0);
         const float* Ty = list.far.field(fT0 + 1);
         const float* Tz = list.far.field(fT0 + 2);
-        for (std::size_t base = 0; base < list.farCount; base += kLanes) {
+        for (std::size_t base = 0; base < list.far.padded; base += kLanes) {
             for (std::size_t l = 0; l < kLanes; ++l) {
                 const std::size_t j = base + l;
                 const float rx = x.x - cx[j], ry = x.y - cy[j], rz = x.z - cz[j];
@@ -609,7 +605,7 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         const float* az = list.near.field(nAz);
         const float* is2 = list.near.field(nIs2);
         const float* cf = list.near.field(nCoef);
-        for (std::size_t base = 0; base < list.nearCount; base += kLanes) {
+        for (std::size_t base = 0; base < list.near.padded; base += kLanes) {
             for (std::size_t l = 0; l < kLanes; ++l) {
                 const std::size_t j = base + l;
                 const float rx = x.x - px[j], ry = x.y - py[j], rz = x.z - pz[j];
@@ -628,27 +624,30 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
     }
 }
 
+// The lane sums' total, in a fixed pairwise order (the same in every caller, so results do
+// not depend on which path summed them).
+inline Vec3 laneTotal(const float* ux, const float* uy, const float* uz) {
+    static_assert(kLanes == 8);
+    auto total = [](const float* a) {
+        return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+    };
+    return {total(ux), total(uy), total(uz)};
+}
+
 // Velocity at x from an interaction list (m/s).
 template <class Kern>
 Vec3 evaluateList(const InteractionList& list, Vec3 x) {
     float ux[kLanes] = {}, uy[kLanes] = {}, uz[kLanes] = {};
     accumulatePart<Kern>(list.core, x, ux, uy, uz);
     accumulatePart<SingularLanes>(list.outside, x, ux, uy, uz);
-    auto total = [](const float* a) {
-        return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
-    };
-    static_assert(kLanes == 8);
-    return {total(ux), total(uy), total(uz)};
+    return laneTotal(ux, uy, uz);
 }
 
 // The sum of one list part at x, with the singular law (m/s).
 Vec3 sumSingularPart(const ListPart& part, Vec3 x) {
     float ux[kLanes] = {}, uy[kLanes] = {}, uz[kLanes] = {};
     accumulatePart<SingularLanes>(part, x, ux, uy, uz);
-    auto total = [](const float* a) {
-        return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
-    };
-    return {total(ux), total(uy), total(uz)};
+    return laneTotal(ux, uy, uz);
 }
 
 // Lagrange weights of the lattice samples at t = -1, 0, 1 for the block's four points along
@@ -727,7 +726,7 @@ void fillBlocks(const Treecode& tree, const GridShape& shape, const std::uint8_t
             nominal.include(shape.position(i0 + B - 1, j0 + B - 1, k0 + B - 1));
             const SampleLattice lattice(nominal, tree.theta());
             buildInteractionList<Kern>(tree, box, list, &lattice);
-            const bool interpolate = list.separated.farCount > 0;
+            const bool interpolate = list.separated.far.padded > 0;
             if (interpolate) separated.compute(list.separated, lattice);
             for (int k = k0; k < k1; ++k)
                 for (int j = j0; j < j1; ++j)
