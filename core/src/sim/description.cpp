@@ -20,8 +20,8 @@ const char* stageName(StageId id) {
         case StageId::Heat: return "heat";
         case StageId::Bodies: return "bodies";
         case StageId::Advect: return "advect";
-        case StageId::TracerTransfer: return "tracerTransfer";
         case StageId::Kill: return "kill";
+        case StageId::TracerTransfer: return "tracerTransfer";
         case StageId::Count: break;
     }
     return "unknown";

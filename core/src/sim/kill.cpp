@@ -2,6 +2,11 @@
 // is no longer finite (vortons every substep, tracers once per frame); compaction keeps the
 // survivors' order (a parallel gather into spare storage, then a swap, so no allocation once
 // warmed up; a block copy, with no index list, when the survivors are one run).
+//
+// The stage runs before the tracer transfer, which samples every tracer's five fluid scalars
+// anew after a frame's last substep. When that transfer follows in the pipeline, the cull does
+// not move those scalars (20 of a tracer's 52 bytes): the transfer overwrites them before
+// anything reads them. Dead vortons likewise no longer reach the fluid grid.
 #include <algorithm>
 #include <cmath>
 
@@ -69,8 +74,10 @@ Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, std::vecto
     return r;
 }
 
-template <class P>
-void compact(P& particles, P& spare, const Survivors& keep) {
+// Moves the survivors of `particles` into `spare` and swaps the two. Fields for which
+// `moved(field)` is false are resized but not copied (their values are stale until rewritten).
+template <class P, class Moved>
+void compact(P& particles, P& spare, const Survivors& keep, Moved&& moved) {
     const std::size_t m = keep.count;
     spare.resize(m);
     const std::uint32_t* index = keep.oneRun ? nullptr : keep.index->data();
@@ -90,9 +97,17 @@ void compact(P& particles, P& spare, const Survivors& keep) {
     std::size_t idx = 0;
     particles.forEachField([&](auto& f) {
         using V = std::remove_reference_t<decltype(f)>;
-        gather(f, *static_cast<V*>(dstFields[idx++]));
+        V& dst = *static_cast<V*>(dstFields[idx++]);
+        if (moved(f)) gather(f, dst);
     });
     std::swap(particles, spare);
+}
+
+// True when the tracer transfer runs after the kill stage in `stages` (it then resamples every
+// tracer's scalars in the same substep).
+bool transferFollows(const std::vector<StageId>& stages) {
+    const auto kill = std::find(stages.begin(), stages.end(), StageId::Kill);
+    return kill != stages.end() && std::find(kill, stages.end(), StageId::TracerTransfer) != stages.end();
 }
 
 }  // namespace
@@ -108,7 +123,7 @@ void killStage(State& s, float /*dt*/) {
         return isFinite(x) && lengthSquared(x) <= esc2 && isFinite(v.vorticity[i]) && std::isfinite(v.temperature[i]);
     });
     if (keptV.count != nv) {
-        compact(v, s.spareVortons, keptV);
+        compact(v, s.spareVortons, keptV, [](const auto&) { return true; });
         s.positionsChanged();
     }
     // Tracers are passive: nothing reads them between substeps but advection, so they are culled
@@ -122,7 +137,13 @@ void killStage(State& s, float /*dt*/) {
         const Vec3 x = t.position[i];
         return isFinite(x) && lengthSquared(x) <= esc2;
     });
-    if (keptT.count != nt) compact(t, s.spareTracers, keptT);
+    if (keptT.count == nt) return;
+    const bool resampled = transferFollows(s.desc.stages);
+    compact(t, s.spareTracers, keptT, [&](const auto& field) {
+        const void* f = &field;
+        const bool scalar = f == &t.density || f == &t.temperature || f == &t.fuel || f == &t.flame || f == &t.smoke;
+        return !(resampled && scalar);
+    });
 }
 
 }  // namespace pyro::sim

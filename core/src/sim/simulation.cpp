@@ -181,7 +181,7 @@ GridShape domainGridShape(const State& s, bool* overBudget) {
 using StageFn = void (*)(State&, float);
 constexpr StageFn kStages[kStageCount] = {
     emitStage,    velocityStage,     stretchStage, diffuseStage, buoyancyStage,       combustStage,
-    flameToSmokeStage, heatStage,    bodiesStage,  advectStage,  tracerTransferStage, killStage,
+    flameToSmokeStage, heatStage,    bodiesStage,  advectStage,  killStage,  tracerTransferStage,
 };
 
 BodyState bodyFromDesc(const SphereBodyDesc& d) {

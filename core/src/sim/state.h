@@ -148,8 +148,8 @@ void flameToSmokeStage(State& s, float dt);
 void heatStage(State& s, float dt);
 void bodiesStage(State& s, float dt);
 void advectStage(State& s, float dt);
-void tracerTransferStage(State& s, float dt);
 void killStage(State& s, float dt);
+void tracerTransferStage(State& s, float dt);
 
 // Particles from the description's initial shapes (construction and reset).
 void applyInitialShapes(State& s);

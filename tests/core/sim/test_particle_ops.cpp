@@ -138,6 +138,48 @@ private Q_SLOTS:
         }
     }
 
+    void afterACullEverySurvivorCarriesTheFluidScalarsAtItsOwnPosition() {
+        // The cull does not move the five scalars when the tracer transfer follows it (they are
+        // resampled anyway). Each survivor must still end the frame with the fluid's values at
+        // its own position, not values left in its slot by another tracer. Hot, smoky vortons
+        // along a line make the fluid differ from place to place.
+        SimulationDesc d = simtest::onlyStages({StageId::Kill, StageId::TracerTransfer});
+        d.lifetime.tracerMaxAge = 10.0f;
+        Simulation sim(d);
+        Vortons& v = sim.mutableVortons();
+        for (int i = 0; i < 40; ++i)
+            simtest::addVorton(v, {0.05f * float(i), 0.0f, 0.0f}, 1e-3f, 0.05f, 300.0f + 25.0f * float(i), {}, 0.0f, 0.0f,
+                               0.02f * float(i % 7));
+        Tracers& t = sim.mutableTracers();
+        const std::size_t n = 6000;
+        t.resize(n);
+        std::size_t expected = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            t.age[i] = i < 1500 || i % 11 == 5 ? 20.0f : 1.0f;  // the oldest and some scattered ones die
+            if (t.age[i] < 10.0f) ++expected;
+            t.position[i] = {0.002f * float(i % 1000), 0.01f * float(i % 3), 0.0f};
+            t.temperature[i] = -1.0f;  // stale values the transfer must overwrite
+            t.smoke[i] = -1.0f;
+            t.density[i] = -1.0f;
+        }
+        sim.step();
+        const Tracers& r = sim.tracers();
+        QCOMPARE(r.size(), expected);
+        const UniformGrid<FluidSample>& fluid = sim.fluidGrid();
+        QVERIFY(!fluid.empty());
+        float tMin = 1e30f, tMax = 0.0f;
+        for (std::size_t k = 0; k < r.size(); ++k) {
+            const FluidSample f = fluid.sample(r.position[k]);
+            // The stage's sampler and sample() may differ in the last bits of the cell search.
+            QVERIFY2(std::fabs(r.temperature[k] - f.temperature) <= 1e-4f * f.temperature, "temperature");
+            QVERIFY2(std::fabs(r.smoke[k] - f.smoke) <= 1e-5f, "smoke");
+            QVERIFY2(std::fabs(r.density[k] - f.density) <= 1e-4f * f.density, "density");
+            tMin = std::min(tMin, r.temperature[k]);
+            tMax = std::max(tMax, r.temperature[k]);
+        }
+        QVERIFY2(tMax - tMin > 50.0f, "the fluid must vary along the tracers' line for this test to mean anything");
+    }
+
     void resetRestartsAndUpdateDescriptionKeepsParticles() {
         SimulationDesc d = simtest::onlyStages({StageId::Emit});
         EmitterDesc e;

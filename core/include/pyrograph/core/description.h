@@ -71,8 +71,8 @@ enum class StageId : int {
     Heat,            // heat diffusion (PSE) and radiative cooling
     Bodies,          // rigid spheres: momentum, buoyancy, heat exchange
     Advect,          // move vortons and tracers
-    TracerTransfer,  // vortons -> grid -> tracers (density, T, fuel, flame, smoke), fused
     Kill,            // age, caps, escape radius
+    TracerTransfer,  // vortons -> grid -> tracers (density, T, fuel, flame, smoke), fused
     Count
 };
 inline constexpr int kStageCount = int(StageId::Count);
