@@ -8,6 +8,7 @@ function(pyrograph_add_test)
     PYROGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PYROGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${T_NAME} PROPERTIES AUTOMOC ON)
+  target_compile_options(${T_NAME} PRIVATE ${PYROGRAPH_WARNINGS})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   set(env "QT_QPA_PLATFORM=offscreen" ${T_ENV})
   set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}")

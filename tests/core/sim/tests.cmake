@@ -17,3 +17,5 @@ pyrograph_add_test(NAME sim_invalid_descriptions_are_refused_naming_the_field SO
 target_include_directories(sim_pse_diffuses_at_the_parameter_rate PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 pyrograph_add_test(NAME sim_tracers_by_adams_bashforth_converge_at_second_order SOURCES ${_sim}/test_advection.cpp
                    LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_grid_samplers_reproduce_linear_fields_and_clamp_outside_the_grid
+                   SOURCES ${_sim}/test_grid_sampling.cpp LIBS pyrograph::core)
