@@ -121,15 +121,32 @@ void State::forEachPseNeighbour(std::size_t p, F&& f) const {
     const float* Z = cells.z();
     const float* H = slotSpacing.data();
     const float* V = slotVolume.data();
+    // Two passes per run of candidates: the distance test keeps the slots inside the cutoff
+    // without a branch (about half the candidates pass, in no predictable pattern, so a branch
+    // per candidate mispredicted often), then the kept ones get their weights. Same neighbours,
+    // same order, same weights as a single pass.
     cells.forEachRow(xp, [&](std::size_t s0, std::size_t s1) {
-        for (std::size_t s = s0; s < s1; ++s) {
-            const float dx = X[s] - xp.x, dy = Y[s] - xp.y, dz = Z[s] - xp.z;
-            const float r2 = dx * dx + dy * dy + dz * dz;
-            const float eps = 0.5f * (hp + H[s]);
-            const float e2 = eps * eps;
-            // Also rejects non-finite neighbours (r2 NaN).
-            if (!(r2 < cut2 * e2) || order[s] == p) continue;
-            f(order[s], V[s] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+        constexpr std::size_t kRun = 32;
+        std::uint32_t kept[kRun];
+        float keptR2[kRun], keptEps[kRun];
+        for (std::size_t b = s0; b < s1; b += kRun) {
+            const std::size_t e = std::min(s1, b + kRun);
+            std::size_t k = 0;
+            for (std::size_t s = b; s < e; ++s) {
+                const float dx = X[s] - xp.x, dy = Y[s] - xp.y, dz = Z[s] - xp.z;
+                const float r2 = dx * dx + dy * dy + dz * dz;
+                const float eps = 0.5f * (hp + H[s]);
+                kept[k] = std::uint32_t(s);
+                keptR2[k] = r2;
+                keptEps[k] = eps;
+                // Also rejects non-finite neighbours (r2 NaN).
+                k += std::size_t((r2 < cut2 * (eps * eps)) & (order[s] != p));
+            }
+            for (std::size_t i = 0; i < k; ++i) {
+                const std::uint32_t s = kept[i];
+                const float eps = keptEps[i], e2 = eps * eps;
+                f(order[s], V[s] * C * std::exp(-keptR2[i] / e2) / (e2 * e2 * eps));
+            }
         }
     });
 }
