@@ -41,8 +41,10 @@ Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, std::vecto
             for (std::size_t c = c0; c < c1; ++c) {
                 std::uint32_t k = 0;
                 std::uint32_t* out = scratch.data() + c * grain;
-                for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i)
-                    if (keep(i)) out[k++] = std::uint32_t(i);
+                for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i) {
+                    out[k] = std::uint32_t(i);  // written always, kept by advancing k: no branch
+                    k += std::uint32_t(keep(i));
+                }
                 chunk[c] = {k, k ? out[0] : 0u, k ? out[k - 1] : 0u};
             }
         },
@@ -132,10 +134,12 @@ void killStage(State& s, float /*dt*/) {
     if (!s.lastSubstep) return;
     Tracers& t = s.tracers;
     const std::size_t nt = t.size();
+    // One expression without branches (the scan runs over every tracer): a non-finite position
+    // fails the distance test (NaN compares false, an infinite coordinate gives r^2 = inf), as
+    // does a finite one whose r^2 overflows, which lies far beyond any escape radius (<= 1e6 m).
+    const float ageLimit = tMax > 0.0f ? tMax : INFINITY;
     const Survivors keptT = survivors(nt, s.scratchIndex, s.scratchIndex2, [&](std::size_t i) {
-        if (tMax > 0.0f && t.age[i] > tMax) return false;
-        const Vec3 x = t.position[i];
-        return isFinite(x) && lengthSquared(x) <= esc2;
+        return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2);
     });
     if (keptT.count == nt) return;
     const bool resampled = transferFollows(s.desc.stages);
