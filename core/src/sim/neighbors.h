@@ -32,6 +32,12 @@ public:
     template <class F>
     void forEachRow(Vec3 p, F&& row) const;
 
+    // As forEachRow for the point in slot `slot`, but only the runs of slots after it: each
+    // pair of points is then met once, from the one in the lower slot. Rows wholly before the
+    // point's own row (in slot order: by z cell, then y cell) are skipped without a lookup.
+    template <class F>
+    void forEachRowAfter(std::size_t slot, F&& row) const;
+
     // Calls f(index) for every candidate point (index into the built span).
     template <class F>
     void forEachCandidate(Vec3 p, F&& f) const {
@@ -60,6 +66,8 @@ private:
         if (u >= float(kMask)) return kMask;
         return std::int64_t(u);
     }
+    template <class F>
+    void forEachRowFrom(Vec3 p, std::size_t minSlot, F&& row) const;
     // Slots of cells i0..i1 of row (j, k).
     void rowSlots(std::int64_t i0, std::int64_t i1, std::int64_t j, std::int64_t k, std::size_t& s0,
                   std::size_t& s1) const {
@@ -89,6 +97,16 @@ private:
 
 template <class F>
 void CellList::forEachRow(Vec3 p, F&& row) const {
+    forEachRowFrom(p, 0, row);
+}
+
+template <class F>
+void CellList::forEachRowAfter(std::size_t slot, F&& row) const {
+    forEachRowFrom({sx_[slot], sy_[slot], sz_[slot]}, slot + 1, row);
+}
+
+template <class F>
+void CellList::forEachRowFrom(Vec3 p, std::size_t minSlot, F&& row) const {
     if (order_.empty() || !isFinite(p)) return;
     const float cut = cutoff_;
     const float cut2 = cut * cut;
@@ -104,11 +122,14 @@ void CellList::forEachRow(Vec3 p, F&& row) const {
         const float lo = o + float(c) * cell_, hi = o + float(c + 1) * cell_;
         return std::max(0.0f, std::max(lo - v, v - hi)) * kShrink;
     };
-    for (std::int64_t k = k0; k <= k1; ++k) {
+    // With a minimum slot, rows before the point's own cell row hold only lower slots (slots are
+    // ordered by z cell, y cell, x cell; the point's cell is clamped as build() clamps it).
+    const std::int64_t ownK = std::min(ck, kMax), ownJ = std::min(cj, jMax);
+    for (std::int64_t k = minSlot ? std::max(k0, ownK) : k0; k <= k1; ++k) {
         const float dz = slabDistance(k, ck, p.z, origin_.z);
         const float rz2 = cut2 - dz * dz;
         if (rz2 < 0.0f) continue;
-        for (std::int64_t j = j0; j <= j1; ++j) {
+        for (std::int64_t j = minSlot && k == ownK ? std::max(j0, ownJ) : j0; j <= j1; ++j) {
             const float dy = slabDistance(j, cj, p.y, origin_.y);
             const float r2 = rz2 - dy * dy;
             if (r2 < 0.0f) continue;
@@ -117,6 +138,7 @@ void CellList::forEachRow(Vec3 p, F&& row) const {
             if (i0 > i1) continue;
             std::size_t s0, s1;
             rowSlots(i0, i1, j, k, s0, s1);
+            s0 = std::max(s0, minSlot);
             if (s1 > s0) row(s0, s1);
         }
     }

@@ -83,35 +83,84 @@ void State::ensurePseWeights() {
     if (pseValid && cellsValid) return;
     ensureCells();
     const std::size_t n = vortons.size();
-    // One gather pass: fixed chunks of vortons (so the rows do not depend on the thread count)
-    // each collect their neighbours into a buffer kept between substeps; then the rows are
-    // laid out by a prefix sum and copied in parallel.
-    constexpr std::size_t kChunk = 128;
-    const std::size_t chunks = (n + kChunk - 1) / kChunk;
-    if (pseChunks.size() < chunks) pseChunks.resize(chunks);
+    const std::size_t slots = cells.size();  // n, or 0 when the cutoff is not usable
     pseStart.assign(n + 1, 0);
+    if (slots == 0) {
+        pseIndex.clear();
+        pseWeight.clear();
+        pseValid = true;
+        return;
+    }
+    // Each pair is met once, from its lower slot (the kernel's distance and exponential serve
+    // both rows), in fixed chunks of slots so that nothing depends on the thread count. A row
+    // then holds the pairs met from lower slots (the transpose), then those met from its own:
+    // both in ascending slot order, which is the order of the full walk (forEachPseNeighbour),
+    // so the rows are the full walk's, bit for bit.
+    constexpr std::size_t kChunk = 128;
+    const std::size_t chunks = (slots + kChunk - 1) / kChunk;
+    if (pseChunks.size() < chunks) pseChunks.resize(chunks);
+    pseLater.resize(slots);
     parallelFor(chunks, [&](std::size_t c0, std::size_t c1) {
         for (std::size_t c = c0; c < c1; ++c) {
-            std::vector<PseEntry>& buf = pseChunks[c];
+            std::vector<PsePair>& buf = pseChunks[c];
             buf.clear();
-            const std::size_t e = std::min(n, (c + 1) * kChunk);
-            for (std::size_t p = c * kChunk; p < e; ++p) {
+            for (std::size_t a = c * kChunk; a < std::min(slots, (c + 1) * kChunk); ++a) {
                 const std::size_t before = buf.size();
-                forEachPseNeighbour(p, [&](std::uint32_t q, float w) { buf.push_back({q, w}); });
-                pseStart[p + 1] = std::uint32_t(buf.size() - before);
+                forEachLaterPseNeighbour(a, [&](std::uint32_t b, float inLower, float inUpper) {
+                    buf.push_back({b, inLower, inUpper});
+                });
+                pseLater[a] = std::uint32_t(buf.size() - before);
             }
         }
     }, 1);
+    // The transpose, in a fixed number of blocks of chunks: each block counts the pairs it
+    // holds per upper slot; a prefix over the blocks gives each block its first position in
+    // every row, so the pairs from lower slots land in ascending slot order.
+    const std::size_t blocks = std::min<std::size_t>(16, chunks);
+    auto firstChunk = [&](std::size_t blk) { return blk * chunks / blocks; };
+    pseBlockCursor.assign(blocks * slots, 0);
+    parallelFor(blocks, [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t blk = b0; blk < b1; ++blk) {
+            std::uint32_t* count = pseBlockCursor.data() + blk * slots;
+            for (std::size_t c = firstChunk(blk); c < firstChunk(blk + 1); ++c)
+                for (const PsePair& pr : pseChunks[c]) ++count[pr.slot];
+        }
+    }, 1);
+    pseEarlier.resize(slots);
+    const std::uint32_t* order = cells.order();
+    parallelFor(slots, [&](std::size_t s0, std::size_t s1) {
+        for (std::size_t s = s0; s < s1; ++s) {
+            std::uint32_t sum = 0;
+            for (std::size_t blk = 0; blk < blocks; ++blk) {
+                std::uint32_t& c = pseBlockCursor[blk * slots + s];
+                const std::uint32_t here = c;
+                c = sum;
+                sum += here;
+            }
+            pseEarlier[s] = sum;
+            pseStart[order[s] + 1] = sum + pseLater[s];
+        }
+    });
     for (std::size_t p = 0; p < n; ++p) pseStart[p + 1] += pseStart[p];
     pseIndex.resize(pseStart[n]);
     pseWeight.resize(pseStart[n]);
-    parallelFor(chunks, [&](std::size_t c0, std::size_t c1) {
-        for (std::size_t c = c0; c < c1; ++c) {
-            std::uint32_t k = pseStart[c * kChunk];
-            for (const PseEntry& en : pseChunks[c]) {
-                pseIndex[k] = en.index;
-                pseWeight[k] = en.weight;
-                ++k;
+    parallelFor(blocks, [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t blk = b0; blk < b1; ++blk) {
+            std::uint32_t* cursor = pseBlockCursor.data() + blk * slots;
+            for (std::size_t c = firstChunk(blk); c < firstChunk(blk + 1); ++c) {
+                const PsePair* pr = pseChunks[c].data();
+                for (std::size_t a = c * kChunk; a < std::min(slots, (c + 1) * kChunk); ++a) {
+                    const std::uint32_t p = order[a];
+                    // Pairs met from a: the end of a's row, after those from lower slots.
+                    std::uint32_t k = pseStart[p] + pseEarlier[a];
+                    for (std::uint32_t i = 0; i < pseLater[a]; ++i, ++pr, ++k) {
+                        pseIndex[k] = order[pr->slot];
+                        pseWeight[k] = pr->weightInLower;
+                        const std::uint32_t at = pseStart[order[pr->slot]] + cursor[pr->slot]++;
+                        pseIndex[at] = p;
+                        pseWeight[at] = pr->weightInUpper;
+                    }
+                }
             }
         }
     }, 1);

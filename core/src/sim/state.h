@@ -71,11 +71,15 @@ struct State {
     std::vector<std::uint32_t> pseStart, pseIndex;
     std::vector<float> pseWeight;
     bool pseValid = false;
-    struct PseEntry {
-        std::uint32_t index;
-        float weight;
+    // One pair of PSE neighbours met from the lower slot a: the partner's slot b, the weight
+    // in a's row (V_b C exp(-r^2/eps^2) / eps^5) and the weight in b's row (V_a times the same).
+    struct PsePair {
+        std::uint32_t slot;
+        float weightInLower, weightInUpper;
     };
-    std::vector<std::vector<PseEntry>> pseChunks;  // per-chunk gather buffers (reused)
+    std::vector<std::vector<PsePair>> pseChunks;  // per-chunk pair buffers (reused)
+    std::vector<std::uint32_t> pseLater, pseEarlier;  // per slot: pairs met from it / from lower slots
+    std::vector<std::uint32_t> pseBlockCursor;        // per block of chunks and slot (transpose)
 
     // Scratch buffers reused between steps (no allocation once warmed up).
     std::vector<Vec3> scratchVec;
@@ -105,6 +109,10 @@ struct State {
     // (the row weight), in row order. Needs current cells (ensureCells).
     template <class F>
     void forEachPseNeighbour(std::size_t p, F&& f) const;
+    // Calls f(b, weight in a's row, weight in b's row) for every PSE neighbour of the vorton in
+    // slot a that sits in a later slot b, in slot order (each pair once). Needs current cells.
+    template <class F>
+    void forEachLaterPseNeighbour(std::size_t a, F&& f) const;
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
@@ -146,6 +154,46 @@ void State::forEachPseNeighbour(std::size_t p, F&& f) const {
                 const std::uint32_t s = kept[i];
                 const float eps = keptEps[i], e2 = eps * eps;
                 f(order[s], V[s] * C * std::exp(-keptR2[i] / e2) / (e2 * e2 * eps));
+            }
+        }
+    });
+}
+
+template <class F>
+void State::forEachLaterPseNeighbour(std::size_t a, F&& f) const {
+    const float ha = slotSpacing[a], Va = slotVolume[a];
+    const float C = pseNormalisation();
+    const float cut2 = kPseCutoff * kPseCutoff;
+    const float* X = cells.x();
+    const float* Y = cells.y();
+    const float* Z = cells.z();
+    const float* H = slotSpacing.data();
+    const float* V = slotVolume.data();
+    const float xa = X[a], ya = Y[a], za = Z[a];
+    // The same arithmetic, in the same order, as forEachPseNeighbour, so that each weight is
+    // bit-identical to the one the full walk of either vorton computes (r^2 and eps are
+    // symmetric in the pair: differences only change sign, sums commute).
+    cells.forEachRowAfter(a, [&](std::size_t s0, std::size_t s1) {
+        constexpr std::size_t kRun = 32;
+        std::uint32_t kept[kRun];
+        float keptR2[kRun], keptEps[kRun];
+        for (std::size_t b = s0; b < s1; b += kRun) {
+            const std::size_t e = std::min(s1, b + kRun);
+            std::size_t k = 0;
+            for (std::size_t s = b; s < e; ++s) {
+                const float dx = X[s] - xa, dy = Y[s] - ya, dz = Z[s] - za;
+                const float r2 = dx * dx + dy * dy + dz * dz;
+                const float eps = 0.5f * (ha + H[s]);
+                kept[k] = std::uint32_t(s);
+                keptR2[k] = r2;
+                keptEps[k] = eps;
+                k += std::size_t(r2 < cut2 * (eps * eps));  // also rejects NaN
+            }
+            for (std::size_t i = 0; i < k; ++i) {
+                const std::uint32_t s = kept[i];
+                const float eps = keptEps[i], e2 = eps * eps;
+                const float g = std::exp(-keptR2[i] / e2), d = e2 * e2 * eps;
+                f(s, V[s] * C * g / d, Va * C * g / d);
             }
         }
     });

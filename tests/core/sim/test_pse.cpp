@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/neighbors.h"  // core-internal: the neighbour search PSE and SPH sums stand on
+#include "sim/state.h"      // core-internal: the stored PSE rows
 #include "sim_test_util.h"
 
 using namespace pyro;
@@ -154,6 +155,46 @@ private Q_SLOTS:
         }
         qInfo("%zu pairs within the cutoff found", checked);
         QVERIFY(checked > pts.size());
+    }
+
+    // The stored PSE rows are built from half the pairs (each met once, from its lower slot,
+    // then transposed). They must be exactly the rows of the full walk around each vorton, the
+    // definition forEachPseNeighbour implements: the same neighbours, in the same order, with
+    // the same weights (to rounding), for a compact cloud of unequal vortons (dense table)
+    // and with far-flung ones (sparse table), a non-finite vorton among them.
+    void thePseRowsBuiltFromHalfThePairsAreTheFullWalksRows_data() {
+        QTest::addColumn<bool>("spread");
+        QTest::newRow("compact cloud (dense table)") << false;
+        QTest::newRow("far-flung vortons (sparse table)") << true;
+    }
+    void thePseRowsBuiltFromHalfThePairsAreTheFullWalksRows() {
+        QFETCH(bool, spread);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+        sim::State s;
+        for (int i = 0; i < 2500; ++i) {
+            Vec3 x{u(rng), u(rng), 0.5f * u(rng)};
+            if (spread && i % 40 == 0) x = x * 1000.0f;
+            const float h = 0.07f * (1.0f + 0.5f * u(rng));  // unequal spacings: eps_pq varies per pair
+            simtest::addVorton(s.vortons, x, h * h * h, h, 300.0f);
+        }
+        s.vortons.position[17] = Vec3{std::nanf(""), 0.0f, 0.0f};
+        s.ensurePseWeights();
+        QCOMPARE(s.cells.dense(), !spread);
+        std::size_t entries = 0;
+        for (std::size_t p = 0; p < s.vortons.size(); ++p) {
+            std::vector<std::pair<std::uint32_t, float>> walk;
+            s.forEachPseNeighbour(p, [&](std::uint32_t q, float w) { walk.push_back({q, w}); });
+            QCOMPARE(std::size_t(s.pseStart[p + 1] - s.pseStart[p]), walk.size());
+            for (std::size_t i = 0; i < walk.size(); ++i) {
+                const std::uint32_t k = s.pseStart[p] + std::uint32_t(i);
+                QCOMPARE(s.pseIndex[k], walk[i].first);
+                QVERIFY2(std::fabs(s.pseWeight[k] - walk[i].second) <= 1e-6f * walk[i].second, "weight");
+            }
+            entries += walk.size();
+        }
+        qInfo("%zu row entries compared", entries);
+        QVERIFY(entries > 10 * s.vortons.size());
     }
 };
 
