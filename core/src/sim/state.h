@@ -113,90 +113,78 @@ struct State {
     // slot a that sits in a later slot b, in slot order (each pair once). Needs current cells.
     template <class F>
     void forEachLaterPseNeighbour(std::size_t a, F&& f) const;
+    // The shared loop of the two above: calls kept(slot, r^2, eps_pq) for every slot that
+    // walk(row) offers (runs of slots, as CellList::forEachRow gives them) within the PSE cutoff
+    // of a vorton at x with spacing h, except the vorton `self`.
+    template <class Walk, class F>
+    void forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const;
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
 
-template <class F>
-void State::forEachPseNeighbour(std::size_t p, F&& f) const {
-    const Vec3 xp = vortons.position[p];
-    const float hp = spacing[p];
-    const float C = pseNormalisation();
+template <class Walk, class F>
+void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const {
     const float cut2 = kPseCutoff * kPseCutoff;
     const std::uint32_t* order = cells.order();
     const float* X = cells.x();
     const float* Y = cells.y();
     const float* Z = cells.z();
     const float* H = slotSpacing.data();
-    const float* V = slotVolume.data();
     // Two passes per run of candidates: the distance test keeps the slots inside the cutoff
     // without a branch (about half the candidates pass, in no predictable pattern, so a branch
-    // per candidate mispredicted often), then the kept ones get their weights. Same neighbours,
-    // same order, same weights as a single pass.
-    cells.forEachRow(xp, [&](std::size_t s0, std::size_t s1) {
+    // per candidate mispredicted often), then the kept ones are handed on.
+    walk([&](std::size_t s0, std::size_t s1) {
         constexpr std::size_t kRun = 32;
-        std::uint32_t kept[kRun];
+        std::uint32_t keptSlot[kRun];
         float keptR2[kRun], keptEps[kRun];
         for (std::size_t b = s0; b < s1; b += kRun) {
             const std::size_t e = std::min(s1, b + kRun);
             std::size_t k = 0;
             for (std::size_t s = b; s < e; ++s) {
-                const float dx = X[s] - xp.x, dy = Y[s] - xp.y, dz = Z[s] - xp.z;
+                const float dx = X[s] - x.x, dy = Y[s] - x.y, dz = Z[s] - x.z;
                 const float r2 = dx * dx + dy * dy + dz * dz;
-                const float eps = 0.5f * (hp + H[s]);
-                kept[k] = std::uint32_t(s);
+                const float eps = 0.5f * (h + H[s]);
+                keptSlot[k] = std::uint32_t(s);
                 keptR2[k] = r2;
                 keptEps[k] = eps;
                 // Also rejects non-finite neighbours (r2 NaN).
-                k += std::size_t((r2 < cut2 * (eps * eps)) & (order[s] != p));
+                k += std::size_t((r2 < cut2 * (eps * eps)) & (order[s] != self));
             }
-            for (std::size_t i = 0; i < k; ++i) {
-                const std::uint32_t s = kept[i];
-                const float eps = keptEps[i], e2 = eps * eps;
-                f(order[s], V[s] * C * std::exp(-keptR2[i] / e2) / (e2 * e2 * eps));
-            }
+            for (std::size_t i = 0; i < k; ++i) kept(keptSlot[i], keptR2[i], keptEps[i]);
         }
     });
 }
 
 template <class F>
-void State::forEachLaterPseNeighbour(std::size_t a, F&& f) const {
-    const float ha = slotSpacing[a], Va = slotVolume[a];
+void State::forEachPseNeighbour(std::size_t p, F&& f) const {
+    const Vec3 xp = vortons.position[p];
     const float C = pseNormalisation();
-    const float cut2 = kPseCutoff * kPseCutoff;
-    const float* X = cells.x();
-    const float* Y = cells.y();
-    const float* Z = cells.z();
-    const float* H = slotSpacing.data();
+    const std::uint32_t* order = cells.order();
     const float* V = slotVolume.data();
-    const float xa = X[a], ya = Y[a], za = Z[a];
-    // The same arithmetic, in the same order, as forEachPseNeighbour, so that each weight is
-    // bit-identical to the one the full walk of either vorton computes (r^2 and eps are
-    // symmetric in the pair: differences only change sign, sums commute).
-    cells.forEachRowAfter(a, [&](std::size_t s0, std::size_t s1) {
-        constexpr std::size_t kRun = 32;
-        std::uint32_t kept[kRun];
-        float keptR2[kRun], keptEps[kRun];
-        for (std::size_t b = s0; b < s1; b += kRun) {
-            const std::size_t e = std::min(s1, b + kRun);
-            std::size_t k = 0;
-            for (std::size_t s = b; s < e; ++s) {
-                const float dx = X[s] - xa, dy = Y[s] - ya, dz = Z[s] - za;
-                const float r2 = dx * dx + dy * dy + dz * dz;
-                const float eps = 0.5f * (ha + H[s]);
-                kept[k] = std::uint32_t(s);
-                keptR2[k] = r2;
-                keptEps[k] = eps;
-                k += std::size_t(r2 < cut2 * (eps * eps));  // also rejects NaN
-            }
-            for (std::size_t i = 0; i < k; ++i) {
-                const std::uint32_t s = kept[i];
-                const float eps = keptEps[i], e2 = eps * eps;
-                const float g = std::exp(-keptR2[i] / e2), d = e2 * e2 * eps;
-                f(s, V[s] * C * g / d, Va * C * g / d);
-            }
-        }
-    });
+    forEachPseCandidate(
+        xp, spacing[p], std::uint32_t(p), [&](auto&& row) { cells.forEachRow(xp, row); },
+        [&](std::uint32_t s, float r2, float eps) {
+            const float e2 = eps * eps;
+            f(order[s], V[s] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+        });
+}
+
+template <class F>
+void State::forEachLaterPseNeighbour(std::size_t a, F&& f) const {
+    const float C = pseNormalisation();
+    const float* V = slotVolume.data();
+    const float Va = V[a];
+    // The kernel's arithmetic as in forEachPseNeighbour, so each weight is bit-identical to the
+    // one the full walk of either vorton computes (r^2 and eps are symmetric in the pair:
+    // differences only change sign, sums commute). Slots after a never hold a itself.
+    forEachPseCandidate(
+        {cells.x()[a], cells.y()[a], cells.z()[a]}, slotSpacing[a], std::uint32_t(-1),
+        [&](auto&& row) { cells.forEachRowAfter(a, row); },
+        [&](std::uint32_t s, float r2, float eps) {
+            const float e2 = eps * eps;
+            const float g = std::exp(-r2 / e2), d = e2 * e2 * eps;
+            f(s, V[s] * C * g / d, Va * C * g / d);
+        });
 }
 
 // Build the velocity settings a description asks for.
