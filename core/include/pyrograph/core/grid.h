@@ -123,28 +123,21 @@ struct GridCells {
     typedef float F4 __attribute__((vector_size(16)));
     typedef int I4 __attribute__((vector_size(16)));
 
-    Vec3 o, inv, max;
-    int ci[3] = {0, 0, 0};
+    Vec3 o, inv;  // origin (m) and inverse spacing (1/m)
     std::size_t sy = 0, sz = 0;
 
     GridCells() = default;
     explicit GridCells(const GridShape& s)
         : o(s.origin), inv{1.0f / s.spacing.x, 1.0f / s.spacing.y, 1.0f / s.spacing.z},
-          max{float(s.nx - 1), float(s.ny - 1), float(s.nz - 1)}, ci{s.nx - 2, s.ny - 2, s.nz - 2},
-          sy(std::size_t(s.nx)), sz(std::size_t(s.nx) * std::size_t(s.ny)),
-          o4{o.x, o.y, o.z, 0.0f}, inv4{inv.x, inv.y, inv.z, 0.0f}, max4{max.x, max.y, max.z, 0.0f},
-          ci4{ci[0], ci[1], ci[2], 0} {}
+          sy(std::size_t(s.nx)), sz(std::size_t(s.nx) * std::size_t(s.ny)), o4{o.x, o.y, o.z, 0.0f},
+          inv4{inv.x, inv.y, inv.z, 0.0f}, max4{float(s.nx - 1), float(s.ny - 1), float(s.nz - 1), 0.0f},
+          maxCell4{s.nx - 2, s.ny - 2, s.nz - 2, 0} {}
 
     // Offset of the first corner (i, j, k) of the cell holding p (clamped to the grid), and p's
     // fractional position in that cell, each in [0, 1]. A NaN coordinate goes to cell 0.
     std::size_t locate(Vec3 p, float& tx, float& ty, float& tz) const {
-        const F4 q = {p.x, p.y, p.z, 0.0f};
-        F4 u = (q - o4) * inv4;
-        u = u >= 0.0f ? u : F4{};  // also catches NaN
-        u = u <= max4 ? u : max4;
-        I4 c = __builtin_convertvector(u, I4);
-        c = c < ci4 ? c : ci4;
-        const F4 t = u - __builtin_convertvector(c, F4);
+        F4 t;
+        const I4 c = cell(p, t);
         tx = t[0];
         ty = t[1];
         tz = t[2];
@@ -167,26 +160,28 @@ struct GridCells {
 
     // The cell interpolate() reads for p (its corners are (i..i+1, j..j+1, k..k+1)).
     void cellOf(Vec3 p, int& i, int& j, int& k) const {
-        float t;
-        i = axis(p.x, o.x, inv.x, max.x, ci[0], t);
-        j = axis(p.y, o.y, inv.y, max.y, ci[1], t);
-        k = axis(p.z, o.z, inv.z, max.z, ci[2], t);
+        F4 t;
+        const I4 c = cell(p, t);
+        i = c[0];
+        j = c[1];
+        k = c[2];
     }
 
 private:
-    // One axis of locate(), for cellOf.
-    static int axis(float v, float o, float inv, float maxU, int maxCell, float& t) {
-        float u = (v - o) * inv;
-        u = u >= 0.0f ? u : 0.0f;  // also catches NaN
-        u = u <= maxU ? u : maxU;
-        int c = int(u);
-        c = c < maxCell ? c : maxCell;
-        t = u - float(c);
+    // The cell search of locate() and cellOf(): cell indices and fractional position.
+    I4 cell(Vec3 p, F4& t) const {
+        const F4 q = {p.x, p.y, p.z, 0.0f};
+        F4 u = (q - o4) * inv4;
+        u = u >= 0.0f ? u : F4{};  // also catches NaN
+        u = u <= max4 ? u : max4;
+        I4 c = __builtin_convertvector(u, I4);
+        c = c < maxCell4 ? c : maxCell4;
+        t = u - __builtin_convertvector(c, F4);
         return c;
     }
 
-    F4 o4{}, inv4{}, max4{};
-    I4 ci4{};
+    F4 o4{}, inv4{}, max4{};  // the constants as 4-wide vectors (fourth lane zero)
+    I4 maxCell4{};            // largest cell index per axis
 };
 
 // Trilinear sampling of one grid, for loops over many points.
