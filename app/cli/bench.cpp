@@ -248,12 +248,53 @@ json benchVelocity(std::size_t n, int repeats, const VelocitySettings& base, Bal
     return j;
 }
 
+// The scene's velocity solve (its method, kernel and theta) against direct summation on the
+// last state's vortons: every point of the velocity grid's shape and every vorton.
+json sceneAccuracy(const Simulation& sim) {
+    const SolverSettings& so = sim.description().solver;
+    VelocitySettings vs;
+    vs.method = so.velocityMethod;
+    vs.kernel = so.kernel;
+    vs.theta = so.theta;
+    vs.gridResolution = so.gridResolution;
+    const Vortons& v = sim.vortons();
+    const VortonSource src{v.position, v.vorticity, v.radius, v.volume};
+    const GridShape shape = sim.velocityGrid().shape();
+    auto solve = [&](VelocitySettings s, UniformGrid<Vec3>& grid, std::vector<Vec3>& atVortons) {
+        auto solver = makeVelocitySolver(s);
+        solver->update(src);
+        solver->fillGrid(shape, grid);
+        atVortons.resize(src.size());
+        solver->velocityAt(src.position, atVortons);
+    };
+    UniformGrid<Vec3> grid, reference;
+    std::vector<Vec3> at, atReference;
+    solve(vs, grid, at);
+    VelocitySettings direct = vs;
+    direct.method = VelocityMethod::Direct;
+    solve(direct, reference, atReference);
+    auto relL2 = [](const Vec3* a, const Vec3* b, std::size_t n) {
+        double e2 = 0, r2 = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            e2 += double(lengthSquared(a[i] - b[i]));
+            r2 += double(lengthSquared(b[i]));
+        }
+        return r2 > 0 ? std::sqrt(e2 / r2) : 0.0;
+    };
+    json j;
+    j["theta"] = vs.theta;
+    j["grid_points"] = reference.size();
+    j["grid_rel_l2_error"] = relL2(grid.data(), reference.data(), reference.size());
+    j["vorton_rel_l2_error"] = relL2(at.data(), atReference.data(), at.size());
+    return j;
+}
+
 }  // namespace
 
 int runBench(int argc, char** argv) {
     static const CommandSpec spec{
         "bench",
-        "FILE [--frames N] [--threads T] [--vortons V] [--tracers M] [--json]\n"
+        "FILE [--frames N] [--threads T] [--vortons V] [--tracers M] [--theta X] [--accuracy] [--json]\n"
         "       pyrograph-cli bench --velocity [--vortons V] [--threads T] [--json]\n"
         "       pyrograph-cli bench --bandwidth [--mb MB] [--threads T] [--json]",
         "Time N steady-state steps of a scene filled to V vortons and M tracers and print\n"
@@ -275,7 +316,9 @@ int runBench(int argc, char** argv) {
         "--velocity times direct summation, the treecode and the Poisson solver on V vortons\n"
         "(default 16384) in a ball, with the relative L2 error of each against direct summation;\n"
         "--field solenoidal (default) gives the ball a smooth divergence-free vorticity, --field\n"
-        "random an independent random vector per vorton (not divergence-free: the worst case).",
+        "random an independent random vector per vorton (not divergence-free: the worst case).\n"
+        "With FILE, --theta overrides the preset's opening angle, and --accuracy compares the last\n"
+        "state's velocity grid and vorton velocities (the scene's solver) with direct summation.",
         {{"--frames", "N", "timed steps (default 100)"},
          {"--threads", "T", "worker threads (default: all cores)"},
          {"--vortons", "V", "vorton count (scene: raise the cap to V and fill)"},
@@ -285,7 +328,8 @@ int runBench(int argc, char** argv) {
          {"--grid-fill", "G", "velocity-grid points computed: around (default; those particles read) or whole"},
          {"--json", "", "print JSON instead of a table"},
          {"--velocity", "", "velocity-solver benchmark"},
-         {"--theta", "X", "treecode opening angle for --velocity (default 0.5)"},
+         {"--theta", "X", "treecode opening angle (--velocity: default 0.5; FILE: overrides the preset's)"},
+         {"--accuracy", "", "FILE: relative L2 error of the scene's velocity solve against direct summation"},
          {"--kernel", "K", "gaussian | winckelmans-leonard | tophat (default gaussian)"},
          {"--grid", "R", "Poisson grid resolution for --velocity (default 32)"},
          {"--field", "F", "vorticity of the --velocity ball: solenoidal (default) or random"},
@@ -357,6 +401,7 @@ int runBench(int argc, char** argv) {
     LoadedScene s = loadScene(args.positional()[0]);
     SimulationDesc desc = s.scene.simulation;
     desc.solver.gridFill = gridFill == "whole" ? VelocityGridFill::Whole : VelocityGridFill::AroundParticles;
+    if (auto theta = args.number("--theta", 0.0, 2.0)) desc.solver.theta = float(*theta);
     if (vArg) desc.solver.maxVortons = std::uint32_t(*vArg);
     if (tArg) desc.solver.maxTracers = std::uint32_t(*tArg);
     const std::size_t targetV = desc.solver.maxVortons;
@@ -472,6 +517,7 @@ int runBench(int argc, char** argv) {
     j["grid_points"] = pointSum / nF;                   // per step, of the last substep's velocity grid
     j["grid_points_computed"] = computedSum / nF;       // of those, computed by the velocity stage
     j["far_midpoints"] = lateSum / nF;                  // particles per step advected after completing the grid
+    if (args.has("--accuracy")) j["accuracy"] = sceneAccuracy(sim);
     double boundMs = 0;
     if (bw) {
         // Bound: every tracer field read and written once per step at the triad bandwidth.
@@ -508,6 +554,12 @@ int runBench(int argc, char** argv) {
     std::printf("%-16s %10.3f\n", "ms per step", msPerStep);
     std::printf("bytes per vorton %zu, per tracer %zu; peak RSS %.1f MiB\n", bpv, bpt,
                 double(peakRssBytes()) / 1048576.0);
+    if (j.contains("accuracy")) {
+        const json& a = j["accuracy"];
+        std::printf("velocity solve (theta %.2f) vs direct summation: grid rel L2 %.2e over %d points, vortons %.2e\n",
+                    a["theta"].get<double>(), a["grid_rel_l2_error"].get<double>(), a["grid_points"].get<int>(),
+                    a["vorton_rel_l2_error"].get<double>());
+    }
     if (bw)
         std::printf("tracer passes %.3f ms vs bandwidth bound %.3f ms (triad %.2f GB/s): %.2fx\n", tracerPassMs, boundMs,
                     bw->gbPerS, boundMs > 0 ? tracerPassMs / boundMs : 0.0);

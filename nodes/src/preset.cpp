@@ -1,4 +1,4 @@
-// JSON presets: reading (with migration from versions 1 and 2), canonical writing, atomic saving.
+// JSON presets: reading (with migration from versions 1 to 3), canonical writing, atomic saving.
 #include "pyrograph/nodes/preset.h"
 
 #include <fcntl.h>
@@ -251,21 +251,30 @@ void migrateFrom1(json& doc, const Reader& r) {
     doc = std::move(out);
 }
 
-// ---- Version 2 -----------------------------------------------------------------------------
-// Version 3 added the solver's subgrid model ("subgrid_constant", default 0.3). A version 2
-// solver without the key ran without one, so migration writes 0 there: an old file keeps its
-// look, and a new solver node gets the model.
-void migrateFrom2(json& doc) {
+// ---- Versions 2 and 3 ------------------------------------------------------------------------
+// Gives every solver node without parameter `key` the value `old`, the one it ran with before
+// the parameter existed (new solver nodes get the declared default instead), and stamps the
+// document with `version`.
+void addSolverParameter(json& doc, const char* key, double old, int version) {
     if (json* nodes = doc.contains("nodes") ? &doc["nodes"] : nullptr; nodes && nodes->is_array()) {
         for (json& n : *nodes) {
             if (!n.is_object() || !n.contains("type") || n["type"] != "solver") continue;
             if (!n.contains("params")) n["params"] = json::object();
             json& params = n["params"];
-            if (params.is_object() && !params.contains("subgrid_constant")) params["subgrid_constant"] = 0.0;
+            if (params.is_object() && !params.contains(key)) params[key] = old;
         }
     }
-    doc["version"] = 3;
+    doc["version"] = version;
 }
+
+// Version 3 added the solver's subgrid model ("subgrid_constant", default 0.3). A version 2
+// solver without the key ran without one, so migration writes 0 there: an old file keeps its
+// look, and a new solver node gets the model.
+void migrateFrom2(json& doc) { addSolverParameter(doc, "subgrid_constant", 0.0, 3); }
+
+// Version 4 added the solver's auto-mollification ("auto_mollify", default 0.5 grid cells). A
+// version 3 solver without the key solved with the vortons' own cores: migration writes 0.
+void migrateFrom3(json& doc) { addSolverParameter(doc, "auto_mollify", 0.0, 4); }
 
 }  // namespace
 
@@ -282,6 +291,7 @@ void migratePreset(json& doc, const std::string& file) {
     if (version < 1) r.fail("/version", "version " + std::to_string(version) + " does not exist (versions start at 1)");
     if (version == 1) migrateFrom1(doc, r);
     if (version <= 2) migrateFrom2(doc);
+    if (version <= 3) migrateFrom3(doc);
 }
 
 Graph graphFromJson(const json& input, const std::string& file) {

@@ -88,7 +88,7 @@ template <class V> void describe(V& v, SolverSettings& s) {
     v("grid_resolution", s.gridResolution); v("viscosity", s.viscosity); v("time_step", s.timeStep);
     // Added after the first runtime exports: a file without them keeps core's defaults.
     v("grid_sizing", s.gridSizing, kOptional); v("grid_points_per_vorton", s.gridPointsPerVorton, kOptional);
-    v("subgrid_constant", s.subgridConstant, kOptional);
+    v("subgrid_constant", s.subgridConstant, kOptional); v("auto_mollify", s.autoMollify, kOptional);
     v("substeps", s.substeps); v("max_substeps", s.maxSubsteps); v("cfl", s.cfl);
     v("max_vortons", s.maxVortons); v("max_tracers", s.maxTracers); v("seed", s.seed);
     v("escape_radius", s.escapeRadius); v("advection", s.advection);

@@ -1,6 +1,8 @@
 // Presets: canonical round trip, migration from version 1, and clear errors for bad input.
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include <QTemporaryDir>
 
@@ -49,6 +51,15 @@ void expectFileError(const fs::path& path, const std::string& words) {
 }
 
 std::string minimalText() { return graphToString(minimalGraph()); }
+
+// `text` without the line holding "key" (one parameter of a canonically written preset).
+std::string withoutKey(std::string text, const std::string& key) {
+    const std::size_t at = text.find("\"" + key + "\"");
+    if (at == std::string::npos) throw std::runtime_error("no key " + key);
+    const std::size_t line = text.rfind('\n', at) + 1;
+    text.erase(line, text.find('\n', at) + 1 - line);
+    return text;
+}
 
 }  // namespace
 
@@ -127,11 +138,13 @@ private Q_SLOTS:
         QVERIFY(g.findNode("glow")->getColor("color") == (Color{1.0f, 0.45f, 0.1f}));
         QCOMPARE(g.connections().size(), std::size_t(6));
         QVERIFY(g.connections()[0] == (Connection{"logs", "source", "hub", "in"}));
-        // Version 1 had no subgrid model: the migrated solver runs without one.
+        // Version 1 had no subgrid model and no auto-mollification: the migrated solver runs
+        // without either.
         QCOMPARE(g.findNode("sim")->getFloat("subgrid_constant"), 0.0);
+        QCOMPARE(g.findNode("sim")->getFloat("auto_mollify"), 0.0);
         // The migrated graph saves as the current version and compiles.
         const std::string text = graphToString(g);
-        QVERIFY(text.find("\"version\": 3") != std::string::npos);
+        QVERIFY(text.find("\"version\": 4") != std::string::npos);
         QVERIFY(graphFromString(text) == g);
         CompileResult r = compile(g);
         QVERIFY2(r.scene.has_value(), issuesText(r.issues).c_str());
@@ -142,11 +155,9 @@ private Q_SLOTS:
     void aVersion2SolverKeepsRunningWithoutTheSubgridModel() {
         // A version 2 file has no subgrid_constant: it meant "no subgrid model", so migration
         // writes 0 and the old preset keeps its look; a solver node made now gets the default.
-        std::string text = minimalText();
-        text.replace(text.find("\"version\": 3"), 12, "\"version\": 2");
-        const std::size_t key = text.find("\"subgrid_constant\"");
-        QVERIFY(key != std::string::npos);
-        text.erase(key, text.find('\n', key) + 1 - key);
+        std::string text = withoutKey(minimalText(), "subgrid_constant");
+        text = withoutKey(text, "auto_mollify");
+        text.replace(text.find("\"version\": 4"), 12, "\"version\": 2");
         const Graph g = graphFromString(text);
         QCOMPARE(g.findNode("solver1") ? g.findNode("solver1")->getFloat("subgrid_constant") : -1.0, 0.0);
         QCOMPARE(minimalGraph().findNode("solver1")->getFloat("subgrid_constant"), 0.3);
@@ -155,12 +166,27 @@ private Q_SLOTS:
         QCOMPARE(r.scene->simulation.solver.subgridConstant, 0.0f);
     }
 
+    void aVersion3SolverKeepsTheVortonsOwnCores() {
+        // A version 3 file has no auto_mollify: its velocity solve used the vortons' own core
+        // radii, so migration writes 0 (off); a solver node made now mollifies to half a cell.
+        std::string text = withoutKey(minimalText(), "auto_mollify");
+        text.replace(text.find("\"version\": 4"), 12, "\"version\": 3");
+        const Graph g = graphFromString(text);
+        QCOMPARE(g.findNode("solver1") ? g.findNode("solver1")->getFloat("auto_mollify") : -1.0, 0.0);
+        QCOMPARE(g.findNode("solver1")->getFloat("subgrid_constant"), 0.3);  // a version 3 key is kept
+        QCOMPARE(minimalGraph().findNode("solver1")->getFloat("auto_mollify"), 0.5);
+        const CompileResult r = compile(g);
+        QVERIFY2(r.scene.has_value(), issuesText(r.issues).c_str());
+        QCOMPARE(r.scene->simulation.solver.autoMollify, 0.0f);
+        QCOMPARE(compile(minimalGraph()).scene->simulation.solver.autoMollify, 0.5f);
+    }
+
     void aFutureVersionIsRefused() {
         std::string text = minimalText();
-        text.replace(text.find("\"version\": 3"), 12, "\"version\": 4");
-        expectError(text, "/version", "version 4 is from the future");
+        text.replace(text.find("\"version\": 4"), 12, "\"version\": 5");
+        expectError(text, "/version", "version 5 is from the future");
         std::string zero = minimalText();
-        zero.replace(zero.find("\"version\": 3"), 12, "\"version\": 0");
+        zero.replace(zero.find("\"version\": 4"), 12, "\"version\": 0");
         expectError(zero, "/version", "does not exist");
     }
 

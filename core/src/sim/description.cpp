@@ -89,6 +89,7 @@ void validateDescription(const SimulationDesc& d) {
         refuse("solver.gridPointsPerVorton", "must lie in [0.01, 1000]");
     range("solver.viscosity", s.viscosity, 0.0f, 1.0e3f);
     range("solver.subgridConstant", s.subgridConstant, 0.0f, 10.0f);
+    range("solver.autoMollify", s.autoMollify, 0.0f, 4.0f);
     positive("solver.timeStep", s.timeStep, 1.0f);
     if (s.substeps < 1 || s.substeps > 1000) refuse("solver.substeps", "must lie in [1, 1000]");
     if (s.maxSubsteps < s.substeps || s.maxSubsteps > 1000)

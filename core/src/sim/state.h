@@ -35,6 +35,9 @@ struct State {
     Diagnostics diag;
 
     std::unique_ptr<VelocitySolver> solver;
+    // Core radii the velocity solve uses when auto-mollification is on (m, one per vorton):
+    // max(radius, autoMollify * h). Kept here because the solver reads them until its next update.
+    std::vector<float> solveRadius;
     VelocitySettings solverSettings;
     UniformGrid<Vec3> velocityGrid;       // m/s, without wind
     UniformGrid<Mat3> gradientGrid;       // 1/s

@@ -11,6 +11,9 @@
 //    the grid first for any particle that moves further.
 // The grid's bounding box holds every particle, but a plume leaves much of it empty: about half
 // of the points are left out at the bench's steady states (docs/performance.md).
+//
+// Under auto-mollification the solve sees every core radius raised to a fraction of a grid
+// cell (SolverSettings::autoMollify).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -98,6 +101,21 @@ void markWantedPoints(State& s, const GridShape& shape) {
     dilate(ay, cz, shape.nz, std::size_t(shape.nx) * std::size_t(shape.ny), 1, s.velocityComputed);  // points
 }
 
+// The core radii the velocity solve uses: the vortons' own, or under auto-mollification
+// (SolverSettings::autoMollify) each raised to at least that fraction of the grid's spacing.
+std::span<const float> solveRadii(State& s, const GridShape& shape) {
+    const float mollify = s.desc.solver.autoMollify;
+    const std::vector<float>& radius = s.vortons.radius;
+    if (!(mollify > 0.0f)) return radius;
+    const float floor = mollify * std::max({shape.spacing.x, shape.spacing.y, shape.spacing.z});
+    s.solveRadius.resize(radius.size());
+    float* out = s.solveRadius.data();
+    parallelFor(radius.size(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) out[p] = std::max(radius[p], floor);
+    });
+    return s.solveRadius;
+}
+
 }  // namespace
 
 void velocityStage(State& s, float /*dt*/) {
@@ -108,8 +126,7 @@ void velocityStage(State& s, float /*dt*/) {
                " needs more than 128^3 points; the grid is lowered to that budget");
     Vortons& v = s.vortons;
     if (v.size() > 0 && s.solver) {
-        VortonSource src{v.position, v.vorticity, v.radius, v.volume};
-        s.solver->update(src);
+        s.solver->update({v.position, v.vorticity, solveRadii(s, shape), v.volume});
         if (s.desc.solver.gridFill == VelocityGridFill::Whole) {
             s.solver->fillGrid(shape, s.velocityGrid);
             s.velocityComplete = true;

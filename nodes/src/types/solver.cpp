@@ -43,6 +43,12 @@ NodeDecl declareSolver() {
         .tooltip("Smagorinsky constant of the subgrid model: an eddy viscosity (C_s * 2h)^2 |S| per vorton "
                  "(h its spacing, |S| the strain rate) drains the swirl that stretching piles up below the "
                  "scale the vortons resolve. 0 turns it off (the flow then grows noisy and ever faster).");
+    b.addFloat("auto_mollify", "Auto-mollify").unit("grid cells").range(0, 4).softRange(0, 2).defaultValue(0.5)
+        .tooltip("Smallest vorton core the velocity solve uses, as a fraction of a velocity-grid cell (Gourlay's "
+                 "auto-mollification). A vorton smaller than a cell swirls finer than the grid can carry; sampled "
+                 "back, that swirl jerks it and its neighbours along at many times the flow's speed, which also "
+                 "asks for more substeps. 0.5 gives each vorton about a cell's volume; 0 turns it off. Keeps the "
+                 "circulation and the flow beyond a few cores; larger values smooth the finest swirls.");
     b.addBool("vortex_stretching", "Vortex stretching").defaultValue(true)
         .tooltip("Stretch and tilt vortices: the source of turbulent detail in 3D.");
     b.addFloat("time_step", "Time step").unit("s").range(0.00001, 1).softRange(0.001, 0.05)
@@ -90,6 +96,7 @@ NodeDecl declareSolver() {
         s.gridPointsPerVorton = f(n, "grid_points_per_vorton");
         s.viscosity = f(n, "viscosity");
         s.subgridConstant = f(n, "subgrid_constant");
+        s.autoMollify = f(n, "auto_mollify");
         s.timeStep = f(n, "time_step");
         s.substeps = static_cast<int>(n.getInt("substeps"));
         s.maxSubsteps = static_cast<int>(n.getInt("max_substeps"));

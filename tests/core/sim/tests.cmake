@@ -19,3 +19,5 @@ pyrograph_add_test(NAME sim_tracers_by_adams_bashforth_converge_at_second_order 
                    LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_grid_samplers_reproduce_linear_fields_and_clamp_outside_the_grid
                    SOURCES ${_sim}/test_grid_sampling.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_auto_mollification_bounds_a_vortons_self_push_and_keeps_the_far_flow
+                   SOURCES ${_sim}/test_auto_mollify.cpp LIBS pyrograph::core)

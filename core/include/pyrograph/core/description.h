@@ -93,6 +93,14 @@ struct SolverSettings {
     // the eddy viscosity nu_t = (C_s * 2h)^2 |S| (h its spacing, |S| the resolved strain rate),
     // which drains the vorticity stretching piles up below the scale the vortons resolve.
     float subgridConstant = 0.0f;
+    // Auto-mollification (Gourlay, part 12), in velocity-grid spacings (0 = off): the velocity
+    // solve gives every vorton a core radius of at least autoMollify * h (h the grid's largest
+    // spacing). A vorton's swirl inside a core smaller than a cell is finer than the grid can
+    // carry: sampled back by trilinear interpolation it pushes the vorton itself and its close
+    // neighbours at many times the flow's speed. The strength alpha = omega V is unchanged, so
+    // circulation is kept, and beyond a few cores the velocity is the same. Only the velocity
+    // solve sees the wider core; diffusion, stretching limits and the vortons keep theirs.
+    float autoMollify = 0.0f;
     float timeStep = 1.0f / 60.0f;  // s per frame
     int substeps = 1;             // minimum substeps per frame
     int maxSubsteps = 8;          // CFL limit may raise substeps up to this
