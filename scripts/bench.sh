@@ -124,6 +124,13 @@ versus '(.nodes[] | select(.type == "solver") | .params.subgrid_constant) = 0' \
   "Against the design without the subgrid model (campfire with subgrid_constant 0, $THREADS threads)" "without:" "with (0.3):" \
   "small 1000 50000" "large 2000 100000" "campfire 4096 262144"
 
+# The design before auto-mollification: the same campfire with auto_mollify 0, whose vortons
+# smaller than a cell pushed themselves through their own unresolved swirl (docs/physics.md), so a
+# few old, over-stretched pairs set the CFL substep count.
+versus '(.nodes[] | select(.type == "solver") | .params.auto_mollify) = 0' \
+  "Against the design without auto-mollification (campfire with auto_mollify 0, $THREADS threads)" "without:" "with (0.5):" \
+  "small 1000 50000" "large 2000 100000" "campfire 4096 262144"
+
 # ---- per-stage breakdown ----
 echo "## Per-stage milliseconds ($THREADS threads)"
 echo

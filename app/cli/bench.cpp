@@ -248,8 +248,8 @@ json benchVelocity(std::size_t n, int repeats, const VelocitySettings& base, Bal
     return j;
 }
 
-// The scene's velocity solve (its method, kernel and theta) against direct summation on the
-// last state's vortons: every point of the velocity grid's shape and every vorton.
+// The scene's velocity solve (its method, kernel, theta and mollified cores) against direct
+// summation on the last state's vortons: every point of the velocity grid's shape and every vorton.
 json sceneAccuracy(const Simulation& sim) {
     const SolverSettings& so = sim.description().solver;
     VelocitySettings vs;
@@ -258,8 +258,12 @@ json sceneAccuracy(const Simulation& sim) {
     vs.theta = so.theta;
     vs.gridResolution = so.gridResolution;
     const Vortons& v = sim.vortons();
-    const VortonSource src{v.position, v.vorticity, v.radius, v.volume};
     const GridShape shape = sim.velocityGrid().shape();
+    // The cores the scene's solve uses (auto-mollification raises them to a fraction of a cell).
+    const float floor = so.autoMollify * std::max({shape.spacing.x, shape.spacing.y, shape.spacing.z});
+    std::vector<float> radius(v.radius);
+    for (float& r : radius) r = std::max(r, floor);
+    const VortonSource src{v.position, v.vorticity, radius, v.volume};
     auto solve = [&](VelocitySettings s, UniformGrid<Vec3>& grid, std::vector<Vec3>& atVortons) {
         auto solver = makeVelocitySolver(s);
         solver->update(src);
