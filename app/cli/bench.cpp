@@ -260,7 +260,7 @@ json sceneAccuracy(const Simulation& sim) {
     const Vortons& v = sim.vortons();
     const GridShape shape = sim.velocityGrid().shape();
     // The cores the scene's solve uses (auto-mollification raises them to a fraction of a cell).
-    const float floor = so.autoMollify * std::max({shape.spacing.x, shape.spacing.y, shape.spacing.z});
+    const float floor = mollifiedCoreRadius(so, shape);
     std::vector<float> radius(v.radius);
     for (float& r : radius) r = std::max(r, floor);
     const VortonSource src{v.position, v.vorticity, radius, v.volume};

@@ -340,6 +340,11 @@ struct Simulation::Impl {
     }
 };
 
+float mollifiedCoreRadius(const SolverSettings& solver, const GridShape& velocityGrid) {
+    const Vec3 h = velocityGrid.spacing;
+    return solver.autoMollify > 0.0f ? solver.autoMollify * std::max({h.x, h.y, h.z}) : 0.0f;
+}
+
 Simulation::Simulation(const SimulationDesc& desc) : impl_(std::make_unique<Impl>()) {
     validateDescription(desc);
     impl_->s.desc = desc;

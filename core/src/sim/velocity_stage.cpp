@@ -104,10 +104,9 @@ void markWantedPoints(State& s, const GridShape& shape) {
 // The core radii the velocity solve uses: the vortons' own, or under auto-mollification
 // (SolverSettings::autoMollify) each raised to at least that fraction of the grid's spacing.
 std::span<const float> solveRadii(State& s, const GridShape& shape) {
-    const float mollify = s.desc.solver.autoMollify;
     const std::vector<float>& radius = s.vortons.radius;
-    if (!(mollify > 0.0f)) return radius;
-    const float floor = mollify * std::max({shape.spacing.x, shape.spacing.y, shape.spacing.z});
+    const float floor = mollifiedCoreRadius(s.desc.solver, shape);
+    if (!(floor > 0.0f)) return radius;
     s.solveRadius.resize(radius.size());
     float* out = s.solveRadius.data();
     parallelFor(radius.size(), [&](std::size_t b, std::size_t e) {

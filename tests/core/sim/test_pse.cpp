@@ -77,6 +77,14 @@ Run diffuseHotSpot(float h, float s0, float kappa, float halfWidth) {
     return r;
 }
 
+// The two layouts the neighbour-search tests run on, as a bool column "spread": a compact
+// cloud (dense cell table) and one with far-flung `what` (sparse table).
+void addLayoutRows(const char* what) {
+    QTest::addColumn<bool>("spread");
+    QTest::newRow("compact cloud (dense table)") << false;
+    QTest::newRow(qPrintable(QString("far-flung %1 (sparse table)").arg(what))) << true;
+}
+
 }  // namespace
 
 class PseDiffusion : public QObject {
@@ -120,11 +128,7 @@ private Q_SLOTS:
     // The PSE and SPH sums are only as right as the neighbour search under them: every point
     // within the cutoff must be a candidate, exactly once, for a compact cloud (dense cell
     // table) and for a few far-flung points (sparse table), non-finite points included.
-    void theCellListReportsEveryPointWithinTheCutoffOnce_data() {
-        QTest::addColumn<bool>("spread");
-        QTest::newRow("compact cloud (dense table)") << false;
-        QTest::newRow("far-flung points (sparse table)") << true;
-    }
+    void theCellListReportsEveryPointWithinTheCutoffOnce_data() { addLayoutRows("points"); }
     void theCellListReportsEveryPointWithinTheCutoffOnce() {
         QFETCH(bool, spread);
         std::mt19937 rng(5);
@@ -162,11 +166,7 @@ private Q_SLOTS:
     // definition forEachPseNeighbour implements: the same neighbours, in the same order, with
     // the same weights (to rounding), for a compact cloud of unequal vortons (dense table)
     // and with far-flung ones (sparse table), a non-finite vorton among them.
-    void thePseRowsBuiltFromHalfThePairsAreTheFullWalksRows_data() {
-        QTest::addColumn<bool>("spread");
-        QTest::newRow("compact cloud (dense table)") << false;
-        QTest::newRow("far-flung vortons (sparse table)") << true;
-    }
+    void thePseRowsBuiltFromHalfThePairsAreTheFullWalksRows_data() { addLayoutRows("vortons"); }
     void thePseRowsBuiltFromHalfThePairsAreTheFullWalksRows() {
         QFETCH(bool, spread);
         std::mt19937 rng(11);

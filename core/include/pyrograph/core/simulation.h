@@ -51,6 +51,10 @@ struct FluidSample {
     }
 };
 
+// Smallest core radius (m) the velocity solve gives a vorton on a velocity grid of this shape:
+// solver.autoMollify times the grid's largest spacing (0 when auto-mollification is off).
+float mollifiedCoreRadius(const SolverSettings& solver, const GridShape& velocityGrid);
+
 class Simulation {
 public:
     // Throws InvalidDescriptionError if desc is invalid.
