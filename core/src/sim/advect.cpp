@@ -20,6 +20,7 @@
 // second pass that runs after the rest of the grid has been computed (rare: the CFL limit asks
 // for half a cell per substep).
 #include <cmath>
+#include <span>
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -134,7 +135,8 @@ void advectStage(State& s, float dt) {
     Vec3* velocity = t.velocity.data();
     float* age = t.age.data();
     // Moves tracer p with start velocity u0 and move velocity u.
-    auto placeTracer = [&](const Mover& m, std::size_t p, Vec3 u0, Vec3 u) {
+    auto placeTracer = [bodies = std::span<const BodyState>(bodies), position, velocity, age](
+                           const Mover& m, std::size_t p, Vec3 u0, Vec3 u) {
         Vec3 x = position[p] + u * m.dt;
         for (const BodyState& body : bodies) {  // no flow through bodies
             const Vec3 r = x - body.position;
@@ -150,27 +152,35 @@ void advectStage(State& s, float dt) {
         return speed2(u);
     };
     // Tracers go in batches: first every start velocity of the batch, then every midpoint
-    // sample. The samples of a phase are independent, so the processor overlaps several
-    // (each is a chain of dependent loads and interpolations); tracer by tracer, the midpoint
-    // sample waits for the start sample. 1.5x faster per tracer in a micro-benchmark.
-    // Under Adams-Bashforth 2 the second phase reads each tracer's stored velocity instead of a
-    // second sample (except for tracers in their first substep).
+    // sample, each followed by its tracer's move. The start samples are independent, so the
+    // processor overlaps several (each is a chain of dependent loads and interpolations);
+    // tracer by tracer, the midpoint sample waits for the start sample. 1.5x faster per tracer
+    // in a micro-benchmark. Under Adams-Bashforth 2 the second phase reads each tracer's stored
+    // velocity instead of a second sample (except for tracers in their first substep).
+    // The loop's pointers are copies local to the chunk (placeTracer holds its own), so the
+    // rare call that defers a tracer cannot make the compiler reload them in the common path.
     float tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
         const Mover m = forTracers;
+        const auto place = placeTracer;
+        const Vec3* const x0 = position;
+        const Vec3* const uPrev = velocity;
+        const float* const a0 = age;
+        std::vector<std::uint32_t>* deferred = nullptr;
         constexpr std::size_t kBatch = 16;
-        Vec3 u0[kBatch], u[kBatch];
+        Vec3 u0[kBatch];
         float top = 0.0f;
         for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
             const std::size_t n = std::min(kBatch, e - b0);
-            for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(position[b0 + l], m.wind0);
-            for (std::size_t l = 0; l < n; ++l)
-                u[l] = m.tracerVelocity(position[b0 + l], u0[l], velocity[b0 + l], age[b0 + l]);
+            for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
             for (std::size_t l = 0; l < n; ++l) {
-                if (!m.tracerCovered(u0[l], age[b0 + l])) {
-                    deferredTracers.local().push_back(std::uint32_t(b0 + l));
+                const std::size_t p = b0 + l;
+                const float a = a0[p];
+                if (!m.tracerCovered(u0[l], a)) [[unlikely]] {
+                    if (!deferred) deferred = &deferredTracers.local();
+                    deferred->push_back(std::uint32_t(p));
                     continue;
                 }
-                top = std::max(top, placeTracer(m, b0 + l, u0[l], u[l]));
+                top = std::max(top, place(m, p, u0[l], m.tracerVelocity(x0[p], u0[l], uPrev[p], a)));
             }
         }
         return top;
