@@ -52,8 +52,12 @@ void markWantedPoints(State& s, const GridShape& shape) {
                     const float w = std::min(std::max(0.0f, (q.z - o.z) * inv.z), mz);
                     cell[l] = std::uint32_t(int(w) * sz + int(v) * sy + int(u));
                 }
-                for (std::size_t l = 0; l < n; ++l)
-                    std::atomic_ref<std::uint8_t>(occupied[cell[l]]).store(1, std::memory_order_relaxed);
+                // Most particles land in a cell already marked: test before storing, so the two
+                // threads' caches share the table's lines instead of trading them on every store.
+                for (std::size_t l = 0; l < n; ++l) {
+                    std::atomic_ref<std::uint8_t> flag(occupied[cell[l]]);
+                    if (!flag.load(std::memory_order_relaxed)) flag.store(1, std::memory_order_relaxed);
+                }
             }
         });
     };
