@@ -10,6 +10,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "sim_test_util.h"
@@ -118,7 +119,10 @@ private Q_SLOTS:
     }
 
     void tracersCirclingAVortonConvergeAtSecondOrder() {
-        const double end = 1.5, h = 1.0 / 15.0;
+        // Steps from 1/30 s down: at 1/15 s the velocity of the tracers nearest the vorton turns by
+        // more between substeps than the extrapolation guard allows, so they take midpoint steps
+        // and the coarsest run mixes the two schemes (the guard's own test is below).
+        const double end = 1.5, h = 1.0 / 30.0;
         for (const auto& [scheme, vortons, order] :
              {std::tuple{TracerAdvection::AdamsBashforth2, AdvectionScheme::Midpoint, 2},
               std::tuple{TracerAdvection::AsVortons, AdvectionScheme::Euler, 1}}) {
@@ -161,6 +165,46 @@ private Q_SLOTS:
             QCOMPARE(ab.tracers().position[0].y, mid.tracers().position[0].y);
             QCOMPARE(ab.tracers().position[0].z, mid.tracers().position[0].z);
         }
+    }
+
+    void aTracerWhoseVelocityJumpedTakesAMidpointStepAndTheRestExtrapolate() {
+        // The guard: a tracer extrapolates only when dt (r/2) |u_n - u_(n-1)| <= kMaxExtrapolationCells
+        // cells of the velocity grid; otherwise it moves exactly as a midpoint tracer would. Two
+        // tracers get a stored velocity u_(n-1) beside their flow: one 5x the guard's speed away,
+        // one 0.2x (each checked against the guard after the step, from the stored u_n).
+        const float dt = 0.05f;
+        auto build = [](TracerAdvection scheme) {
+            auto sim = std::make_unique<Simulation>(moving(scheme));
+            simtest::addVorton(sim->mutableVortons(), {0, 0, 0}, 1.0f, 0.4f, 300.0f, {0, 0, 7.0f});
+            sim->mutableTracers().position = {Vec3{0.6f, 0.0f, 0.1f}, Vec3{-0.7f, 0.2f, -0.1f}};
+            return sim;
+        };
+        auto ab = build(TracerAdvection::AdamsBashforth2), mid = build(TracerAdvection::AsVortons);
+        ab->advance(dt);  // every tracer now has a past: an age and a stored velocity
+        mid->advance(dt);
+        const float h = ab->velocityGrid().shape().spacing.x;
+        const float r = 1.0f;                                       // equal substeps
+        const float limit = kMaxExtrapolationCells * h / (dt * 0.5f * r);  // m/s
+        Tracers& t = ab->mutableTracers();
+        const Vec3 x0 = t.position[0], x1 = t.position[1];
+        const Vec3 prev0 = t.velocity[0] + Vec3{5.0f * limit, 0.0f, 0.0f};
+        const Vec3 prev1 = t.velocity[1] + Vec3{0.0f, 0.2f * limit, 0.0f};
+        t.velocity = {prev0, prev1};
+        mid->mutableTracers() = ab->tracers();
+        mid->mutableVortons() = ab->vortons();
+        ab->advance(dt);
+        mid->advance(dt);
+        const Vec3 un0 = ab->tracers().velocity[0], un1 = ab->tracers().velocity[1];
+        QVERIFY2(length(un0 - prev0) > limit, "tracer 0 must lie beyond the guard");
+        QVERIFY2(length(un1 - prev1) < limit, "tracer 1 must lie within the guard");
+        // Tracer 0: the midpoint step, bit for bit.
+        QCOMPARE(ab->tracers().position[0].x, mid->tracers().position[0].x);
+        QCOMPARE(ab->tracers().position[0].y, mid->tracers().position[0].y);
+        QCOMPARE(ab->tracers().position[0].z, mid->tracers().position[0].z);
+        // Tracer 1: x + dt ((1 + r/2) u_n - (r/2) u_(n-1)), to float rounding of the terms.
+        const Vec3 want = x1 + (un1 * (1.0f + 0.5f * r) - prev1 * (0.5f * r)) * dt;
+        QVERIFY2(length(ab->tracers().position[1] - want) < 1e-6f * (1.0f + length(x1)), "tracer 1 must extrapolate");
+        QVERIFY2(length(mid->tracers().position[1] - want) > 1e-5f, "the two schemes must differ for tracer 1");
     }
 };
 

@@ -55,9 +55,14 @@ enum class TracerAdvection {
     // r = dt_n / dt_(n-1), u_(n-1) being the start velocity the tracer stored in its last
     // substep. Second order, with one velocity sample per substep instead of the midpoint
     // rule's two. A tracer's first substep, and a substep more than twice its predecessor,
-    // takes the midpoint rule instead.
+    // takes the midpoint rule instead; so does a tracer whose velocity jumped since its last
+    // substep, by dt (r/2) |u_n - u_(n-1)| > kMaxExtrapolationCells grid cells.
     AdamsBashforth2,
 };
+
+// Largest distance, in cells of the velocity grid, by which an Adams-Bashforth tracer's step may
+// carry it beyond where its start velocity alone would (TracerAdvection::AdamsBashforth2).
+inline constexpr float kMaxExtrapolationCells = 0.02f;
 
 // The processes of a step, in the order the default pipeline runs them.
 enum class StageId : int {
