@@ -251,11 +251,11 @@ void migrateFrom1(json& doc, const Reader& r) {
     doc = std::move(out);
 }
 
-// ---- Versions 2 and 3 ------------------------------------------------------------------------
+// ---- Versions 2 to 4 ------------------------------------------------------------------------
 // Gives every solver node without parameter `key` the value `old`, the one it ran with before
 // the parameter existed (new solver nodes get the declared default instead), and stamps the
 // document with `version`.
-void addSolverParameter(json& doc, const char* key, double old, int version) {
+void addSolverParameter(json& doc, const char* key, const json& old, int version) {
     if (json* nodes = doc.contains("nodes") ? &doc["nodes"] : nullptr; nodes && nodes->is_array()) {
         for (json& n : *nodes) {
             if (!n.is_object() || !n.contains("type") || n["type"] != "solver") continue;
@@ -276,6 +276,11 @@ void migrateFrom2(json& doc) { addSolverParameter(doc, "subgrid_constant", 0.0, 
 // version 3 solver without the key solved with the vortons' own cores: migration writes 0.
 void migrateFrom3(json& doc) { addSolverParameter(doc, "auto_mollify", 0.0, 4); }
 
+// Version 5 made Adams-Bashforth 2 the solver's default tracer scheme ("tracer_advection",
+// default "adams_bashforth"), once its guard kept it from adding substeps. A version 4 solver
+// without the key moved its tracers as the vortons: migration writes "as_vortons".
+void migrateFrom4(json& doc) { addSolverParameter(doc, "tracer_advection", "as_vortons", 5); }
+
 }  // namespace
 
 void migratePreset(json& doc, const std::string& file) {
@@ -292,6 +297,7 @@ void migratePreset(json& doc, const std::string& file) {
     if (version == 1) migrateFrom1(doc, r);
     if (version <= 2) migrateFrom2(doc);
     if (version <= 3) migrateFrom3(doc);
+    if (version <= 4) migrateFrom4(doc);
 }
 
 Graph graphFromJson(const json& input, const std::string& file) {

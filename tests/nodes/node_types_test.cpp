@@ -210,10 +210,10 @@ private Q_SLOTS:
         QVERIFY(v.velocityMethod == pyro::VelocityMethod::Direct);
         QVERIFY(v.kernel == pyro::KernelKind::TopHat);
         QVERIFY(v.advection == pyro::AdvectionScheme::Euler);
-        // Tracers default to the vortons' scheme; "adams_bashforth" gives them the one-sample one.
-        QVERIFY(v.tracerAdvection == pyro::TracerAdvection::AsVortons);
-        g.setParam("solver1", "tracer_advection", std::string("adams_bashforth"));
-        QVERIFY(compileOk(g).simulation.solver.tracerAdvection == pyro::TracerAdvection::AdamsBashforth2);
+        // Tracers default to the one-sample Adams-Bashforth scheme; "as_vortons" gives them the vortons'.
+        QVERIFY(v.tracerAdvection == pyro::TracerAdvection::AdamsBashforth2);
+        g.setParam("solver1", "tracer_advection", std::string("as_vortons"));
+        QVERIFY(compileOk(g).simulation.solver.tracerAdvection == pyro::TracerAdvection::AsVortons);
         QCOMPARE(v.theta, 0.3f);
         QCOMPARE(v.gridResolution, 24);
         QCOMPARE(v.timeStep, 0.02f);

@@ -144,7 +144,7 @@ private Q_SLOTS:
         QCOMPARE(g.findNode("sim")->getFloat("auto_mollify"), 0.0);
         // The migrated graph saves as the current version and compiles.
         const std::string text = graphToString(g);
-        QVERIFY(text.find("\"version\": 4") != std::string::npos);
+        QVERIFY(text.find("\"version\": 5") != std::string::npos);
         QVERIFY(graphFromString(text) == g);
         CompileResult r = compile(g);
         QVERIFY2(r.scene.has_value(), issuesText(r.issues).c_str());
@@ -157,7 +157,7 @@ private Q_SLOTS:
         // writes 0 and the old preset keeps its look; a solver node made now gets the default.
         std::string text = withoutKey(minimalText(), "subgrid_constant");
         text = withoutKey(text, "auto_mollify");
-        text.replace(text.find("\"version\": 4"), 12, "\"version\": 2");
+        text.replace(text.find("\"version\": 5"), 12, "\"version\": 2");
         const Graph g = graphFromString(text);
         QCOMPARE(g.findNode("solver1") ? g.findNode("solver1")->getFloat("subgrid_constant") : -1.0, 0.0);
         QCOMPARE(minimalGraph().findNode("solver1")->getFloat("subgrid_constant"), 0.3);
@@ -170,7 +170,7 @@ private Q_SLOTS:
         // A version 3 file has no auto_mollify: its velocity solve used the vortons' own core
         // radii, so migration writes 0 (off); a solver node made now mollifies to half a cell.
         std::string text = withoutKey(minimalText(), "auto_mollify");
-        text.replace(text.find("\"version\": 4"), 12, "\"version\": 3");
+        text.replace(text.find("\"version\": 5"), 12, "\"version\": 3");
         const Graph g = graphFromString(text);
         QCOMPARE(g.findNode("solver1") ? g.findNode("solver1")->getFloat("auto_mollify") : -1.0, 0.0);
         QCOMPARE(g.findNode("solver1")->getFloat("subgrid_constant"), 0.3);  // a version 3 key is kept
@@ -181,12 +181,30 @@ private Q_SLOTS:
         QCOMPARE(compile(minimalGraph()).scene->simulation.solver.autoMollify, 0.5f);
     }
 
+    void aVersion4SolverKeepsMovingItsTracersAsTheVortons() {
+        // A version 4 solver without tracer_advection (the editor writes every key; a hand-made
+        // file may not) moved its tracers with that version's default, the vortons' scheme: migration
+        // writes as_vortons, while a solver node made now takes Adams-Bashforth 2.
+        std::string text = withoutKey(minimalText(), "tracer_advection");
+        text.replace(text.find("\"version\": 5"), 12, "\"version\": 4");
+        const Graph g = graphFromString(text);
+        QCOMPARE(QString::fromStdString(g.findNode("solver1")->getEnum("tracer_advection")), QString("as_vortons"));
+        QCOMPARE(g.findNode("solver1")->getFloat("auto_mollify"), 0.5);  // a version 4 key is kept
+        QCOMPARE(QString::fromStdString(minimalGraph().findNode("solver1")->getEnum("tracer_advection")),
+                 QString("adams_bashforth"));
+        const CompileResult r = compile(g);
+        QVERIFY2(r.scene.has_value(), issuesText(r.issues).c_str());
+        QVERIFY(r.scene->simulation.solver.tracerAdvection == pyro::TracerAdvection::AsVortons);
+        QVERIFY(compile(minimalGraph()).scene->simulation.solver.tracerAdvection ==
+                pyro::TracerAdvection::AdamsBashforth2);
+    }
+
     void aFutureVersionIsRefused() {
         std::string text = minimalText();
-        text.replace(text.find("\"version\": 4"), 12, "\"version\": 5");
-        expectError(text, "/version", "version 5 is from the future");
+        text.replace(text.find("\"version\": 5"), 12, "\"version\": 6");
+        expectError(text, "/version", "version 6 is from the future");
         std::string zero = minimalText();
-        zero.replace(zero.find("\"version\": 4"), 12, "\"version\": 0");
+        zero.replace(zero.find("\"version\": 5"), 12, "\"version\": 0");
         expectError(zero, "/version", "does not exist");
     }
 

@@ -72,12 +72,12 @@ NodeDecl declareSolver() {
                  "the velocity field.");
     b.addEnum("tracer_advection", "Tracer advection")
         .option("adams_bashforth", "Adams-Bashforth 2 (second order, one sample)")
-        .option("as_vortons", "Same as vortons").defaultValue(std::string("as_vortons"))
+        .option("as_vortons", "Same as vortons").defaultValue(std::string("adams_bashforth"))
         .tooltip("How tracers are moved. Adams-Bashforth 2 reuses each tracer's velocity from its last substep, "
                  "so it samples the flow once per substep where the midpoint rule samples twice: about half "
-                 "the cost of moving the tracers, at second order as well. Tracers are passive, so this "
-                 "changes where the smoke and flame are drawn, hardly the flow. Its extrapolation can overshoot "
-                 "where tracers turn sharply (near bodies, in fast swirls), which asks for more substeps.");
+                 "the cost of moving the tracers, at second order as well. A tracer whose velocity jumped "
+                 "since its last substep (a sharp turn, a fast swirl) takes a midpoint step instead. Tracers "
+                 "are passive, so this changes where the smoke and flame are drawn, hardly the flow.");
     b.addFloat("escape_radius", "Escape radius").unit("m").range(0.01, 100000).softRange(1, 200).defaultValue(100.0)
         .tooltip("Particles farther than this from the origin are removed.");
     b.compile([](const Node& n, CompileContext& ctx) {

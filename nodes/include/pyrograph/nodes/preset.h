@@ -12,7 +12,7 @@
 namespace pyro::nodes {
 
 inline constexpr const char* kPresetFormat = "pyrograph-preset";
-inline constexpr int kPresetVersion = 4;
+inline constexpr int kPresetVersion = 5;
 // Size limits of a preset, far above any hand-built graph: larger documents are refused at
 // load with a PresetError at "/nodes" or "/connections" (validation is not linear in them).
 inline constexpr std::size_t kMaxPresetNodes = 10000;
