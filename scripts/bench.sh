@@ -131,6 +131,13 @@ versus '(.nodes[] | select(.type == "solver") | .params.auto_mollify) = 0' \
   "Against the design without auto-mollification (campfire with auto_mollify 0, $THREADS threads)" "without:" "with (0.5):" \
   "small 1000 50000" "large 2000 100000" "campfire 4096 262144"
 
+# The design before Adams-Bashforth tracers (preset version 5): the same campfire with every
+# tracer moved by the vortons' midpoint rule, two velocity samples per tracer and substep
+# instead of one (docs/physics.md, "Advect"). Substep counts are chaotic: compare ms per substep.
+versus '(.nodes[] | select(.type == "solver") | .params.tracer_advection) = "as_vortons"' \
+  "Against the design with midpoint-rule tracers (campfire with tracer_advection as_vortons, $THREADS threads)" "midpoint:" "Adams-Bashforth:" \
+  "small 1000 50000" "large 2000 100000" "campfire 4096 262144"
+
 # ---- per-stage breakdown ----
 echo "## Per-stage milliseconds ($THREADS threads)"
 echo

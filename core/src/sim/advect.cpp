@@ -175,30 +175,40 @@ void advectStage(State& s, float dt) {
     // tracer by tracer, the midpoint sample waits for the start sample. 1.5x faster per tracer
     // in a micro-benchmark. Under Adams-Bashforth 2 the second phase reads each tracer's stored
     // velocity instead of a second sample (except for tracers in their first substep).
-    // The loop's pointers are copies local to the chunk (placeTracer holds its own), so the
-    // rare call that defers a tracer cannot make the compiler reload them in the common path.
+    // The loop's pointers are copies local to the chunk (placeTracer holds its own), and the
+    // loop over a batch makes no call: tracers to defer are marked in a bit mask and listed
+    // after it, and the batch's squared speeds are kept in an array and reduced after it. A call
+    // in the loop, even one never taken, made the compiler keep its constants and the running
+    // maximum on the stack (every x86-64 vector register is caller-saved).
     float tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
         const Mover m = forTracers;
         const auto place = placeTracer;
         const Vec3* const x0 = position;
         const Vec3* const uPrev = velocity;
         const float* const a0 = age;
-        std::vector<std::uint32_t>* deferred = nullptr;
         constexpr std::size_t kBatch = 16;
         Vec3 u0[kBatch];
+        float speed2s[kBatch];
         float top = 0.0f;
         for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
             const std::size_t n = std::min(kBatch, e - b0);
             for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
+            std::uint32_t late = 0;  // bit l: tracer b0 + l is deferred
             for (std::size_t l = 0; l < n; ++l) {
                 const std::size_t p = b0 + l;
                 const float a = a0[p];
                 if (!m.tracerCovered(u0[l], uPrev[p], a)) [[unlikely]] {
-                    if (!deferred) deferred = &deferredTracers.local();
-                    deferred->push_back(std::uint32_t(p));
+                    late |= 1u << l;
+                    speed2s[l] = 0.0f;
                     continue;
                 }
-                top = std::max(top, place(m, p, u0[l], m.tracerVelocity(x0[p], u0[l], uPrev[p], a)));
+                speed2s[l] = place(m, p, u0[l], m.tracerVelocity(x0[p], u0[l], uPrev[p], a));
+            }
+            for (std::size_t l = 0; l < n; ++l) top = std::max(top, speed2s[l]);
+            if (late) [[unlikely]] {
+                std::vector<std::uint32_t>& list = deferredTracers.local();
+                for (std::size_t l = 0; l < n; ++l)
+                    if (late >> l & 1u) list.push_back(std::uint32_t(b0 + l));
             }
         }
         return top;
