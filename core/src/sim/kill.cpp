@@ -1,7 +1,8 @@
 // Kill stage: remove particles past their lifetime, beyond the escape radius, or whose state
 // is no longer finite (vortons every substep, tracers once per frame); compaction keeps the
 // survivors' order (a parallel gather into spare storage, then a swap, so no allocation once
-// warmed up; a block copy, with no index list, when the survivors are one run).
+// warmed up; when the survivors are one run, as when only the oldest die, an in-place shift of
+// each field, with no index list).
 //
 // The stage runs before the tracer transfer, which samples every tracer's five fluid scalars
 // anew after a frame's last substep. When that transfer follows in the pipeline, the cull does
@@ -9,6 +10,7 @@
 // anything reads them. Dead vortons likewise no longer reach the fluid grid.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
@@ -27,25 +29,27 @@ struct Survivors {
 };
 
 template <class Keep>
-Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, std::vector<std::uint32_t>& scratch, Keep&& keep) {
+Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, Keep&& keep) {
     constexpr std::size_t grain = 4096;
     const std::size_t chunks = (n + grain - 1) / grain;
     struct Chunk {
         std::uint32_t count = 0, first = 0, last = 0;  // kept in this chunk: how many, the first and last index
     };
     std::vector<Chunk> chunk(chunks);
-    scratch.resize(n);  // chunk c's kept indices, at c * grain
+    // First pass: per chunk, how many are kept and the first and last kept index, without a
+    // branch per particle. Only when the survivors are not one run does a second pass list them.
     parallelFor(
         chunks,
         [&](std::size_t c0, std::size_t c1) {
             for (std::size_t c = c0; c < c1; ++c) {
-                std::uint32_t k = 0;
-                std::uint32_t* out = scratch.data() + c * grain;
+                std::uint32_t k = 0, first = 0, last = 0;
                 for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i) {
-                    out[k] = std::uint32_t(i);  // written always, kept by advancing k: no branch
-                    k += std::uint32_t(keep(i));
+                    const std::uint32_t kept = std::uint32_t(keep(i));
+                    first = k == 0 && kept ? std::uint32_t(i) : first;
+                    last = kept ? std::uint32_t(i) : last;
+                    k += kept;
                 }
-                chunk[c] = {k, k ? out[0] : 0u, k ? out[k - 1] : 0u};
+                chunk[c] = {k, first, last};
             }
         },
         1);
@@ -69,8 +73,11 @@ Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, std::vecto
     parallelFor(
         chunks,
         [&](std::size_t c0, std::size_t c1) {
-            for (std::size_t c = c0; c < c1; ++c)
-                std::copy_n(scratch.data() + c * grain, chunk[c].count, index.data() + offset[c]);
+            for (std::size_t c = c0; c < c1; ++c) {
+                std::uint32_t* out = index.data() + offset[c];
+                for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i)
+                    if (keep(i)) *out++ = std::uint32_t(i);
+            }
         },
         1);
     return r;
@@ -81,16 +88,30 @@ Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, std::vecto
 template <class P, class Moved>
 void compact(P& particles, P& spare, const Survivors& keep, Moved&& moved) {
     const std::size_t m = keep.count;
+    if (keep.oneRun) {
+        // The survivors are one run [first, first + m): each moved field is shifted down in place
+        // (a left shift is a forward copy, which std::copy allows), one field per task so the
+        // fields spread over the threads, then every field is cut to m. In place the stores land
+        // on lines the shift has just read (the run moves by only the dead, a few per mille of
+        // it), where copying into the spare arrays made every store fetch a line first.
+        std::vector<std::function<void()>> shifts;
+        particles.forEachField([&](auto& f) {
+            if (keep.first > 0 && moved(f))
+                shifts.push_back([&f, first = keep.first, m] {
+                    std::copy(f.begin() + std::ptrdiff_t(first), f.begin() + std::ptrdiff_t(first + m), f.begin());
+                });
+        });
+        parallelFor(shifts.size(), [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) shifts[i]();
+        }, 1);
+        particles.forEachField([m](auto& f) { f.resize(m); });
+        return;
+    }
     spare.resize(m);
-    const std::uint32_t* index = keep.oneRun ? nullptr : keep.index->data();
+    const std::uint32_t* index = keep.index->data();
     auto gather = [&](auto& src, auto& dst) {
         parallelFor(m, [&](std::size_t b, std::size_t e) {
-            if (!index) {
-                std::copy(src.begin() + std::ptrdiff_t(keep.first + b), src.begin() + std::ptrdiff_t(keep.first + e),
-                          dst.begin() + std::ptrdiff_t(b));
-            } else {
-                for (std::size_t i = b; i < e; ++i) dst[i] = src[index[i]];
-            }
+            for (std::size_t i = b; i < e; ++i) dst[i] = src[index[i]];
         });
     };
     // Walk both objects' fields in the same order (forEachField lists them once).
@@ -119,7 +140,7 @@ void killStage(State& s, float /*dt*/) {
     const float vMax = s.desc.lifetime.vortonMaxAge, tMax = s.desc.lifetime.tracerMaxAge;
     Vortons& v = s.vortons;
     const std::size_t nv = v.size();
-    const Survivors keptV = survivors(nv, s.scratchIndex, s.scratchIndex2, [&](std::size_t i) {
+    const Survivors keptV = survivors(nv, s.scratchIndex, [&](std::size_t i) {
         if (vMax > 0.0f && v.age[i] > vMax) return false;
         const Vec3 x = v.position[i];
         return isFinite(x) && lengthSquared(x) <= esc2 && isFinite(v.vorticity[i]) && std::isfinite(v.temperature[i]);
@@ -138,7 +159,7 @@ void killStage(State& s, float /*dt*/) {
     // fails the distance test (NaN compares false, an infinite coordinate gives r^2 = inf), as
     // does a finite one whose r^2 overflows, which lies far beyond any escape radius (<= 1e6 m).
     const float ageLimit = tMax > 0.0f ? tMax : INFINITY;
-    const Survivors keptT = survivors(nt, s.scratchIndex, s.scratchIndex2, [&](std::size_t i) {
+    const Survivors keptT = survivors(nt, s.scratchIndex, [&](std::size_t i) {
         return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2);
     });
     if (keptT.count == nt) return;

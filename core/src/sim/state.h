@@ -89,7 +89,6 @@ struct State {
     std::vector<float> scratchFloat;
     std::vector<float> scratchFloat2;
     std::vector<std::uint32_t> scratchIndex;
-    std::vector<std::uint32_t> scratchIndex2;  // the kill stage's per-chunk survivor lists
     std::vector<std::uint32_t> binStart, binOrder, binFill;
     std::vector<Vec3> binFrac;
     Vortons spareVortons;
