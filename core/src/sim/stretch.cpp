@@ -20,23 +20,6 @@ namespace {
 
 constexpr float kFourPi = 12.5663706144f;
 
-Mat3 sampleGradient(const UniformGrid<Mat3>& g, Vec3 p) {
-    const GridShape& sh = g.shape();
-    int i, j, k;
-    Vec3 t;
-    sh.locate(p, i, j, k, t);
-    Mat3 out;
-    for (int c = 0; c < 8; ++c) {
-        const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-        const float w = (di ? t.x : 1 - t.x) * (dj ? t.y : 1 - t.y) * (dk ? t.z : 1 - t.z);
-        const Mat3& m = g.at(i + di, j + dj, k + dk);
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) out.m[a][b] += w * m.m[a][b];
-    }
-    return out;
-}
-
-// exp(A) for a 3x3 matrix by scaling and squaring of a degree-6 Taylor polynomial.
 Mat3 expm(const Mat3& A) {
     float norm = 0.0f;
     for (int i = 0; i < 3; ++i)
@@ -59,11 +42,14 @@ Mat3 expm(const Mat3& A) {
             for (int j = 0; j < 3; ++j) c.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
         return c;
     };
+    // term_k = term_(k-1) B / k, by the reciprocal (a division per entry cost more than the
+    // products, for a difference in the last bit).
+    constexpr float kInverse[7] = {0.0f, 1.0f, 1.0f / 2.0f, 1.0f / 3.0f, 1.0f / 4.0f, 1.0f / 5.0f, 1.0f / 6.0f};
     for (int k = 1; k <= 6; ++k) {
         term = mul(term, B);
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {
-                term.m[i][j] /= float(k);
+                term.m[i][j] *= kInverse[k];
                 E.m[i][j] += term.m[i][j];
             }
     }
@@ -137,7 +123,7 @@ void stretchStage(State& s, float dt) {
     }
     if (s.velocityGrid.empty()) return;
     s.ensureGradient();
-    const UniformGrid<Mat3>& grad = s.gradientGrid;
+    const GridSampler<Mat3> grad(s.gradientGrid);  // the sampler the diffusion stage reads it with
     // The fastest flow a frame can carry stably is U = maxSubsteps cfl h_grid / timeStep; a
     // vorton of core sigma whose |omega| sigma exceeds U could not be advected, so stretching
     // may not take |omega| beyond U / sigma (nor more than double it in one substep).
@@ -150,7 +136,7 @@ void stretchStage(State& s, float dt) {
         [&](std::size_t b, std::size_t e) {
             std::size_t count = 0;
             for (std::size_t p = b; p < e; ++p) {
-                const Mat3 G = sampleGradient(grad, v.position[p]);
+                const Mat3 G = grad(v.position[p]);
                 Mat3 A;
                 for (int i = 0; i < 3; ++i)
                     for (int j = 0; j < 3; ++j) A.m[i][j] = G.m[j][i] * dt;
