@@ -5,6 +5,7 @@
 #   scripts/bench.sh                 # build build-release if needed, print markdown
 #   scripts/bench.sh -o docs/performance.md
 #   FRAMES=30 scripts/bench.sh       # fewer timed steps (quicker, noisier)
+#   SEEDS=1 scripts/bench.sh         # skip the target rows' runs over seeds 2..SEEDS (default 5)
 #
 # Needs: cmake, ninja, jq. Uses 2 threads unless THREADS is set.
 set -euo pipefail
@@ -81,6 +82,35 @@ for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 
   echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") | $(f2 "$(jq '.ms_per_step / .substeps' <<<"$j")") | $(jq '.grid_points_computed|round' <<<"$j") of $(jq '.grid_points|round' <<<"$j") |"
 done
 echo
+
+# ---- the same targets over seeds ----
+# The substep count of a row is set by its fastest particle and is chaotic: any change to the
+# code, or the seed, moves it (docs/performance.md). So the target rows run again with seeds 2
+# to SEEDS, and the table gives their mean beside the range.
+SEEDS="${SEEDS:-5}"
+if (( SEEDS > 1 )); then
+  echo "## Targets over $SEEDS seeds ($THREADS threads; seed 1 is the row above)"
+  echo
+  echo "| scene | target ms | mean ms per step | range | mean substeps | range | mean ms per substep | met on average |"
+  echo "|---|---:|---:|---|---:|---|---:|---|"
+  for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 12"; do
+    read -r name v t target <<<"$row"
+    runs="${RESULT[$name]}"
+    for ((seed = 2; seed <= SEEDS; ++seed)); do
+      seeded="$(mktemp --suffix=.json)"
+      jq "(.nodes[] | select(.type == \"solver\") | .params.seed) = $seed" "$CAMPFIRE" > "$seeded"
+      runs="$runs"$'\n'"$(bench "$seeded" "$v" "$t" "$THREADS")"
+      rm -f "$seeded"
+    done
+    stats=$(jq -s '{ms: (map(.ms_per_step) | add / length), msLo: (map(.ms_per_step) | min), msHi: (map(.ms_per_step) | max),
+                    sub: (map(.substeps) | add / length), subLo: (map(.substeps) | min), subHi: (map(.substeps) | max),
+                    per: (map(.ms_per_step / .substeps) | add / length)}' <<<"$runs")
+    mean=$(jq .ms <<<"$stats")
+    met=$(awk -v a="$mean" -v b="$target" 'BEGIN{print (a<=b)?"yes":"no"}')
+    echo "| $name | $target | $(f2 "$mean") | $(f2 "$(jq .msLo <<<"$stats")")–$(f2 "$(jq .msHi <<<"$stats")") | $(f2 "$(jq .sub <<<"$stats")") | $(f2 "$(jq .subLo <<<"$stats")")–$(f2 "$(jq .subHi <<<"$stats")") | $(f2 "$(jq .per <<<"$stats")") | $met |"
+  done
+  echo
+fi
 
 # ---- previous designs, side by side ----
 # versus FILTER TITLE OLD_LABEL NEW_LABEL ROW...: the campfire changed by the jq FILTER (the
