@@ -20,6 +20,7 @@ namespace {
 
 constexpr float kFourPi = 12.5663706144f;
 
+// exp(A) for a 3x3 matrix by scaling and squaring of a degree-6 Taylor polynomial.
 Mat3 expm(const Mat3& A) {
     float norm = 0.0f;
     for (int i = 0; i < 3; ++i)
