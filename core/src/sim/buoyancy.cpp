@@ -35,16 +35,17 @@ void buoyancyStage(State& s, float dt) {
     if (s.pseValid || s.pseRowsWanted()) {
         // Heat diffusion needs the rows in this substep anyway: build them once and read them.
         s.ensurePseWeights();
-        parallelFor(n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t p = b; p < e; ++p) {
+        if (s.pseRows() == 0) return;  // no neighbours: no gradient
+        parallelFor(s.pseRows(), [&](std::size_t b, std::size_t e) {
+            s.forEachPseRow(b, e, [&](std::uint32_t p, std::uint32_t k0, std::uint32_t k1) {
                 const Vec3 xp = v.position[p];
                 Vec3 grad;
-                for (std::uint32_t k = s.pseStart[p]; k < s.pseStart[p + 1]; ++k) {
+                for (std::uint32_t k = k0; k < k1; ++k) {
                     const std::uint32_t q = s.pseIndex[k];
                     grad += (v.position[q] - xp) * (dev[q] * s.pseWeight[k]);
                 }
                 dOmega[p] = cross(grad * toGradient, gain);
-            }
+            });
         }, kVortonGrain);
     } else {
         // Buoyancy is the only neighbour sum of this substep: one pass over the neighbours, the

@@ -61,27 +61,28 @@ void pseDiffuse(State& s, std::vector<T>& field, std::vector<T>& delta, float di
     }
     const float h = dt / float(iters);
     s.ensurePseWeights();
+    const std::size_t rows = s.pseRows();  // n, or 0 (no neighbours: nothing to exchange)
+    if (rows == 0) return;
     delta.resize(n);
-    const std::uint32_t* start = s.pseStart.data();
     const std::uint32_t* index = s.pseIndex.data();
     const float* weight = s.pseWeight.data();
     const float* ev = perVorton ? perVorton->data() : nullptr;
     const float halfE = 0.5f * eScale;
     for (int it = 0; it < iters; ++it) {
-        parallelFor(n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t p = b; p < e; ++p) {
+        parallelFor(rows, [&](std::size_t b, std::size_t e) {
+            s.forEachPseRow(b, e, [&](std::uint32_t p, std::uint32_t k0, std::uint32_t k1) {
                 const T fp = field[p];
                 T acc{};
                 if (ev) {
                     const float ep = ev[p];
-                    for (std::uint32_t k = start[p]; k < start[p + 1]; ++k)
+                    for (std::uint32_t k = k0; k < k1; ++k)
                         acc += (field[index[k]] - fp) * (weight[k] * (D + halfE * (ep + ev[index[k]])));
                     delta[p] = acc * h;
                 } else {
-                    for (std::uint32_t k = start[p]; k < start[p + 1]; ++k) acc += (field[index[k]] - fp) * weight[k];
+                    for (std::uint32_t k = k0; k < k1; ++k) acc += (field[index[k]] - fp) * weight[k];
                     delta[p] = acc * (D * h);
                 }
-            }
+            });
         }, kVortonGrain);
         parallelFor(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t p = b; p < e; ++p) field[p] += delta[p];

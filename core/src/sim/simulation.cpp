@@ -82,9 +82,8 @@ bool State::pseRowsWanted() const {
 void State::ensurePseWeights() {
     if (pseValid && cellsValid) return;
     ensureCells();
-    const std::size_t n = vortons.size();
-    const std::size_t slots = cells.size();  // n, or 0 when the cutoff is not usable
-    pseStart.assign(n + 1, 0);
+    const std::size_t slots = cells.size();  // the vorton count, or 0 when the cutoff is not usable
+    pseStart.assign(slots + 1, 0);
     if (slots == 0) {
         pseIndex.clear();
         pseWeight.clear();
@@ -138,12 +137,12 @@ void State::ensurePseWeights() {
                 sum += here;
             }
             pseEarlier[s] = sum;
-            pseStart[order[s] + 1] = sum + pseLater[s];
+            pseStart[s + 1] = sum + pseLater[s];
         }
     });
-    for (std::size_t p = 0; p < n; ++p) pseStart[p + 1] += pseStart[p];
-    pseIndex.resize(pseStart[n]);
-    pseWeight.resize(pseStart[n]);
+    for (std::size_t s = 0; s < slots; ++s) pseStart[s + 1] += pseStart[s];
+    pseIndex.resize(pseStart[slots]);
+    pseWeight.resize(pseStart[slots]);
     parallelFor(blocks, [&](std::size_t b0, std::size_t b1) {
         for (std::size_t blk = b0; blk < b1; ++blk) {
             std::uint32_t* cursor = pseBlockCursor.data() + blk * slots;
@@ -152,11 +151,11 @@ void State::ensurePseWeights() {
                 for (std::size_t a = c * kChunk; a < std::min(slots, (c + 1) * kChunk); ++a) {
                     const std::uint32_t p = order[a];
                     // Pairs met from a: the end of a's row, after those from lower slots.
-                    std::uint32_t k = pseStart[p] + pseEarlier[a];
+                    std::uint32_t k = pseStart[a] + pseEarlier[a];
                     for (std::uint32_t i = 0; i < pseLater[a]; ++i, ++pr, ++k) {
                         pseIndex[k] = order[pr->slot];
                         pseWeight[k] = pr->weightInLower;
-                        const std::uint32_t at = pseStart[order[pr->slot]] + cursor[pr->slot]++;
+                        const std::uint32_t at = pseStart[pr->slot] + cursor[pr->slot]++;
                         pseIndex[at] = p;
                         pseWeight[at] = pr->weightInUpper;
                     }

@@ -69,8 +69,11 @@ struct State {
     std::vector<float> spacing;   // m, V^(1/3) per vorton, filled with the cell list
     // Spacing and volume in the cell list's slot order (m, m^3), for contiguous neighbour loops.
     std::vector<float> slotSpacing, slotVolume;
-    // PSE neighbour weights in compressed rows: for vorton p, entries pseStart[p]..pseStart[p+1]
-    // hold q and V_q C exp(-r^2/eps^2) / eps^5 (1/m^2); valid while positions are unchanged.
+    // PSE neighbour weights in compressed rows, one per cell-list slot: the row of slot a (vorton
+    // p = cells.order()[a]), entries pseStart[a]..pseStart[a+1], holds each neighbour's vorton
+    // index q and V_q C exp(-r^2/eps^2) / eps^5 (1/m^2); valid while positions are unchanged.
+    // Rows in slot order keep spatial neighbours' rows near each other in memory, so building
+    // them writes near where it reads (pseRows gives the loops over them).
     std::vector<std::uint32_t> pseStart, pseIndex;
     std::vector<float> pseWeight;
     bool pseValid = false;
@@ -111,6 +114,15 @@ struct State {
     // (the row weight), in row order. Needs current cells (ensureCells).
     template <class F>
     void forEachPseNeighbour(std::size_t p, F&& f) const;
+    // Calls row(p, k0, k1) for the rows of slots [b, e): vorton p's neighbours are the entries
+    // k0..k1 of pseIndex and pseWeight. Needs current weights (ensurePseWeights).
+    template <class F>
+    void forEachPseRow(std::size_t b, std::size_t e, F&& row) const {
+        const std::uint32_t* order = cells.order();
+        for (std::size_t a = b; a < e; ++a) row(order[a], pseStart[a], pseStart[a + 1]);
+    }
+    // Rows there are: cells.size(), the vorton count, or 0 when no cell list could be built.
+    std::size_t pseRows() const { return cells.size(); }
     // Calls f(b, weight in a's row, weight in b's row) for every PSE neighbour of the vorton in
     // slot a that sits in a later slot b, in slot order (each pair once). Needs current cells.
     template <class F>

@@ -181,18 +181,23 @@ private Q_SLOTS:
         s.vortons.position[17] = Vec3{std::nanf(""), 0.0f, 0.0f};
         s.ensurePseWeights();
         QCOMPARE(s.cells.dense(), !spread);
+        QCOMPARE(s.pseRows(), s.vortons.size());
         std::size_t entries = 0;
-        for (std::size_t p = 0; p < s.vortons.size(); ++p) {
+        std::vector<int> rowsOf(s.vortons.size(), 0);
+        s.forEachPseRow(0, s.pseRows(), [&](std::uint32_t p, std::uint32_t k0, std::uint32_t k1) {
+            ++rowsOf[p];
             std::vector<std::pair<std::uint32_t, float>> walk;
             s.forEachPseNeighbour(p, [&](std::uint32_t q, float w) { walk.push_back({q, w}); });
-            QCOMPARE(std::size_t(s.pseStart[p + 1] - s.pseStart[p]), walk.size());
+            QCOMPARE(std::size_t(k1 - k0), walk.size());
             for (std::size_t i = 0; i < walk.size(); ++i) {
-                const std::uint32_t k = s.pseStart[p] + std::uint32_t(i);
+                const std::uint32_t k = k0 + std::uint32_t(i);
                 QCOMPARE(s.pseIndex[k], walk[i].first);
                 QVERIFY2(std::fabs(s.pseWeight[k] - walk[i].second) <= 1e-6f * walk[i].second, "weight");
             }
             entries += walk.size();
-        }
+        });
+        // Every vorton has exactly one row.
+        QCOMPARE(std::count(rowsOf.begin(), rowsOf.end(), 1), std::ptrdiff_t(rowsOf.size()));
         qInfo("%zu row entries compared", entries);
         QVERIFY(entries > 10 * s.vortons.size());
     }
