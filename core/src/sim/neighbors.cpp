@@ -22,10 +22,17 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
     if (box.empty()) box.include(Vec3{});
     const Vec3 ext = box.extent();
     const float longest = std::max({ext.x, ext.y, ext.z});
-    // Cells of half the cutoff, but never more than 2^21 per axis.
-    cell_ = std::max(0.5f * cutoff, longest / float(kMask - 1));
+    // Cells of a little over half the cutoff, but never more than 2^21 per axis.
+    cell_ = std::max(0.5f * kCellOverHalfCutoff * cutoff, longest / float(kMask - 1));
     origin_ = box.min;
     inv_ = 1.0f / cell_;
+    // Points whose cells are `reach_` + 1 apart along an axis are more than reach_ cells apart
+    // in space, beyond the cutoff, as long as binning moves no point by more than `slack` cells:
+    // the float error of (v - o) / cell, about 1.2e-7 of the cell count along the axis, kept
+    // at no less than 1e-4. With cutoff / cell <= 2 / 1.001 and at most 2^21 cells along an axis
+    // (slack <= 0.51), reach_ is 2 for all but huge spreads and never more than 4.
+    const float slack = std::min(std::max(1e-4f, 2.4e-7f * longest * inv_), 0.51f);
+    reach_ = int(std::floor(cutoff * inv_ + 2.0f * slack)) + 1;
     nx_ = coord(box.max.x, origin_.x) + 1;
     ny_ = coord(box.max.y, origin_.y) + 1;
     nz_ = coord(box.max.z, origin_.z) + 1;
@@ -80,6 +87,25 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
             sz_[s] = p.z;
         }
     });
+}
+
+void CellList::cellOfSlot(std::size_t s, std::int64_t& i, std::int64_t& j, std::int64_t& k, std::size_t& begin,
+                          std::size_t& end) const {
+    if (dense_) {
+        const std::uint32_t c = pointCell_[order_[s]];
+        i = std::int64_t(c) % nx_;
+        j = std::int64_t(c) / nx_ % ny_;
+        k = std::int64_t(c) / (nx_ * ny_);
+        begin = cellStart_[c];
+        end = cellStart_[c + 1];
+        return;
+    }
+    const std::uint64_t key = keys_[s];
+    i = std::int64_t(key & std::uint64_t(kMask));
+    j = std::int64_t(key >> 21 & std::uint64_t(kMask));
+    k = std::int64_t(key >> 42);
+    begin = std::size_t(std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
+    end = std::size_t(std::upper_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
 }
 
 namespace {

@@ -18,7 +18,8 @@ namespace pyro::sim {
 
 class CellList {
 public:
-    // Bins `points` into cubic cells of cutoff/2. When the cells of the points' bounding box
+    // Bins `points` into cubic cells of a little over cutoff/2 (so that points two cells apart
+    // along an axis can be within the cutoff and three cells apart cannot, rounding included). When the cells of the points' bounding box
     // are few enough (a few per point), a dense table holds each cell's first slot; otherwise
     // only occupied cells exist (slots sorted by cell key, found by binary search), so sparse,
     // spread-out particles cost no more than dense ones. Non-finite points are binned in
@@ -32,11 +33,25 @@ public:
     template <class F>
     void forEachRow(Vec3 p, F&& row) const;
 
-    // As forEachRow for the point in slot `slot`, but only the runs of slots after it: each
-    // pair of points is then met once, from the one in the lower slot. Rows wholly before the
-    // point's own row (in slot order: by z cell, then y cell) are skipped without a lookup.
+    // The slots after a point that may hold points within the cutoff of it, found once for
+    // every point of its cell: each pair of points is then met once, from the one in the lower
+    // slot. A point in slot a of the cell meets [a + 1, ownRowEnd) (the rest of its cell and
+    // of its row of cells), then runs[0 .. count): rows of cells that are not trimmed to the
+    // point's sphere, so callers test the distance. All in ascending slot order.
+    struct CellRuns {
+        // Rows after the own one: (reach + 1)(2 reach + 1) - reach - 1, and reach <= 4 (build()).
+        static constexpr int kMaxRuns = 40;
+        std::size_t begin = 0, end = 0;  // the cell's slots
+        std::size_t ownRowEnd = 0;
+        int count = 0;
+        std::size_t runBegin[kMaxRuns], runEnd[kMaxRuns];
+    };
+    // Calls cell(runs) for every cell that holds a slot of [slotBegin, slotEnd), in slot order.
+    // One lookup per cell and row of cells, where forEachRow makes one per point and row: a
+    // cell of half the cutoff holds one or two vortons of a plume, and the per-point rows'
+    // trimming cost more than the candidates it saved.
     template <class F>
-    void forEachRowAfter(std::size_t slot, F&& row) const;
+    void forEachCellAfter(std::size_t slotBegin, std::size_t slotEnd, F&& cell) const;
 
     // Calls f(index) for every candidate point (index into the built span).
     template <class F>
@@ -57,6 +72,7 @@ public:
 
 private:
     static constexpr std::int64_t kMask = (std::int64_t(1) << 21) - 1;
+    static constexpr float kCellOverHalfCutoff = 1.001f;
     static std::uint64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
         return (std::uint64_t(k) << 42) | (std::uint64_t(j) << 21) | std::uint64_t(i);
     }
@@ -66,8 +82,9 @@ private:
         if (u >= float(kMask)) return kMask;
         return std::int64_t(u);
     }
-    template <class F>
-    void forEachRowFrom(Vec3 p, std::size_t minSlot, F&& row) const;
+    // The cell of slot s: its coordinates and its slots.
+    void cellOfSlot(std::size_t s, std::int64_t& i, std::int64_t& j, std::int64_t& k, std::size_t& begin,
+                    std::size_t& end) const;
     // Slots of cells i0..i1 of row (j, k).
     void rowSlots(std::int64_t i0, std::int64_t i1, std::int64_t j, std::int64_t k, std::size_t& s0,
                   std::size_t& s1) const {
@@ -85,6 +102,7 @@ private:
 
     Vec3 origin_;
     float inv_ = 1.0f, cell_ = 1.0f, cutoff_ = 0.0f;
+    int reach_ = 2;  // cells along an axis within which points may lie within the cutoff
     bool dense_ = false;
     std::int64_t nx_ = 0, ny_ = 0, nz_ = 0;  // cells per axis (dense table)
     std::vector<std::uint32_t> cellStart_;   // dense: first slot of each cell, plus the end
@@ -96,17 +114,35 @@ private:
 };
 
 template <class F>
+void CellList::forEachCellAfter(std::size_t slotBegin, std::size_t slotEnd, F&& cell) const {
+    slotEnd = std::min(slotEnd, order_.size());
+    const std::int64_t R = reach_;
+    const std::int64_t jMax = dense_ ? ny_ - 1 : kMask, kMax = dense_ ? nz_ - 1 : kMask, iMax = dense_ ? nx_ - 1 : kMask;
+    CellRuns cr;
+    for (std::size_t s = slotBegin; s < slotEnd; s = cr.end) {
+        std::int64_t ci, cj, ck;
+        cellOfSlot(s, ci, cj, ck, cr.begin, cr.end);
+        const std::int64_t i0 = std::max<std::int64_t>(ci - R, 0), i1 = std::min(ci + R, iMax);
+        std::size_t s0, s1;
+        rowSlots(ci, i1, cj, ck, s0, s1);
+        cr.ownRowEnd = s1;
+        cr.count = 0;
+        // Rows after the own one: the rest of this z layer, then the next R layers.
+        for (std::int64_t k = ck; k <= std::min(ck + R, kMax); ++k)
+            for (std::int64_t j = std::max<std::int64_t>(k == ck ? cj + 1 : cj - R, 0); j <= std::min(cj + R, jMax); ++j) {
+                rowSlots(i0, i1, j, k, s0, s1);
+                if (s1 > s0) {
+                    cr.runBegin[cr.count] = s0;
+                    cr.runEnd[cr.count] = s1;
+                    ++cr.count;
+                }
+            }
+        cell(static_cast<const CellRuns&>(cr));
+    }
+}
+
+template <class F>
 void CellList::forEachRow(Vec3 p, F&& row) const {
-    forEachRowFrom(p, 0, row);
-}
-
-template <class F>
-void CellList::forEachRowAfter(std::size_t slot, F&& row) const {
-    forEachRowFrom({sx_[slot], sy_[slot], sz_[slot]}, slot + 1, row);
-}
-
-template <class F>
-void CellList::forEachRowFrom(Vec3 p, std::size_t minSlot, F&& row) const {
     if (order_.empty() || !isFinite(p)) return;
     const float cut = cutoff_;
     const float cut2 = cut * cut;
@@ -122,14 +158,11 @@ void CellList::forEachRowFrom(Vec3 p, std::size_t minSlot, F&& row) const {
         const float lo = o + float(c) * cell_, hi = o + float(c + 1) * cell_;
         return std::max(0.0f, std::max(lo - v, v - hi)) * kShrink;
     };
-    // With a minimum slot, rows before the point's own cell row hold only lower slots (slots are
-    // ordered by z cell, y cell, x cell; the point's cell is clamped as build() clamps it).
-    const std::int64_t ownK = std::min(ck, kMax), ownJ = std::min(cj, jMax);
-    for (std::int64_t k = minSlot ? std::max(k0, ownK) : k0; k <= k1; ++k) {
+    for (std::int64_t k = k0; k <= k1; ++k) {
         const float dz = slabDistance(k, ck, p.z, origin_.z);
         const float rz2 = cut2 - dz * dz;
         if (rz2 < 0.0f) continue;
-        for (std::int64_t j = minSlot && k == ownK ? std::max(j0, ownJ) : j0; j <= j1; ++j) {
+        for (std::int64_t j = j0; j <= j1; ++j) {
             const float dy = slabDistance(j, cj, p.y, origin_.y);
             const float r2 = rz2 - dy * dy;
             if (r2 < 0.0f) continue;
@@ -138,7 +171,6 @@ void CellList::forEachRowFrom(Vec3 p, std::size_t minSlot, F&& row) const {
             if (i0 > i1) continue;
             std::size_t s0, s1;
             rowSlots(i0, i1, j, k, s0, s1);
-            s0 = std::max(s0, minSlot);
             if (s1 > s0) row(s0, s1);
         }
     }

@@ -103,13 +103,16 @@ void State::ensurePseWeights() {
         for (std::size_t c = c0; c < c1; ++c) {
             std::vector<PsePair>& buf = pseChunks[c];
             buf.clear();
-            for (std::size_t a = c * kChunk; a < std::min(slots, (c + 1) * kChunk); ++a) {
-                const std::size_t before = buf.size();
-                forEachLaterPseNeighbour(a, [&](std::uint32_t b, float inLower, float inUpper) {
-                    buf.push_back({b, inLower, inUpper});
-                });
-                pseLater[a] = std::uint32_t(buf.size() - before);
-            }
+            const std::size_t first = c * kChunk, last = std::min(slots, (c + 1) * kChunk);
+            cells.forEachCellAfter(first, last, [&](const CellList::CellRuns& runs) {
+                for (std::size_t a = std::max(first, runs.begin); a < std::min(last, runs.end); ++a) {
+                    const std::size_t before = buf.size();
+                    forEachLaterPseNeighbour(a, runs, [&](std::uint32_t b, float inLower, float inUpper) {
+                        buf.push_back({b, inLower, inUpper});
+                    });
+                    pseLater[a] = std::uint32_t(buf.size() - before);
+                }
+            });
         }
     }, 1);
     // The transpose, in a fixed number of blocks of chunks: each block counts the pairs it

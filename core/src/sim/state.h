@@ -124,9 +124,10 @@ struct State {
     // Rows there are: cells.size(), the vorton count, or 0 when no cell list could be built.
     std::size_t pseRows() const { return cells.size(); }
     // Calls f(b, weight in a's row, weight in b's row) for every PSE neighbour of the vorton in
-    // slot a that sits in a later slot b, in slot order (each pair once). Needs current cells.
+    // slot a that sits in a later slot b, in slot order (each pair once). `runs` are those of
+    // a's cell (CellList::forEachCellAfter). Needs current cells.
     template <class F>
-    void forEachLaterPseNeighbour(std::size_t a, F&& f) const;
+    void forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& runs, F&& f) const;
     // The shared loop of the two above: calls kept(slot, r^2, eps_pq) for every slot that
     // walk(row) offers (runs of slots, as CellList::forEachRow gives them) within the PSE cutoff
     // of a vorton at x with spacing h, except the vorton `self`.
@@ -178,13 +179,13 @@ void State::forEachPseNeighbour(std::size_t p, F&& f) const {
     forEachPseCandidate(
         xp, spacing[p], std::uint32_t(p), [&](auto&& row) { cells.forEachRow(xp, row); },
         [&](std::uint32_t s, float r2, float eps) {
-            const float e2 = eps * eps;
-            f(order[s], V[s] * C * std::exp(-r2 / e2) / (e2 * e2 * eps));
+            const float inv = 1.0f / eps, inv2 = inv * inv;
+            f(order[s], V[s] * C * (std::exp(-r2 * inv2) * (inv2 * inv2 * inv)));
         });
 }
 
 template <class F>
-void State::forEachLaterPseNeighbour(std::size_t a, F&& f) const {
+void State::forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& runs, F&& f) const {
     const float C = pseNormalisation();
     const float* V = slotVolume.data();
     const float Va = V[a];
@@ -193,11 +194,14 @@ void State::forEachLaterPseNeighbour(std::size_t a, F&& f) const {
     // differences only change sign, sums commute). Slots after a never hold a itself.
     forEachPseCandidate(
         {cells.x()[a], cells.y()[a], cells.z()[a]}, slotSpacing[a], std::uint32_t(-1),
-        [&](auto&& row) { cells.forEachRowAfter(a, row); },
+        [&](auto&& row) {
+            if (runs.ownRowEnd > a + 1) row(a + 1, runs.ownRowEnd);
+            for (int r = 0; r < runs.count; ++r) row(runs.runBegin[r], runs.runEnd[r]);
+        },
         [&](std::uint32_t s, float r2, float eps) {
-            const float e2 = eps * eps;
-            const float g = std::exp(-r2 / e2), d = e2 * e2 * eps;
-            f(s, V[s] * C * g / d, Va * C * g / d);
+            const float inv = 1.0f / eps, inv2 = inv * inv;
+            const float g = std::exp(-r2 * inv2) * (inv2 * inv2 * inv);
+            f(s, V[s] * C * g, Va * C * g);
         });
 }
 
