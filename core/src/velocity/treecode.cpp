@@ -344,45 +344,36 @@ enum FarField : int {
 // Near-field vorton data, likewise padded with zero-strength vortons.
 enum NearField : int { nPx, nPy, nPz, nAx, nAy, nAz, nIs2, nCoef, nNearCount };
 
-// Structure-of-arrays storage for `Fields` fields of one kind of list entry: field f of entry
-// j at data[f * stride + j], one buffer, so appending an entry is Fields plain stores (the
-// walk appends a few hundred entries per block; with one vector per field, the walk and its
-// appends were a quarter of the fill). The capacity stays a multiple of kLanes, so padding
-// never reallocates. The stride is the capacity plus one cache line, so that the fields, read
-// side by side by the lane loops, do not fall on the same cache sets (a power-of-two stride
-// made the whole fill twice as slow).
+// Storage for `Fields` fields of one kind of list entry, in blocks of kLanes entries: field f
+// of entry j at data[(j / kLanes * Fields + f) * kLanes + j % kLanes]. A lane loop over one
+// block then reads every field at a constant offset from one pointer. (With one array per
+// field, the far-field loop needed a pointer per field, 43, and reloaded them from the stack
+// on every pass.) Appending an entry is Fields plain stores into one block; padding fills the
+// last block.
 template <int Fields>
 struct FieldArrays {
     std::vector<float> data;
-    std::size_t size = 0, capacity = 0, stride = 0, padded = 0;  // entries: stored, room for, after pad()
+    std::size_t size = 0, padded = 0;  // entries: stored, and after pad()
 
     void clear() { size = padded = 0; }
-    const float* field(int f) const { return data.data() + std::size_t(f) * stride; }
+    std::size_t blocks() const { return padded / kLanes; }
+    // Block b: field f of its lane l at block(b)[f * kLanes + l].
+    const float* block(std::size_t b) const { return data.data() + b * (std::size_t{Fields} * kLanes); }
     void append(const float (&values)[Fields]) {
-        if (size == capacity) grow();
-        float* d = data.data() + size;
-        for (int f = 0; f < Fields; ++f) d[std::size_t(f) * stride] = values[f];
+        const std::size_t b = size / kLanes, l = size % kLanes;
+        if (l == 0 && data.size() < (b + 1) * std::size_t{Fields} * kLanes)
+            data.resize(std::max<std::size_t>(2 * data.size(), (b + 1) * std::size_t{Fields} * kLanes));
+        float* d = data.data() + b * (std::size_t{Fields} * kLanes) + l;
+        for (int f = 0; f < Fields; ++f) d[std::size_t(f) * kLanes] = values[f];
         ++size;
     }
     // Pads to a multiple of kLanes with pad[f] in field f.
     void pad(const float (&padValues)[Fields]) {
         padded = (size + kLanes - 1) / kLanes * kLanes;
-        for (int f = 0; f < Fields; ++f)
-            std::fill(data.begin() + std::ptrdiff_t(std::size_t(f) * stride + size),
-                      data.begin() + std::ptrdiff_t(std::size_t(f) * stride + padded), padValues[f]);
-    }
-
-private:
-    void grow() {
-        constexpr std::size_t kLine = 16;  // floats per 64-byte cache line
-        const std::size_t next = std::max<std::size_t>(2 * capacity, 8 * kLanes), nextStride = next + kLine;
-        std::vector<float> bigger(nextStride * std::size_t{Fields});
-        for (int f = 0; f < Fields; ++f)
-            std::copy_n(data.begin() + std::ptrdiff_t(std::size_t(f) * stride), size,
-                        bigger.begin() + std::ptrdiff_t(std::size_t(f) * nextStride));
-        data.swap(bigger);
-        capacity = next;
-        stride = nextStride;
+        for (std::size_t j = size; j < padded; ++j) {
+            float* d = data.data() + j / kLanes * (std::size_t{Fields} * kLanes) + j % kLanes;
+            for (int f = 0; f < Fields; ++f) d[std::size_t(f) * kLanes] = padValues[f];
+        }
     }
 };
 
@@ -541,30 +532,31 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         uy[l] = uyOut[l];
         uz[l] = uzOut[l];
     }
-    {
-        const float* cx = list.far.field(fCx);
-        const float* cy = list.far.field(fCy);
-        const float* cz = list.far.field(fCz);
-        const float* Ax = list.far.field(fAx);
-        const float* Ay = list.far.field(fAy);
-        const float* Az = list.far.field(fAz);
-        const float* is2 = list.far.field(fIs2);
-        const float* c1 = list.far.field(fCoef);
-        const float* c2 = list.far.field(fCoef2);
-        const float* c3 = list.far.field(fCoef3);
+    for (std::size_t b = 0; b < list.far.blocks(); ++b) {
+        const float* E = list.far.block(b);
+        const float* cx = E + fCx * kLanes;
+        const float* cy = E + fCy * kLanes;
+        const float* cz = E + fCz * kLanes;
+        const float* Ax = E + fAx * kLanes;
+        const float* Ay = E + fAy * kLanes;
+        const float* Az = E + fAz * kLanes;
+        const float* is2 = E + fIs2 * kLanes;
+        const float* c1 = E + fCoef * kLanes;
+        const float* c2 = E + fCoef2 * kLanes;
+        const float* c3 = E + fCoef3 * kLanes;
         const float* M[9];
-        for (int j = 0; j < 9; ++j) M[j] = list.far.field(fM0 + j);
-        const float* Vx = list.far.field(fV0);
-        const float* Vy = list.far.field(fV0 + 1);
-        const float* Vz = list.far.field(fV0 + 2);
+        for (int j = 0; j < 9; ++j) M[j] = E + (fM0 + j) * kLanes;
+        const float* Vx = E + fV0 * kLanes;
+        const float* Vy = E + (fV0 + 1) * kLanes;
+        const float* Vz = E + (fV0 + 2) * kLanes;
         const float* Q[18];
-        for (int j = 0; j < 18; ++j) Q[j] = list.far.field(fQ0 + j);
-        const float* Tx = list.far.field(fT0);
-        const float* Ty = list.far.field(fT0 + 1);
-        const float* Tz = list.far.field(fT0 + 2);
-        for (std::size_t base = 0; base < list.far.padded; base += kLanes) {
+        for (int j = 0; j < 18; ++j) Q[j] = E + (fQ0 + j) * kLanes;
+        const float* Tx = E + fT0 * kLanes;
+        const float* Ty = E + (fT0 + 1) * kLanes;
+        const float* Tz = E + (fT0 + 2) * kLanes;
+        {
             for (std::size_t l = 0; l < kLanes; ++l) {
-                const std::size_t j = base + l;
+                const std::size_t j = l;
                 const float rx = x.x - cx[j], ry = x.y - cy[j], rz = x.z - cz[j];
                 const float r2 = rx * rx + ry * ry + rz * rz;
                 float q0, q1, q2;
@@ -596,18 +588,19 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
             }
         }
     }
-    {
-        const float* px = list.near.field(nPx);
-        const float* py = list.near.field(nPy);
-        const float* pz = list.near.field(nPz);
-        const float* ax = list.near.field(nAx);
-        const float* ay = list.near.field(nAy);
-        const float* az = list.near.field(nAz);
-        const float* is2 = list.near.field(nIs2);
-        const float* cf = list.near.field(nCoef);
-        for (std::size_t base = 0; base < list.near.padded; base += kLanes) {
+    for (std::size_t b = 0; b < list.near.blocks(); ++b) {
+        const float* E = list.near.block(b);
+        const float* px = E + nPx * kLanes;
+        const float* py = E + nPy * kLanes;
+        const float* pz = E + nPz * kLanes;
+        const float* ax = E + nAx * kLanes;
+        const float* ay = E + nAy * kLanes;
+        const float* az = E + nAz * kLanes;
+        const float* is2 = E + nIs2 * kLanes;
+        const float* cf = E + nCoef * kLanes;
+        {
             for (std::size_t l = 0; l < kLanes; ++l) {
-                const std::size_t j = base + l;
+                const std::size_t j = l;
                 const float rx = x.x - px[j], ry = x.y - py[j], rz = x.z - pz[j];
                 const float r2 = rx * rx + ry * ry + rz * rz;
                 const float s = Kern::lanesQ(r2 * is2[j]) * cf[j];
