@@ -87,11 +87,11 @@ private Q_SLOTS:
         QCOMPARE(b.at(3, 4, 5), u[0]);
     }
 
-    // The grid fill samples far nodes that are at least 5 block half-widths a from a 4x4x4
-    // block at the block's 3x3x3 lattice and interpolates them (tensor quadratic), which by
-    // the bound in treecode.cpp errs by at most 4.4 (a/d)^3 <= 3.5% of those nodes' own
-    // contribution, itself a small part of the velocity there. That error does not shrink
-    // with theta, unlike the multipole truncation (theta^3), so it shows most at small theta.
+    // The grid fill samples far nodes that are at least a / (kBlockAngle theta) from a 4x4x4
+    // block of half-width a (5a at theta 0.5) at the block's 3x3x3 lattice and interpolates
+    // them (tensor quadratic), which by the bound in treecode.cpp errs by at most
+    // 4.4 (a/d)^3 <= 3.5% of those nodes' own contribution at theta 0.5, itself a small part of
+    // the velocity there, and shrinks as theta^3, as the multipole truncation does.
     // On a grid reaching well beyond the vortons (where most nodes are far and separated),
     // the fill must match direct summation as closely as the treecode's per-point sums
     // (velocityAt, no interpolation) do, to within 10% of their error, at theta 0.5 and 0.25.
