@@ -86,20 +86,40 @@ void markWantedPoints(State& s, const GridShape& shape) {
     }
     // Point i is a corner of cells i-1 and i; those lie within one cell of an occupied cell when
     // one of the cells i-2 .. i+1 is occupied. The test separates into one pass per axis.
+    // Each pass writes every output byte once: along x (inner 1) a point ORs its four cells
+    // directly, along y and z whole rows are ORed, split into runs of at most 4 KB so that the
+    // last pass (one outer index) also spreads over the threads.
     auto dilate = [](const std::vector<std::uint8_t>& in, int nIn, int nOut, std::size_t inner, std::size_t outer,
                      std::vector<std::uint8_t>& out) {
-        out.assign(inner * std::size_t(nOut) * outer, 0);
-        parallelFor(outer, [&](std::size_t b, std::size_t e) {
-            for (std::size_t o = b; o < e; ++o)
-                for (int p = 0; p < nOut; ++p)
-                    for (int c = std::max(p - 2, 0); c <= std::min(p + 1, nIn - 1); ++c) {
-                        const std::uint8_t* src = &in[(o * std::size_t(nIn) + std::size_t(c)) * inner];
-                        std::uint8_t* dst = &out[(o * std::size_t(nOut) + std::size_t(p)) * inner];
-                        for (std::size_t q = 0; q < inner; ++q) dst[q] |= src[q];
+        out.resize(inner * std::size_t(nOut) * outer);
+        constexpr std::size_t kRun = 4096;
+        const std::size_t runs = (inner + kRun - 1) / kRun;  // runs of the inner index per outer one
+        const std::size_t perTask = std::max<std::size_t>(std::min(inner, kRun) * std::size_t(nOut), 1);
+        parallelFor(outer * runs, [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) {
+                const std::size_t o = t / runs, q0 = t % runs * kRun, q1 = std::min(inner, q0 + kRun);
+                const std::uint8_t* src = &in[o * std::size_t(nIn) * inner];
+                std::uint8_t* dst = &out[o * std::size_t(nOut) * inner];
+                for (int p = 0; p < nOut; ++p) {
+                    const int c0 = std::max(p - 2, 0), c1 = std::min(p + 1, nIn - 1);  // c0 <= c1
+                    std::uint8_t* d = dst + std::size_t(p) * inner;
+                    if (inner == 1) {
+                        std::uint8_t any = 0;
+                        for (int c = c0; c <= c1; ++c) any |= src[c];
+                        *d = any;
+                        continue;
                     }
-        });
+                    std::copy(src + std::size_t(c0) * inner + q0, src + std::size_t(c0) * inner + q1, d + q0);
+                    for (int c = c0 + 1; c <= c1; ++c) {
+                        const std::uint8_t* row = src + std::size_t(c) * inner;
+                        for (std::size_t q = q0; q < q1; ++q) d[q] |= row[q];
+                    }
+                }
+            }
+        }, std::max<std::size_t>(1, 4096 / perTask));
     };
-    std::vector<std::uint8_t> ax, ay;
+    std::vector<std::uint8_t>& ax = s.dilateScratch[0];
+    std::vector<std::uint8_t>& ay = s.dilateScratch[1];
     dilate(occ, cx, shape.nx, 1, std::size_t(cy) * std::size_t(cz), ax);                      // nx * cy * cz
     dilate(ax, cy, shape.ny, std::size_t(shape.nx), std::size_t(cz), ay);                      // nx * ny * cz
     dilate(ay, cz, shape.nz, std::size_t(shape.nx) * std::size_t(shape.ny), 1, s.velocityComputed);  // points
