@@ -18,12 +18,13 @@ namespace pyro::sim {
 
 class CellList {
 public:
-    // Bins `points` into cubic cells of a little over cutoff/2 (so that points two cells apart
-    // along an axis can be within the cutoff and three cells apart cannot, rounding included). When the cells of the points' bounding box
-    // are few enough (a few per point), a dense table holds each cell's first slot; otherwise
-    // only occupied cells exist (slots sorted by cell key, found by binary search), so sparse,
-    // spread-out particles cost no more than dense ones. Non-finite points are binned in
-    // clamped cells; callers' distance tests reject them.
+    // Bins `points` into cubic cells of a little over cutoff/2, so that points whose cells are
+    // two apart along an axis may lie within the cutoff and three apart cannot, float rounding
+    // included. When the cells of the points' bounding box are few enough (a few per point), a
+    // dense table holds each cell's first slot; otherwise only occupied cells exist (slots
+    // sorted by cell key, found by binary search), so sparse, spread-out particles cost no more
+    // than dense ones. Non-finite points are binned in clamped cells; callers' distance tests
+    // reject them.
     void build(std::span<const Vec3> points, float cutoff);
 
     // Calls row(s0, s1) for every run of slots [s0, s1) that may hold points within `cutoff`

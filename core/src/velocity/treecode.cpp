@@ -554,38 +554,35 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         const float* Tx = E + fT0 * kLanes;
         const float* Ty = E + (fT0 + 1) * kLanes;
         const float* Tz = E + (fT0 + 2) * kLanes;
-        {
-            for (std::size_t l = 0; l < kLanes; ++l) {
-                const std::size_t j = l;
-                const float rx = x.x - cx[j], ry = x.y - cy[j], rz = x.z - cz[j];
-                const float r2 = rx * rx + ry * ry + rz * rz;
-                float q0, q1, q2;
-                Kern::lanesQd(r2 * is2[j], q0, q1, q2);
-                // Same expansion as addFarVelocity: F = K/(4 pi r^3), F' = dF/d(r^2).
-                const float f = q0 * c1[j];
-                const float f1 = q1 * c2[j];
-                const float f3 = 2.0f * q2 * c3[j];
-                const float wx = M[0][j] * rx + M[3][j] * ry + M[6][j] * rz;
-                const float wy = M[1][j] * rx + M[4][j] * ry + M[7][j] * rz;
-                const float wz = M[2][j] * rx + M[5][j] * ry + M[8][j] * rz;
-                float P[9];
-                for (int k = 0; k < 3; ++k) {
-                    P[0 + k] = Q[0 + k][j] * rx + Q[3 + k][j] * ry + Q[6 + k][j] * rz;
-                    P[3 + k] = Q[3 + k][j] * rx + Q[9 + k][j] * ry + Q[12 + k][j] * rz;
-                    P[6 + k] = Q[6 + k][j] * rx + Q[12 + k][j] * ry + Q[15 + k][j] * rz;
-                }
-                const float Sx = rx * P[0] + ry * P[3] + rz * P[6];
-                const float Sy = rx * P[1] + ry * P[4] + rz * P[7];
-                const float Sz = rx * P[2] + ry * P[5] + rz * P[8];
-                const float px = P[5] - P[7], py = P[6] - P[2], pz = P[1] - P[3];
-                const float g = 2.0f * f1;
-                ux[l] += f * (Ay[j] * rz - Az[j] * ry + Vx[j]) + g * (ry * wz - rz * wy) - g * px -
-                         f1 * (ry * Tz[j] - rz * Ty[j]) - f3 * (ry * Sz - rz * Sy);
-                uy[l] += f * (Az[j] * rx - Ax[j] * rz + Vy[j]) + g * (rz * wx - rx * wz) - g * py -
-                         f1 * (rz * Tx[j] - rx * Tz[j]) - f3 * (rz * Sx - rx * Sz);
-                uz[l] += f * (Ax[j] * ry - Ay[j] * rx + Vz[j]) + g * (rx * wy - ry * wx) - g * pz -
-                         f1 * (rx * Ty[j] - ry * Tx[j]) - f3 * (rx * Sy - ry * Sx);
+        for (std::size_t l = 0; l < kLanes; ++l) {
+            const float rx = x.x - cx[l], ry = x.y - cy[l], rz = x.z - cz[l];
+            const float r2 = rx * rx + ry * ry + rz * rz;
+            float q0, q1, q2;
+            Kern::lanesQd(r2 * is2[l], q0, q1, q2);
+            // Same expansion as addFarVelocity: F = K/(4 pi r^3), F' = dF/d(r^2).
+            const float f = q0 * c1[l];
+            const float f1 = q1 * c2[l];
+            const float f3 = 2.0f * q2 * c3[l];
+            const float wx = M[0][l] * rx + M[3][l] * ry + M[6][l] * rz;
+            const float wy = M[1][l] * rx + M[4][l] * ry + M[7][l] * rz;
+            const float wz = M[2][l] * rx + M[5][l] * ry + M[8][l] * rz;
+            float P[9];
+            for (int k = 0; k < 3; ++k) {
+                P[0 + k] = Q[0 + k][l] * rx + Q[3 + k][l] * ry + Q[6 + k][l] * rz;
+                P[3 + k] = Q[3 + k][l] * rx + Q[9 + k][l] * ry + Q[12 + k][l] * rz;
+                P[6 + k] = Q[6 + k][l] * rx + Q[12 + k][l] * ry + Q[15 + k][l] * rz;
             }
+            const float Sx = rx * P[0] + ry * P[3] + rz * P[6];
+            const float Sy = rx * P[1] + ry * P[4] + rz * P[7];
+            const float Sz = rx * P[2] + ry * P[5] + rz * P[8];
+            const float px = P[5] - P[7], py = P[6] - P[2], pz = P[1] - P[3];
+            const float g = 2.0f * f1;
+            ux[l] += f * (Ay[l] * rz - Az[l] * ry + Vx[l]) + g * (ry * wz - rz * wy) - g * px -
+                     f1 * (ry * Tz[l] - rz * Ty[l]) - f3 * (ry * Sz - rz * Sy);
+            uy[l] += f * (Az[l] * rx - Ax[l] * rz + Vy[l]) + g * (rz * wx - rx * wz) - g * py -
+                     f1 * (rz * Tx[l] - rx * Tz[l]) - f3 * (rz * Sx - rx * Sz);
+            uz[l] += f * (Ax[l] * ry - Ay[l] * rx + Vz[l]) + g * (rx * wy - ry * wx) - g * pz -
+                     f1 * (rx * Ty[l] - ry * Tx[l]) - f3 * (rx * Sy - ry * Sx);
         }
     }
     for (std::size_t b = 0; b < list.near.blocks(); ++b) {
@@ -598,16 +595,13 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         const float* az = E + nAz * kLanes;
         const float* is2 = E + nIs2 * kLanes;
         const float* cf = E + nCoef * kLanes;
-        {
-            for (std::size_t l = 0; l < kLanes; ++l) {
-                const std::size_t j = l;
-                const float rx = x.x - px[j], ry = x.y - py[j], rz = x.z - pz[j];
-                const float r2 = rx * rx + ry * ry + rz * rz;
-                const float s = Kern::lanesQ(r2 * is2[j]) * cf[j];
-                ux[l] += s * (ay[j] * rz - az[j] * ry);
-                uy[l] += s * (az[j] * rx - ax[j] * rz);
-                uz[l] += s * (ax[j] * ry - ay[j] * rx);
-            }
+        for (std::size_t l = 0; l < kLanes; ++l) {
+            const float rx = x.x - px[l], ry = x.y - py[l], rz = x.z - pz[l];
+            const float r2 = rx * rx + ry * ry + rz * rz;
+            const float s = Kern::lanesQ(r2 * is2[l]) * cf[l];
+            ux[l] += s * (ay[l] * rz - az[l] * ry);
+            uy[l] += s * (az[l] * rx - ax[l] * rz);
+            uz[l] += s * (ax[l] * ry - ay[l] * rx);
         }
     }
     for (std::size_t l = 0; l < kLanes; ++l) {
