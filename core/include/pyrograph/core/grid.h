@@ -145,14 +145,21 @@ struct GridCells {
     }
 
     // Trilinear interpolation of the point values d (any type with + - and * float).
+    // The corners are read through one pointer per x-pair (c, cy = c + sy, cz, cyz), so each
+    // pair's second corner is a constant displacement of the first: with six stride offsets
+    // (sy, sy + 1, sz, ...) the compiler ran out of registers in the tracer loops and reloaded
+    // them from the stack for every sample.
     template <class E>
     E interpolate(const E* d, Vec3 p) const {
         float tx, ty, tz;
         const E* c = d + locate(p, tx, ty, tz);
+        const E* cy = c + sy;
+        const E* cz = c + sz;
+        const E* cyz = cz + sy;
         const E c00 = c[0] + (c[1] - c[0]) * tx;
-        const E c10 = c[sy] + (c[sy + 1] - c[sy]) * tx;
-        const E c01 = c[sz] + (c[sz + 1] - c[sz]) * tx;
-        const E c11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * tx;
+        const E c10 = cy[0] + (cy[1] - cy[0]) * tx;
+        const E c01 = cz[0] + (cz[1] - cz[0]) * tx;
+        const E c11 = cyz[0] + (cyz[1] - cyz[0]) * tx;
         const E c0 = c00 + (c10 - c00) * ty;
         const E c1 = c01 + (c11 - c01) * ty;
         return c0 + (c1 - c0) * tz;
