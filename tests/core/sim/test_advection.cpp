@@ -186,7 +186,7 @@ private Q_SLOTS:
         const float r = 1.0f;                                       // equal substeps
         const float limit = kMaxExtrapolationCells * h / (dt * 0.5f * r);  // m/s
         Tracers& t = ab->mutableTracers();
-        const Vec3 x0 = t.position[0], x1 = t.position[1];
+        const Vec3 x1 = t.position[1];
         const Vec3 prev0 = t.velocity[0] + Vec3{5.0f * limit, 0.0f, 0.0f};
         const Vec3 prev1 = t.velocity[1] + Vec3{0.0f, 0.2f * limit, 0.0f};
         t.velocity = {prev0, prev1};
