@@ -2,6 +2,7 @@
 // the factory and the velocity gradient.
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 #include "pyrograph/core/errors.h"
@@ -24,13 +25,22 @@ std::vector<std::uint32_t> finiteVortons(const VortonSource& src) {
         throw Error("VortonSource: position, vorticity, radius and volume must have equal lengths (got " +
                     std::to_string(n) + ", " + std::to_string(src.vorticity.size()) + ", " +
                     std::to_string(src.radius.size()) + ", " + std::to_string(src.volume.size()) + ")");
-    std::vector<std::uint32_t> idx;
-    idx.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (isFinite(src.position[i]) && isFinite(src.vorticity[i]) && std::isfinite(src.radius[i]) &&
-            std::isfinite(src.volume[i]))
-            idx.push_back(std::uint32_t(i));
+    auto finite = [&](std::size_t i) {
+        return isFinite(src.position[i]) && isFinite(src.vorticity[i]) && std::isfinite(src.radius[i]) &&
+               std::isfinite(src.volume[i]);
+    };
+    // Usually every vorton is finite: counted first (no branch per vorton), then the indices
+    // are 0 .. n-1.
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < n; ++i) bad += !finite(i);
+    std::vector<std::uint32_t> idx(n - bad);
+    if (bad == 0) {
+        std::iota(idx.begin(), idx.end(), std::uint32_t{0});
+        return idx;
     }
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (finite(i)) idx[k++] = std::uint32_t(i);
     return idx;
 }
 
@@ -53,7 +63,7 @@ void PackedVortons::assign(const VortonSource& src, std::span<const std::uint32_
             invSigma2[i] = 1.0f / (sg * sg);
             coef[i] = kInv4Pi / (sg * sg * sg);
         }
-    });
+    }, 512);
 }
 
 Box PackedVortons::bounds() const {

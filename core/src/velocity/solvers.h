@@ -113,6 +113,22 @@ public:
     bool empty() const { return sorted_.size() == 0; }
 
 private:
+    // A node's sums while the tree is built (double): |alpha| weights w, w x and w sigma, the
+    // plain sums of x and alpha, the core radii's range, the tight box, the centre c and the
+    // moments about it (m: 9, q: 18, as in Node).
+    struct NodeSums {
+        double w = 0, wp[3] = {0, 0, 0}, ws = 0, g[3] = {0, 0, 0}, A[3] = {0, 0, 0};
+        double c[3] = {0, 0, 0};
+        double m[9] = {};
+        double q[18] = {};
+        std::uint32_t count = 0;
+        float sigmaMax = 0.0f, sigmaMin = 3.4e38f;
+        Box tight;
+        void setCentre();
+    };
+    static void sumLeaf(const PackedVortons& v, std::uint32_t b, std::uint32_t e, NodeSums& ns);
+    static void sumChildren(const std::vector<Node>& nodes, std::size_t id, std::vector<NodeSums>& sums);
+    static void finishNode(const NodeSums& ns, double r2max, KernelKind kernel, float theta, Node& nd);
     template <class Kern> Vec3 velocityT(const Kern& kern, Vec3 x) const;
     template <class Kern> Vec3 potentialT(const Kern& kern, Vec3 x) const;
 
@@ -120,6 +136,8 @@ private:
     float theta_ = 0.5f;
     PackedVortons sorted_;
     std::vector<Node> nodes_;
+    std::vector<NodeSums> sums_;  // build scratch, reused
+    std::vector<std::uint32_t> subtrees_, aboveSubtrees_;  // build scratch: the node sums' tasks
 };
 
 // Validates settings, throwing InvalidDescriptionError("velocity.<field>", ...) if bad.
