@@ -13,8 +13,13 @@ namespace {
 // running minima and maxima are lane-wise (SIMD, no shuffles) and are sorted into x, y, z at
 // the end. If the range holds a non-finite coordinate it is redone point by point, so that
 // such a point is left out whole.
+// The three vectors are read with unaligned vector loads straight from the points, and the six
+// running vectors are plain locals: a memcpy into an array compiled to 16-byte stores then a
+// 32-byte load of them (a stalled store-to-load forward every run), and an array of running
+// vectors stayed on the stack; the pass took 5 cycles per point.
 Box finiteBox(const Vec3* pts, std::size_t b, std::size_t e) {
     typedef float V8 __attribute__((vector_size(32)));
+    typedef float V8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));  // unaligned load
     static_assert(sizeof(Vec3) == 3 * sizeof(float));
     auto scalar = [&](Box box, std::size_t i0, std::size_t i1) {
         for (std::size_t i = i0; i < i1; ++i)
@@ -22,18 +27,23 @@ Box finiteBox(const Vec3* pts, std::size_t b, std::size_t e) {
         return box;
     };
     const V8 big = {1e30f, 1e30f, 1e30f, 1e30f, 1e30f, 1e30f, 1e30f, 1e30f};
-    V8 lo[3] = {big, big, big}, hi[3] = {-big, -big, -big};
+    V8 lo0 = big, lo1 = big, lo2 = big, hi0 = -big, hi1 = -big, hi2 = -big;
     V8 bad = {};  // stays 0 while every coordinate is finite (x - x is NaN for NaN and Inf)
     std::size_t i = b;
     for (; i + 8 <= e; i += 8) {
-        V8 v[3];
-        std::memcpy(&v, &pts[i], sizeof(v));
-        for (int c = 0; c < 3; ++c) {
-            bad += v[c] - v[c];
-            lo[c] = v[c] < lo[c] ? v[c] : lo[c];
-            hi[c] = v[c] > hi[c] ? v[c] : hi[c];
-        }
+        const float* f = &pts[i].x;
+        const V8 v0 = *reinterpret_cast<const V8u*>(f);
+        const V8 v1 = *reinterpret_cast<const V8u*>(f + 8);
+        const V8 v2 = *reinterpret_cast<const V8u*>(f + 16);
+        bad += (v0 - v0) + (v1 - v1) + (v2 - v2);
+        lo0 = v0 < lo0 ? v0 : lo0;
+        lo1 = v1 < lo1 ? v1 : lo1;
+        lo2 = v2 < lo2 ? v2 : lo2;
+        hi0 = v0 > hi0 ? v0 : hi0;
+        hi1 = v1 > hi1 ? v1 : hi1;
+        hi2 = v2 > hi2 ? v2 : hi2;
     }
+    const V8 lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2};
     for (int l = 0; l < 8; ++l)
         if (bad[l] != 0.0f) return scalar(Box{}, b, e);
     Box box;

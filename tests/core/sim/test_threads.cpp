@@ -1,7 +1,11 @@
-// The same description and seed give bitwise-identical particles on 1 and 2 threads.
+// The same description and seed give bitwise-identical particles on 1 and 2 threads, and the
+// parallel bounding box (finiteBounds) is exactly the plain scan's.
 #include <QtTest>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "pyrograph/core/parallel.h"
 #include "sim_test_util.h"
@@ -73,6 +77,40 @@ private Q_SLOTS:
             QVERIFY(std::memcmp(&b[0][0].velocity, &b[1][0].velocity, sizeof(Vec3)) == 0);
             QVERIFY(std::memcmp(&b[0][0].temperature, &b[1][0].temperature, sizeof(float)) == 0);
         }
+    }
+
+    // The parallel, 8-points-at-a-time bounding box is the box of exactly the finite points:
+    // a point with one NaN or infinite coordinate is left out whole, wherever it sits in a run of
+    // 8 (each of the 24 float positions of a run), in the ragged end, or in a chunk of its own.
+    void theBoundingBoxOfFinitePointsLeavesOutExactlyTheNonFiniteOnes() {
+        const std::size_t n = 2 * kDefaultGrain + 8 * 3 + 5;  // several chunks and a ragged tail
+        std::vector<Vec3> base(n);
+        for (std::size_t i = 0; i < n; ++i)
+            base[i] = {std::sin(0.37f * float(i)) * 3.0f, std::cos(0.11f * float(i)) * 2.0f - 1.0f, float(i % 97) * 0.01f};
+        auto plain = [](const std::vector<Vec3>& pts) {
+            Box b;
+            for (const Vec3& p : pts)
+                if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) b.include(p);
+            return b;
+        };
+        auto same = [](const Box& a, const Box& b) {
+            return std::memcmp(&a.min, &b.min, sizeof(Vec3)) == 0 && std::memcmp(&a.max, &b.max, sizeof(Vec3)) == 0;
+        };
+        QVERIFY(same(finiteBounds(base), plain(base)));
+        const float bad[3] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity()};
+        // The extreme point of the set is the one spoiled, so leaving it in would show.
+        for (std::size_t at : {std::size_t{0}, std::size_t{3}, std::size_t{7}, kDefaultGrain + 5, n - 1, n - 3})
+            for (int axis = 0; axis < 3; ++axis)
+                for (float v : bad) {
+                    std::vector<Vec3> pts = base;
+                    pts[at] = {40.0f, -40.0f, 40.0f};
+                    (axis == 0 ? pts[at].x : axis == 1 ? pts[at].y : pts[at].z) = v;
+                    const Box got = finiteBounds(pts), want = plain(pts);
+                    QVERIFY2(same(got, want), qPrintable(QString("non-finite coordinate %1 of point %2").arg(axis).arg(at)));
+                    QVERIFY(got.max.x < 40.0f && got.min.y > -40.0f);
+                }
+        QVERIFY(finiteBounds(std::vector<Vec3>(9, Vec3{NAN, 0.0f, 0.0f})).empty());
     }
 };
 
