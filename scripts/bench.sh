@@ -6,6 +6,7 @@
 #   scripts/bench.sh -o docs/performance.md
 #   FRAMES=30 scripts/bench.sh       # fewer timed steps (quicker, noisier)
 #   SEEDS=1 scripts/bench.sh         # skip the target rows' runs over seeds 2..SEEDS (default 5)
+#   TARGET_REPEATS=1 scripts/bench.sh  # one run per target row instead of the best of 3
 #
 # Needs: cmake, ninja, jq. Uses 2 threads unless THREADS is set.
 set -euo pipefail
@@ -14,6 +15,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${BUILD:-$ROOT/build-release}"
 FRAMES="${FRAMES:-100}"
 THREAD_REPEATS="${THREAD_REPEATS:-3}"
+TARGET_REPEATS="${TARGET_REPEATS:-3}"
 THREADS="${THREADS:-2}"
 OUT=""
 while [[ $# -gt 0 ]]; do
@@ -68,18 +70,28 @@ echo "| $(f2 "$BW_GBS") | 3 x $(jq '.bandwidth.array_mib' <<<"$BW") MiB | $(jq '
 echo
 
 # ---- targets ----
-echo "## Targets ($THREADS threads, steady state)"
+# Other guests on the host only ever slow a run down, so each target row is the best (fewest ms
+# per step) of TARGET_REPEATS runs, as the threads table below takes the best of its runs; the
+# other runs are listed. The table of seeds below uses each row's first run, so that its mean
+# stays a mean of single runs. Every table after it compares against the best run.
+echo "## Targets ($THREADS threads, steady state, best of $TARGET_REPEATS runs)"
 echo
-echo "| scene | vortons | tracers | ms per step | target ms | met | substeps | ms per substep | grid points computed |"
-echo "|---|---:|---:|---:|---:|---|---:|---:|---:|"
-declare -A RESULT
+echo "| scene | vortons | tracers | ms per step | target ms | met | substeps | ms per substep | grid points computed | all runs ms |"
+echo "|---|---:|---:|---:|---:|---|---:|---:|---:|---|"
+declare -A RESULT FIRST
 for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 12"; do
   read -r name v t target <<<"$row"
-  j=$(bench "$CAMPFIRE" "$v" "$t" "$THREADS" --bandwidth)
+  j="" all=""
+  for ((r = 1; r <= TARGET_REPEATS; ++r)); do
+    k=$(bench "$CAMPFIRE" "$v" "$t" "$THREADS" --bandwidth)
+    [[ -z "$j" ]] && FIRST[$name]="$k"
+    all="$all $(f2 "$(jq .ms_per_step <<<"$k")")"
+    if [[ -z "$j" ]] || [[ $(jq -n "$(jq .ms_per_step <<<"$k") < $(jq .ms_per_step <<<"$j")") == true ]]; then j="$k"; fi
+  done
   RESULT[$name]="$j"
   ms=$(jq '.ms_per_step' <<<"$j")
   met=$(awk -v a="$ms" -v b="$target" 'BEGIN{print (a<=b)?"yes":"no"}')
-  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") | $(f2 "$(jq '.ms_per_step / .substeps' <<<"$j")") | $(jq '.grid_points_computed|round' <<<"$j") of $(jq '.grid_points|round' <<<"$j") |"
+  echo "| $name | $(jq '.vortons|round' <<<"$j") | $(jq '.tracers|round' <<<"$j") | $(f2 "$ms") | $target | $met | $(f2 "$(jq '.substeps' <<<"$j")") | $(f2 "$(jq '.ms_per_step / .substeps' <<<"$j")") | $(jq '.grid_points_computed|round' <<<"$j") of $(jq '.grid_points|round' <<<"$j") |${all} |"
 done
 echo
 
@@ -89,13 +101,13 @@ echo
 # to SEEDS, and the table gives their mean beside the range.
 SEEDS="${SEEDS:-5}"
 if (( SEEDS > 1 )); then
-  echo "## Targets over $SEEDS seeds ($THREADS threads; seed 1 is the row above)"
+  echo "## Targets over $SEEDS seeds ($THREADS threads, one run each; seed 1 is the first run of the row above)"
   echo
   echo "| scene | target ms | mean ms per step | range | mean substeps | range | mean ms per substep | met on average |"
   echo "|---|---:|---:|---|---:|---|---:|---|"
   for row in "small 1000 50000 1.5" "large 2000 100000 4.5" "campfire 4096 262144 12"; do
     read -r name v t target <<<"$row"
-    runs="${RESULT[$name]}"
+    runs="${FIRST[$name]}"
     for ((seed = 2; seed <= SEEDS; ++seed)); do
       seeded="$(mktemp --suffix=.json)"
       jq "(.nodes[] | select(.type == \"solver\") | .params.seed) = $seed" "$CAMPFIRE" > "$seeded"
