@@ -1,12 +1,14 @@
 // Kernel laws: far field equals the singular Biot-Savart law; a thin ring moves at Kelvin's
-// speed with the kernel's own constant C.
+// speed with the kernel's own constant C; the treecode's nodes hold their vortons' moments.
 #include <QtTest/QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "pyrograph/core/velocity.h"
 #include "velocity/kernels.h"  // internal: the lane (SIMD-friendly) kernel forms
+#include "velocity/solvers.h"  // internal: the treecode's nodes
 #include "vorton_sets.h"
 
 using namespace pyro;
@@ -175,6 +177,67 @@ private Q_SLOTS:
             // A ring neither grows nor shrinks by its self-induced velocity.
             QVERIFY(std::abs(ur) <= 0.02 * kelvin);
         }
+    }
+
+    // Every node of the treecode holds the moments of exactly its own vortons about its own
+    // centre (the |alpha|-weighted centroid, or the plain centroid where every strength is zero):
+    // A = sum alpha, M_jk = sum d_j alpha_k, Q_jlk = sum d_j d_l alpha_k, d = x - c, summed here
+    // directly in double. The tree builds internal nodes from their children's moments, so this
+    // checks the shift of the moments to the parent's centre. Tolerance: float rounding of the
+    // stored values, 1e-6 of each moment's scale (sum |d| |alpha|, sum |d|^2 |alpha|).
+    void everyTreeNodeHoldsTheDirectMomentsOfItsVortons() {
+        pyrotest::VortonSet set = pyrotest::smoothBlob(3000, 21);
+        for (std::size_t i = 0; i < 40; ++i) set.vorticity[i * 7] = Vec3{};  // some leaves' strengths vanish
+        for (std::size_t i = 2000; i < 2040; ++i) set.vorticity[i] = Vec3{};
+        velocity_detail::Treecode tree;
+        tree.build(set.source(), KernelKind::Gaussian, 0.5f);
+        const velocity_detail::PackedVortons& v = tree.vortons();
+        QVERIFY(tree.nodes().size() > 100);
+        std::size_t internal = 0;
+        for (const velocity_detail::Treecode::Node& nd : tree.nodes()) {
+            internal += nd.leaf == 0;
+            double w = 0, wc[3] = {0, 0, 0}, g[3] = {0, 0, 0}, A[3] = {0, 0, 0};
+            for (std::uint32_t i = nd.begin; i < nd.end; ++i) {
+                const double p[3] = {v.px[i], v.py[i], v.pz[i]}, a[3] = {v.ax[i], v.ay[i], v.az[i]};
+                const double m = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+                w += m;
+                for (int j = 0; j < 3; ++j) {
+                    wc[j] += m * p[j];
+                    g[j] += p[j];
+                    A[j] += a[j];
+                }
+            }
+            double c[3];
+            for (int j = 0; j < 3; ++j) c[j] = w > 0 ? wc[j] / w : g[j] / double(nd.end - nd.begin);
+            double M[9] = {}, Q[18] = {}, scaleM = 0, scaleQ = 0, scaleA = 0, extent = 0;
+            static constexpr int kPair[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+            for (std::uint32_t i = nd.begin; i < nd.end; ++i) {
+                const double d[3] = {v.px[i] - c[0], v.py[i] - c[1], v.pz[i] - c[2]};
+                const double a[3] = {v.ax[i], v.ay[i], v.az[i]};
+                const double dn = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                const double an = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+                scaleA += an;
+                scaleM += dn * an;
+                scaleQ += dn * dn * an;
+                extent = std::max(extent, dn);
+                for (int j = 0; j < 3; ++j)
+                    for (int k = 0; k < 3; ++k) M[3 * j + k] += d[j] * a[k];
+                for (int q = 0; q < 6; ++q)
+                    for (int k = 0; k < 3; ++k) Q[3 * q + k] += d[kPair[q][0]] * d[kPair[q][1]] * a[k];
+            }
+            const float cn[3] = {nd.cx, nd.cy, nd.cz}, An[3] = {nd.ax, nd.ay, nd.az};
+            for (int j = 0; j < 3; ++j) {
+                QVERIFY2(std::abs(cn[j] - c[j]) <= 1e-6 * (std::abs(c[j]) + extent) + 1e-12, "centre");
+                QVERIFY2(std::abs(An[j] - A[j]) <= 1e-6 * scaleA + 1e-30, "total strength");
+            }
+            for (int j = 0; j < 9; ++j)
+                QVERIFY2(std::abs(nd.m[j] - M[j]) <= 1e-6 * scaleM + 1e-30,
+                         qPrintable(QString("node %1..%2: M[%3] %4, direct %5").arg(nd.begin).arg(nd.end).arg(j).arg(nd.m[j]).arg(M[j])));
+            for (int j = 0; j < 18; ++j)
+                QVERIFY2(std::abs(nd.q[j] - Q[j]) <= 1e-6 * scaleQ + 1e-30,
+                         qPrintable(QString("node %1..%2: Q[%3] %4, direct %5").arg(nd.begin).arg(nd.end).arg(j).arg(nd.q[j]).arg(Q[j])));
+        }
+        QVERIFY(internal > 20);
     }
 };
 
