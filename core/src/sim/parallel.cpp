@@ -1,7 +1,5 @@
 #include "pyrograph/core/parallel.h"
 
-#include <cstring>
-
 #include <tbb/global_control.h>
 
 namespace pyro {

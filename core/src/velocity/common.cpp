@@ -29,8 +29,8 @@ std::vector<std::uint32_t> finiteVortons(const VortonSource& src) {
         return isFinite(src.position[i]) && isFinite(src.vorticity[i]) && std::isfinite(src.radius[i]) &&
                std::isfinite(src.volume[i]);
     };
-    // Usually every vorton is finite: counted first (no branch per vorton), then the indices
-    // are 0 .. n-1.
+    // Usually every vorton is finite: they are counted first, and then the indices are 0 .. n-1,
+    // with no push per vorton.
     std::size_t bad = 0;
     for (std::size_t i = 0; i < n; ++i) bad += !finite(i);
     std::vector<std::uint32_t> idx(n - bad);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -122,7 +123,7 @@ private:
         double m[9] = {};
         double q[18] = {};
         std::uint32_t count = 0;
-        float sigmaMax = 0.0f, sigmaMin = 3.4e38f;
+        float sigmaMax = 0.0f, sigmaMin = std::numeric_limits<float>::max();
         Box tight;
         void setCentre();
     };
