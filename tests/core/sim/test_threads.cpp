@@ -80,8 +80,9 @@ private Q_SLOTS:
     }
 
     // The parallel, 8-points-at-a-time bounding box is the box of exactly the finite points:
-    // a point with one NaN or infinite coordinate is left out whole, wherever it sits in a run of
-    // 8 (each of the 24 float positions of a run), in the ragged end, or in a chunk of its own.
+    // a point with one NaN or infinite coordinate is left out whole, whichever of its three
+    // coordinates it is, at the start, middle or end of a run of 8, in the second chunk, and in
+    // the ragged tail.
     void theBoundingBoxOfFinitePointsLeavesOutExactlyTheNonFiniteOnes() {
         const std::size_t n = 2 * kDefaultGrain + 8 * 3 + 5;  // several chunks and a ragged tail
         std::vector<Vec3> base(n);
