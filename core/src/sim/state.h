@@ -5,6 +5,8 @@
 // and hence the floating-point result, does not depend on the thread count.
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -129,14 +131,31 @@ struct State {
     // a's cell (CellList::forEachCellAfter). Needs current cells.
     template <class F>
     void forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& runs, F&& f) const;
-    // The shared loop of the two above: calls kept(slot, r^2, eps_pq) for every slot that
-    // walk(row) offers (runs of slots, as CellList::forEachRow gives them) within the PSE cutoff
-    // of a vorton at x with spacing h, except the vorton `self`.
+    // The shared loop of the two above: calls kept(slot, g) for every slot that walk(row) offers
+    // (runs of slots, as CellList::forEachRow gives them) within the PSE cutoff of a vorton at x
+    // with spacing h, except the vorton `self`, with g = exp(-r^2/eps^2) / eps^5 (pseExp) for
+    // the pair's eps = eps_pq.
     template <class Walk, class F>
     void forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const;
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
+
+// exp(x) for the PSE kernel's argument x = -r^2/eps^2, which the cutoff keeps in
+// [-kPseCutoff^2, 0] (valid for x in [-87, 88]; no clamp, so that a loop over many arguments
+// has no branch and becomes SIMD code, where std::exp is a call per value). x = n ln2 + r with
+// |r| <= ln2/2, then e^r by its Taylor polynomial of degree 7 (remainder below |r|^8/8! = 5e-9,
+// a tenth of float's half ulp) and 2^n from the exponent bits. Within 1.5 ulp of exp over the
+// kernel's range (the bound and its check: test_pse).
+inline float pseExp(float x) {
+    const float t = x * 1.44269504088896341f;         // x / ln2
+    const float n = (t + 12582912.0f) - 12582912.0f;  // rounded to the nearest integer (1.5 * 2^23)
+    // ln2 in two parts, the first with 11 significant bits, so n * 0.693145751953125 is exact.
+    const float r = (x - n * 0.693145751953125f) - n * 1.42860682030941723e-6f;
+    const float e =
+        1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6.0f + r * (1.0f / 24.0f + r * (1.0f / 120.0f + r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
+    return e * std::bit_cast<float>((std::int32_t(n) + 127) << 23);
+}
 
 template <class Walk, class F>
 void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const {
@@ -146,16 +165,25 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
     const float* Y = cells.y();
     const float* Z = cells.z();
     const float* H = slotSpacing.data();
-    // Two passes per run of candidates: the distance test keeps the slots inside the cutoff
-    // without a branch (about half the candidates pass, in no predictable pattern, so a branch
-    // per candidate mispredicted often), then the kept ones are handed on.
+    // The distance test keeps the slots inside the cutoff without a branch (about half the
+    // candidates pass, in no predictable pattern, so a branch per candidate mispredicted often).
+    // The kept ones are gathered over the runs (a run holds only a few slots), their kernel
+    // values computed together in one SIMD loop, then handed on in slot order.
+    constexpr std::size_t kRun = 32, kBatch = 64;
+    std::uint32_t keptSlot[kBatch + kRun];
+    float keptR2[kBatch + kRun], keptEps[kBatch + kRun], keptG[kBatch + kRun];
+    std::size_t k = 0;
+    auto flush = [&] {
+        for (std::size_t i = 0; i < k; ++i) {
+            const float inv = 1.0f / keptEps[i], inv2 = inv * inv;
+            keptG[i] = pseExp(-keptR2[i] * inv2) * (inv2 * inv2 * inv);
+        }
+        for (std::size_t i = 0; i < k; ++i) kept(keptSlot[i], keptG[i]);
+        k = 0;
+    };
     walk([&](std::size_t s0, std::size_t s1) {
-        constexpr std::size_t kRun = 32;
-        std::uint32_t keptSlot[kRun];
-        float keptR2[kRun], keptEps[kRun];
         for (std::size_t b = s0; b < s1; b += kRun) {
             const std::size_t e = std::min(s1, b + kRun);
-            std::size_t k = 0;
             for (std::size_t s = b; s < e; ++s) {
                 const float dx = X[s] - x.x, dy = Y[s] - x.y, dz = Z[s] - x.z;
                 const float r2 = dx * dx + dy * dy + dz * dz;
@@ -166,9 +194,10 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
                 // Also rejects non-finite neighbours (r2 NaN).
                 k += std::size_t((r2 < cut2 * (eps * eps)) & (order[s] != self));
             }
-            for (std::size_t i = 0; i < k; ++i) kept(keptSlot[i], keptR2[i], keptEps[i]);
+            if (k >= kBatch) flush();
         }
     });
+    flush();
 }
 
 template <class F>
@@ -179,10 +208,7 @@ void State::forEachPseNeighbour(std::size_t p, F&& f) const {
     const float* V = slotVolume.data();
     forEachPseCandidate(
         xp, spacing[p], std::uint32_t(p), [&](auto&& row) { cells.forEachRow(xp, row); },
-        [&](std::uint32_t s, float r2, float eps) {
-            const float inv = 1.0f / eps, inv2 = inv * inv;
-            f(order[s], V[s] * C * (std::exp(-r2 * inv2) * (inv2 * inv2 * inv)));
-        });
+        [&](std::uint32_t s, float g) { f(order[s], V[s] * C * g); });
 }
 
 template <class F>
@@ -199,11 +225,7 @@ void State::forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& ru
             if (runs.ownRowEnd > a + 1) row(a + 1, runs.ownRowEnd);
             for (int r = 0; r < runs.count; ++r) row(runs.runBegin[r], runs.runEnd[r]);
         },
-        [&](std::uint32_t s, float r2, float eps) {
-            const float inv = 1.0f / eps, inv2 = inv * inv;
-            const float g = std::exp(-r2 * inv2) * (inv2 * inv2 * inv);
-            f(s, V[s] * C * g, Va * C * g);
-        });
+        [&](std::uint32_t s, float g) { f(s, V[s] * C * g, Va * C * g); });
 }
 
 // Build the velocity settings a description asks for.

@@ -101,6 +101,38 @@ private Q_SLOTS:
         }
     }
 
+    void theKernelsExponentialIsWithinOneAndAHalfUlpOfExpOverTheCutoff() {
+        // The neighbour rows evaluate exp(-r^2/eps^2) with pseExp (a loop of them becomes SIMD
+        // code). Error bound, in ulps u of the result: pseExp(x) = 2^n (1 + r q(r)), and scaling by
+        // 2^n is exact. For 1 + r q in [0.71, 1) (u = 2^-24) the last addition rounds by u/2, the
+        // product r q (|r q| < 0.5) by at most u/4, the reduced argument r (|r| < 0.35) by u/4,
+        // the inner Horner steps, each scaled by |r|, by about u/8 more, and the truncated series
+        // (|r|^8/8! < 5e-9) by 0.08 u: 1.2 u in all (less above 1, where u is twice as coarse
+        // relative to those roundings). So 1.5 ulp of e^x over the kernel's range [-kPseCutoff^2, 0].
+        const float lo = -sim::kPseCutoff * sim::kPseCutoff;
+        double worst = 0.0;
+        float worstAt = 0.0f;
+        auto check = [&](float x) {
+            const double exact = std::exp(double(x));
+            const float nearest = float(exact);
+            const double ulp = double(std::nextafter(nearest, 2.0f)) - double(nearest);
+            const double err = std::fabs(double(sim::pseExp(x)) - exact) / ulp;
+            if (err > worst) {
+                worst = err;
+                worstAt = x;
+            }
+        };
+        const int samples = 2000000;
+        for (int i = 0; i <= samples; ++i) check(lo * float(i) / float(samples));
+        // Around each switch of the range reduction's integer, x = (k + 1/2) ln 2.
+        for (int k = 0; k < 13; ++k)
+            for (float x = -float((k + 0.5) * 0.69314718055994531), d = 0; d < 64; ++d, x = std::nextafter(x, 0.0f))
+                if (x >= lo) check(x);
+        qInfo("largest error %.3f ulp, at x = %.7g", worst, double(worstAt));
+        QVERIFY2(worst <= 1.5, "pseExp is more than 1.5 ulp from exp");
+        QCOMPARE(sim::pseExp(0.0f), 1.0f);
+    }
+
     void heatDiffusionConservesTotalHeat() {
         const float h = 0.05f, s0 = 2 * h;
         const Run r = diffuseHotSpot(h, s0, 0.01f, 5.0f * s0);
