@@ -6,13 +6,13 @@
 #pragma once
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "common/lanes_exp.h"
 #include "pyrograph/core/simulation.h"
 #include "pyrograph/core/velocity.h"
 #include "sim/neighbors.h"
@@ -133,29 +133,13 @@ struct State {
     void forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& runs, F&& f) const;
     // The shared loop of the two above: calls kept(slot, g) for every slot that walk(row) offers
     // (runs of slots, as CellList::forEachRow gives them) within the PSE cutoff of a vorton at x
-    // with spacing h, except the vorton `self`, with g = exp(-r^2/eps^2) / eps^5 (pseExp) for
+    // with spacing h, except the vorton `self`, with g = exp(-r^2/eps^2) / eps^5 (lanesExpNeg) for
     // the pair's eps = eps_pq.
     template <class Walk, class F>
     void forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const;
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
-
-// exp(x) for the PSE kernel's argument x = -r^2/eps^2, which the cutoff keeps in
-// [-kPseCutoff^2, 0] (valid for x in [-87, 88]; no clamp, so that a loop over many arguments
-// has no branch and becomes SIMD code, where std::exp is a call per value). x = n ln2 + r with
-// |r| <= ln2/2, then e^r by its Taylor polynomial of degree 7 (remainder below |r|^8/8! = 5e-9,
-// a tenth of float's half ulp) and 2^n from the exponent bits. Within 1.5 ulp of exp over the
-// kernel's range (the bound and its check: test_pse).
-inline float pseExp(float x) {
-    const float t = x * 1.44269504088896341f;         // x / ln2
-    const float n = (t + 12582912.0f) - 12582912.0f;  // rounded to the nearest integer (1.5 * 2^23)
-    // ln2 in two parts, the first with 11 significant bits, so n * 0.693145751953125 is exact.
-    const float r = (x - n * 0.693145751953125f) - n * 1.42860682030941723e-6f;
-    const float e =
-        1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6.0f + r * (1.0f / 24.0f + r * (1.0f / 120.0f + r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
-    return e * std::bit_cast<float>((std::int32_t(n) + 127) << 23);
-}
 
 template <class Walk, class F>
 void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const {
@@ -176,7 +160,7 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
     auto flush = [&] {
         for (std::size_t i = 0; i < k; ++i) {
             const float inv = 1.0f / keptEps[i], inv2 = inv * inv;
-            keptG[i] = pseExp(-keptR2[i] * inv2) * (inv2 * inv2 * inv);
+            keptG[i] = lanesExpNeg(-keptR2[i] * inv2) * (inv2 * inv2 * inv);
         }
         for (std::size_t i = 0; i < k; ++i) kept(keptSlot[i], keptG[i]);
         k = 0;

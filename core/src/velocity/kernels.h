@@ -14,6 +14,7 @@
 #include <limits>
 #include <utility>
 
+#include "common/lanes_exp.h"
 #include "pyrograph/core/description.h"
 
 namespace pyro::velocity_detail {
@@ -50,28 +51,6 @@ const GaussianTable& gaussianTable();
 // ---- Branch-free forms for target-blocked loops (evaluated lane by lane; GCC vectorises them).
 // They avoid tables and data-dependent branches: every select is a plain conditional
 // expression on values computed for both sides.
-
-// e^x for x <= 0 (relative error < 2e-7; returns 0 below -87): Cody-Waite reduction
-// x = n ln2 + r, |r| <= ln2/2, degree-7 Taylor polynomial for e^r, 2^n by exponent bits.
-[[gnu::always_inline]] inline float lanesExpNeg(float x0) {
-    // Clamp to -87 on the bit pattern: for x <= 0 a more negative float has a larger signed
-    // integer pattern, so min() of the patterns is max() of the values. (A float compare here
-    // stops GCC from vectorising the loops that call this.)
-    const float x = std::bit_cast<float>(std::min(std::bit_cast<int>(x0), std::bit_cast<int>(-87.0f)));
-    constexpr float kMagic = 12582912.0f;  // 1.5 * 2^23: adding it rounds to an integer
-    const float n = (x * 1.44269504088896341f + kMagic) - kMagic;
-    const float r = (x - n * 0.693145751953125f) - n * 1.42860682030941723e-6f;
-    float p = 1.0f / 5040.0f;
-    p = p * r + 1.0f / 720.0f;
-    p = p * r + 1.0f / 120.0f;
-    p = p * r + 1.0f / 24.0f;
-    p = p * r + 1.0f / 6.0f;
-    p = p * r + 0.5f;
-    p = p * r + 1.0f;
-    p = p * r + 1.0f;
-    const int e = (int(n) + 127) << 23;
-    return p * std::bit_cast<float>(e);
-}
 
 // Gaussian q(y), dq/dy, d2q/dy2 (y = rho^2) without the table:
 //  y < 2: Taylor series q = sqrt(2/pi) sum_n (-1)^n y^n / (2^n n! (2n+3)) (14 terms, error < 1e-9);

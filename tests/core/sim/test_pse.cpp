@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "common/lanes_exp.h"
 #include "sim/neighbors.h"  // core-internal: the neighbour search PSE and SPH sums stand on
 #include "sim/state.h"      // core-internal: the stored PSE rows
 #include "sim_test_util.h"
@@ -102,8 +103,8 @@ private Q_SLOTS:
     }
 
     void theKernelsExponentialIsWithinOneAndAHalfUlpOfExpOverTheCutoff() {
-        // The neighbour rows evaluate exp(-r^2/eps^2) with pseExp (a loop of them becomes SIMD
-        // code). Error bound, in ulps u of the result: pseExp(x) = 2^n (1 + r q(r)), and scaling by
+        // The neighbour rows evaluate exp(-r^2/eps^2) with lanesExpNeg (a loop of them becomes
+        // SIMD code). Error bound, in ulps u of the result: e^x = 2^n (1 + r q(r)), and scaling by
         // 2^n is exact. For 1 + r q in [0.71, 1) (u = 2^-24) the last addition rounds by u/2, the
         // product r q (|r q| < 0.5) by at most u/4, the reduced argument r (|r| < 0.35) by u/4,
         // the inner Horner steps, each scaled by |r|, by about u/8 more, and the truncated series
@@ -116,7 +117,7 @@ private Q_SLOTS:
             const double exact = std::exp(double(x));
             const float nearest = float(exact);
             const double ulp = double(std::nextafter(nearest, 2.0f)) - double(nearest);
-            const double err = std::fabs(double(sim::pseExp(x)) - exact) / ulp;
+            const double err = std::fabs(double(lanesExpNeg(x)) - exact) / ulp;
             if (err > worst) {
                 worst = err;
                 worstAt = x;
@@ -129,8 +130,10 @@ private Q_SLOTS:
             for (float x = -float((k + 0.5) * 0.69314718055994531), d = 0; d < 64; ++d, x = std::nextafter(x, 0.0f))
                 if (x >= lo) check(x);
         qInfo("largest error %.3f ulp, at x = %.7g", worst, double(worstAt));
-        QVERIFY2(worst <= 1.5, "pseExp is more than 1.5 ulp from exp");
-        QCOMPARE(sim::pseExp(0.0f), 1.0f);
+        QVERIFY2(worst <= 1.5, "lanesExpNeg is more than 1.5 ulp from exp");
+        QCOMPARE(lanesExpNeg(0.0f), 1.0f);
+        QCOMPARE(lanesExpNeg(-0.0f), 1.0f);
+        QVERIFY(lanesExpNeg(-200.0f) >= 0.0f && lanesExpNeg(-200.0f) < 1e-37f);  // clamped, not wrapped
     }
 
     void heatDiffusionConservesTotalHeat() {
