@@ -109,6 +109,27 @@ inline float lanesMaxNonNeg(float a, float b) {
     q2 = pick(s2, l2);
 }
 
+// Gaussian q(y) alone, for the near vortons' lanes (which need no derivatives): below y = 25
+// (rho = 5) a polynomial of degree 15 in u = y / 12.5 - 1, a Chebyshev fit of the exact q
+// (mpmath, 50 digits: error below 7.6e-8 relative); from y = 25 on the singular law, which
+// differs from the Gaussian kernel there by 1 - K(5) = 1.54e-5 and less beyond, the switch
+// GaussianKernel::singularBeyond already makes for far nodes. 16 multiply-adds, a square root
+// and a division, where lanesGaussianQd evaluates a 14-term series, an exponential and the
+// erfc form with two divisions for every lane.
+[[gnu::always_inline]] inline float lanesGaussianQ(float y) {
+    static constexpr float c[16] = {
+        -7.693129940e-05f, 2.141114258e-04f, -2.585698772e-04f, 5.648366429e-04f, -1.615400502e-03f, 3.318381282e-03f,
+        -5.948661606e-03f, 1.027122893e-02f, -1.643180702e-02f, 2.384893136e-02f, -3.141414825e-02f, 3.745938169e-02f,
+        -4.026296354e-02f, 3.880884060e-02f, -3.297233950e-02f, 2.249498556e-02f};
+    const float u = lanesMinNonNeg(y, 25.0f) * (2.0f / 25.0f) - 1.0f;  // in [-1, 1]
+    float p = c[0];
+    for (int k = 1; k < 16; ++k) p = p * u + c[k];
+    const float yl = lanesMaxNonNeg(y, 25.0f);
+    const float singular = 1.0f / (yl * std::sqrt(yl));
+    const int m = -int(std::bit_cast<int>(y) < std::bit_cast<int>(25.0f));  // all ones where y < 25
+    return std::bit_cast<float>((std::bit_cast<int>(p) & m) | (std::bit_cast<int>(singular) & ~m));
+}
+
 struct GaussianKernel {
     static constexpr KernelKind kind = KernelKind::Gaussian;
     // Beyond this y = rho^2 the blocked grid fill uses the singular law (cheaper lanes). At
@@ -172,11 +193,7 @@ struct GaussianKernel {
     }
     // Branch-free q and its derivatives for lane loops (see lanesGaussianQd).
     [[gnu::always_inline]] static void lanesQd(float y, float& q0, float& q1, float& q2) { lanesGaussianQd(y, q0, q1, q2); }
-    [[gnu::always_inline]] static float lanesQ(float y) {
-        float q0, q1, q2;
-        lanesGaussianQd(y, q0, q1, q2);
-        return q0;
-    }
+    [[gnu::always_inline]] static float lanesQ(float y) { return lanesGaussianQ(y); }
     // g(rho) = erf(rho / sqrt2) / rho.
     float g(float y) const {
         constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)

@@ -75,6 +75,30 @@ private Q_SLOTS:
         QVERIFY2(worst2 < 1e-4, qPrintable(QString("d2q relative error %1").arg(worst2)));
     }
 
+    // The near vortons' lane q (lanesGaussianQ): a degree-15 polynomial below rho^2 = 25, whose
+    // Chebyshev fit is within 7.6e-8 relative and whose float Horner evaluation (|u| <= 1, sum of
+    // |coefficients| 0.27, 15 steps of 6e-8) adds at most 2.4e-7 absolute, i.e. 3e-5 relative
+    // where q is smallest (0.008); from rho^2 = 25 on the singular law, 1 - K(rho) <= 1.55e-5
+    // relative off (K(5)). So q holds to 5e-5 relative everywhere, against the treecode's own
+    // error of about 1e-3.
+    void theNearLanesGaussianMatchesTheClosedForm() {
+        const double c = std::sqrt(2.0 / M_PI);
+        double worst = 0, worstAt = 0;
+        for (double y = 1e-4; y < 400.0; y *= 1.002) {
+            const double rho = std::sqrt(y);
+            const double q = (std::erf(rho / std::sqrt(2.0)) - c * rho * std::exp(-0.5 * y)) / (y * rho);
+            const double err = std::abs(pyro::velocity_detail::lanesGaussianQ(float(y)) - q) / q;
+            if (err > worst) {
+                worst = err;
+                worstAt = y;
+            }
+        }
+        const double q0 = c / 3.0;  // q(0), the series' first term
+        worst = std::max(worst, std::abs(pyro::velocity_detail::lanesGaussianQ(0.0f) - q0) / q0);
+        qInfo("largest relative error %.3g at rho^2 = %.4g", worst, worstAt);
+        QVERIFY2(worst < 5e-5, qPrintable(QString("q relative error %1").arg(worst)));
+    }
+
     void theKernelFarFieldEqualsTheSingularBiotSavartLaw() {
         const float sigma = 0.05f;
         const Vec3 alpha{0.3f, -1.2f, 0.7f};
