@@ -81,6 +81,11 @@ inline float lanesMinNonNeg(float a, float b) {
 inline float lanesMaxNonNeg(float a, float b) {
     return std::bit_cast<float>(std::max(std::bit_cast<int>(a), std::bit_cast<int>(b)));
 }
+// a where y < limit, else b (y and limit >= 0), selected by an integer mask for the same reason.
+inline float lanesSelectBelow(float y, float limit, float a, float b) {
+    const int m = -int(std::bit_cast<int>(y) < std::bit_cast<int>(limit));  // all ones where y < limit
+    return std::bit_cast<float>((std::bit_cast<int>(a) & m) | (std::bit_cast<int>(b) & ~m));
+}
 
 [[gnu::always_inline]] inline void lanesGaussianQd(float y, float& q0, float& q1, float& q2) {
     constexpr float c = 0.797884560802865356f;  // sqrt(2/pi)
@@ -99,14 +104,9 @@ inline float lanesMaxNonNeg(float a, float b) {
     const float l0 = K / (yl * rho);
     const float l1 = (c * E - 3.0f * l0) * inv2y;
     const float l2 = (-0.5f * c * E - 5.0f * l1) * inv2y;
-    // Select by an integer mask (all ones where y < 2), for the same reason.
-    const int m = -int(std::bit_cast<int>(y) < std::bit_cast<int>(2.0f));
-    auto pick = [m](float a, float b) {
-        return std::bit_cast<float>((std::bit_cast<int>(a) & m) | (std::bit_cast<int>(b) & ~m));
-    };
-    q0 = pick(s0, l0);
-    q1 = pick(s1, l1);
-    q2 = pick(s2, l2);
+    q0 = lanesSelectBelow(y, 2.0f, s0, l0);
+    q1 = lanesSelectBelow(y, 2.0f, s1, l1);
+    q2 = lanesSelectBelow(y, 2.0f, s2, l2);
 }
 
 // Gaussian q(y) alone, for the near vortons' lanes (which need no derivatives): below y = 25
@@ -126,8 +126,7 @@ inline float lanesMaxNonNeg(float a, float b) {
     for (int k = 1; k < 16; ++k) p = p * u + c[k];
     const float yl = lanesMaxNonNeg(y, 25.0f);
     const float singular = 1.0f / (yl * std::sqrt(yl));
-    const int m = -int(std::bit_cast<int>(y) < std::bit_cast<int>(25.0f));  // all ones where y < 25
-    return std::bit_cast<float>((std::bit_cast<int>(p) & m) | (std::bit_cast<int>(singular) & ~m));
+    return lanesSelectBelow(y, 25.0f, p, singular);
 }
 
 struct GaussianKernel {
