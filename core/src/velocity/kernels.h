@@ -121,12 +121,13 @@ inline float lanesSelectBelow(float y, float limit, float a, float b) {
         -7.693129940e-05f, 2.141114258e-04f, -2.585698772e-04f, 5.648366429e-04f, -1.615400502e-03f, 3.318381282e-03f,
         -5.948661606e-03f, 1.027122893e-02f, -1.643180702e-02f, 2.384893136e-02f, -3.141414825e-02f, 3.745938169e-02f,
         -4.026296354e-02f, 3.880884060e-02f, -3.297233950e-02f, 2.249498556e-02f};
-    const float u = lanesMinNonNeg(y, 25.0f) * (2.0f / 25.0f) - 1.0f;  // in [-1, 1]
+    constexpr float kFitEnd = 25.0f;  // the fit's interval is [0, kFitEnd] in y
+    const float u = lanesMinNonNeg(y, kFitEnd) * (2.0f / kFitEnd) - 1.0f;  // in [-1, 1]
     float p = c[0];
     for (int k = 1; k < 16; ++k) p = p * u + c[k];
-    const float yl = lanesMaxNonNeg(y, 25.0f);
+    const float yl = lanesMaxNonNeg(y, kFitEnd);
     const float singular = 1.0f / (yl * std::sqrt(yl));
-    return lanesSelectBelow(y, 25.0f, p, singular);
+    return lanesSelectBelow(y, kFitEnd, p, singular);
 }
 
 struct GaussianKernel {

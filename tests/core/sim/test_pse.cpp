@@ -126,9 +126,11 @@ private Q_SLOTS:
         const int samples = 2000000;
         for (int i = 0; i <= samples; ++i) check(lo * float(i) / float(samples));
         // Around each switch of the range reduction's integer, x = (k + 1/2) ln 2.
-        for (int k = 0; k < 13; ++k)
-            for (float x = -float((k + 0.5) * 0.69314718055994531), d = 0; d < 64; ++d, x = std::nextafter(x, 0.0f))
+        for (int k = 0; k < 13; ++k) {
+            float x = -float((k + 0.5) * 0.69314718055994531);
+            for (int step = 0; step < 64; ++step, x = std::nextafter(x, 0.0f))
                 if (x >= lo) check(x);
+        }
         qInfo("largest error %.3f ulp, at x = %.7g", worst, double(worstAt));
         QVERIFY2(worst <= 1.5, "lanesExpNeg is more than 1.5 ulp from exp");
         QCOMPARE(lanesExpNeg(0.0f), 1.0f);
