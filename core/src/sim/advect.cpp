@@ -187,12 +187,16 @@ void advectStage(State& s, float dt) {
         const Vec3* const uPrev = velocity;
         const float* const a0 = age;
         constexpr std::size_t kBatch = 16;
+        static_assert(kBatch % GridCells::kRun == 0);
         Vec3 u0[kBatch];
         float speed2s[kBatch];
         float top = 0.0f;
         for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
             const std::size_t n = std::min(kBatch, e - b0);
-            for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
+            if (m.haveGrid && n == kBatch)
+                m.grid.sampleRuns(x0 + b0, kBatch, [&](std::size_t l, Vec3 u) { u0[l] = u + m.wind0; });
+            else
+                for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
             std::uint32_t late = 0;  // bit l: tracer b0 + l is deferred
             for (std::size_t l = 0; l < n; ++l) {
                 const std::size_t p = b0 + l;

@@ -106,14 +106,17 @@ void tracerTransferStage(State& s, float /*dt*/) {
     Tracers& tr = s.tracers;
     parallelFor(tr.size(), [&](std::size_t b, std::size_t e) {
         const PaddedSampler<FluidSample, 8>::View f8 = sampler;
-        for (std::size_t p = b; p < e; ++p) {
-            const FluidSample f = f8(tr.position[p]);
+        auto store = [&tr](std::size_t p, const FluidSample& f) {
             tr.density[p] = f.density;
             tr.temperature[p] = f.temperature;
             tr.fuel[p] = f.fuel;
             tr.flame[p] = f.flame;
             tr.smoke[p] = f.smoke;
-        }
+        };
+        // Whole runs of tracers find their cells together (GridCells::locateRun); the rest one by one.
+        const std::size_t runs = (e - b) / GridCells::kRun * GridCells::kRun;
+        f8.sampleRuns(&tr.position[b], runs, [&](std::size_t l, const FluidSample& f) { store(b + l, f); });
+        for (std::size_t p = b + runs; p < e; ++p) store(p, f8(tr.position[p]));
     });
 }
 

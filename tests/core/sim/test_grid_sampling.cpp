@@ -7,9 +7,12 @@
 // non-finite coordinate, is clamped to the grid's box (a NaN coordinate to its lower face):
 // the samplers then return A clamp(p) + b. The cell search runs on three axes at once
 // (GridCells::locate); a lane mixed up, or a clamp dropped, breaks one of these checks.
+// The tracer loops find cells a run of 8 points at a time (GridCells::locateRun), each
+// coordinate by the same operations as locate(): there the law is equality, bit for bit.
 #include <QtTest>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -103,6 +106,55 @@ private Q_SLOTS:
             QVERIFY2(near(padded(p), want), qPrintable(QString("padded at (%1, %2, %3)").arg(p.x).arg(p.y).arg(p.z)));
             QVERIFY2(near(g.sample(p), want), "UniformGrid::sample");
         }
+    }
+
+    void aRunOfPointsFindsTheSameCellsAsEachPointAlone() {
+        const LinearField f;
+        const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+        // Shapes with unequal strides, one as large as the velocity grid's budget (128 points a side).
+        GridShape big;
+        big.origin = {-3.0f, 0.0f, -2.5f};
+        big.spacing = {0.05f, 0.05f, 0.05f};
+        big.nx = 100;
+        big.ny = 128;
+        big.nz = 97;
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<float> u(-1.3f, 1.3f);  // beyond each box on every side
+        for (const GridShape& shape : {f.shape, big}) {
+            const GridCells cells(shape);
+            const Box box = shape.bounds();
+            const Vec3 mid = (box.min + box.max) * 0.5f, half = (box.max - box.min) * 0.5f;
+            std::vector<Vec3> pts;
+            for (int n = 0; n < 4000; ++n) pts.push_back({mid.x + u(rng) * half.x, mid.y + u(rng) * half.y, mid.z + u(rng) * half.z});
+            for (const Vec3 p : {Vec3{nan, 0.0f, 0.0f}, Vec3{0.0f, nan, inf}, Vec3{-inf, inf, nan}, box.min, box.max})
+                pts.insert(pts.begin() + 13, p);
+            // Runs starting at every offset modulo 8, so no lane of the pattern is always the same point's.
+            for (std::size_t r = 0; r + GridCells::kRun <= pts.size(); r += GridCells::kRun + 1) {
+                std::uint32_t first[GridCells::kRun];
+                float t[3 * GridCells::kRun];
+                cells.locateRun(&pts[r], first, t);
+                for (int l = 0; l < GridCells::kRun; ++l) {
+                    float tx, ty, tz;
+                    const std::size_t want = cells.locate(pts[r + std::size_t(l)], tx, ty, tz);
+                    QCOMPARE(std::size_t(first[l]), want);
+                    QVERIFY(std::memcmp(&t[3 * l], &tx, 4) == 0 && std::memcmp(&t[3 * l + 1], &ty, 4) == 0 &&
+                            std::memcmp(&t[3 * l + 2], &tz, 4) == 0);
+                }
+            }
+        }
+        // And the samplers' runs give each point's own sample.
+        const UniformGrid<Vec3> g = f.grid();
+        const PaddedVec3Sampler padded(g);
+        const PaddedVec3Sampler::View view = padded.view();
+        std::vector<Vec3> pts;
+        for (int n = 0; n < 64; ++n) pts.push_back(f.shape.origin + Vec3{u(rng) + 1.0f, u(rng) + 1.0f, u(rng) + 1.0f} * 0.4f);
+        int calls = 0;
+        view.sampleRuns(pts.data(), pts.size(), [&](std::size_t l, Vec3 got) {
+            QCOMPARE(l, std::size_t(calls++));
+            const Vec3 want = view(pts[l]);
+            QVERIFY(std::memcmp(&got, &want, sizeof(Vec3)) == 0);
+        });
+        QCOMPARE(calls, 64);
     }
 };
 

@@ -131,7 +131,17 @@ struct GridCells {
         : o(s.origin), inv{1.0f / s.spacing.x, 1.0f / s.spacing.y, 1.0f / s.spacing.z},
           sy(std::size_t(s.nx)), sz(std::size_t(s.nx) * std::size_t(s.ny)), o4{o.x, o.y, o.z, 0.0f},
           inv4{inv.x, inv.y, inv.z, 0.0f}, max4{float(s.nx - 1), float(s.ny - 1), float(s.nz - 1), 0.0f},
-          maxCell4{s.nx - 2, s.ny - 2, s.nz - 2, 0} {}
+          maxCell4{s.nx - 2, s.ny - 2, s.nz - 2, 0} {
+        for (int c = 0; c < 3; ++c)
+            for (int l = 0; l < kRun; ++l) {
+                const int a = (8 * c + l) % 3;
+                run_.o[c][l] = o4[a];
+                run_.inv[c][l] = inv4[a];
+                run_.max[c][l] = max4[a];
+                run_.maxCell[c][l] = maxCell4[a];
+                run_.stride[c][l] = a == 0 ? 1 : a == 1 ? int(sy) : int(sz);
+            }
+    }
 
     // Offset of the first corner (i, j, k) of the cell holding p (clamped to the grid), and p's
     // fractional position in that cell, each in [0, 1]. A NaN coordinate goes to cell 0.
@@ -145,14 +155,22 @@ struct GridCells {
     }
 
     // Trilinear interpolation of the point values d (any type with + - and * float).
+    template <class E>
+    E interpolate(const E* d, Vec3 p) const {
+        float tx, ty, tz;
+        const std::size_t c = locate(p, tx, ty, tz);
+        return interpolateAt(d, c, tx, ty, tz);
+    }
+
+    // Trilinear interpolation in the cell whose first corner is d[c], at fractions (tx, ty, tz)
+    // (from locate() or locateRun()).
     // The corners are read through one pointer per x-pair (c, cy = c + sy, cz, cyz), so each
     // pair's second corner is a constant displacement of the first: with six stride offsets
     // (sy, sy + 1, sz, ...) the compiler ran out of registers in the tracer loops and reloaded
     // them from the stack for every sample.
     template <class E>
-    E interpolate(const E* d, Vec3 p) const {
-        float tx, ty, tz;
-        const E* c = d + locate(p, tx, ty, tz);
+    E interpolateAt(const E* d, std::size_t first, float tx, float ty, float tz) const {
+        const E* c = d + first;
         const E* cy = c + sy;
         const E* cz = c + sz;
         const E* cyz = cz + sy;
@@ -163,6 +181,38 @@ struct GridCells {
         const E c0 = c00 + (c10 - c00) * ty;
         const E c1 = c01 + (c11 - c01) * ty;
         return c0 + (c1 - c0) * tz;
+    }
+
+    // locate() for a run of kRun consecutive points p[0 .. kRun): first[l] is point l's first
+    // corner and t[3l .. 3l + 2] its fractions, the same as locate() gives.
+    // The run's 24 coordinates are read as they lie in memory, x0 y0 z0 x1 ... z7, as three
+    // 8-lane vectors, so lane l of vector c always holds axis (8c + l) mod 3 and the constants
+    // are laid out in that pattern (finiteBounds reads points the same way). Each coordinate
+    // takes exactly cell()'s operations, 8 at a time instead of 3 (of 4 lanes) per point, and
+    // the cell offsets are the indices times the axes' strides summed per point.
+    static constexpr int kRun = 8;
+    void locateRun(const Vec3* p, std::uint32_t* first, float* t) const {
+        typedef float V8 __attribute__((vector_size(32)));
+        typedef int I8 __attribute__((vector_size(32)));
+        typedef float V8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));
+        typedef int I8u __attribute__((vector_size(32), aligned(alignof(int)), may_alias));
+        static_assert(sizeof(Vec3) == 3 * sizeof(float));
+        const float* f = &p->x;
+        int scaled[3 * kRun];  // cell index times stride, per coordinate
+        for (int c = 0; c < 3; ++c) {
+            const V8 q = *reinterpret_cast<const V8u*>(f + 8 * c);
+            V8 u = (q - *reinterpret_cast<const V8u*>(run_.o[c])) * *reinterpret_cast<const V8u*>(run_.inv[c]);
+            u = u >= 0.0f ? u : V8{};  // also catches NaN
+            const V8 top = *reinterpret_cast<const V8u*>(run_.max[c]);
+            u = u <= top ? u : top;
+            I8 k = __builtin_convertvector(u, I8);
+            const I8 kTop = *reinterpret_cast<const I8u*>(run_.maxCell[c]);
+            k = k < kTop ? k : kTop;
+            *reinterpret_cast<V8u*>(t + 8 * c) = u - __builtin_convertvector(k, V8);
+            *reinterpret_cast<I8u*>(scaled + 8 * c) = k * *reinterpret_cast<const I8u*>(run_.stride[c]);
+        }
+        for (int l = 0; l < kRun; ++l)
+            first[l] = std::uint32_t(scaled[3 * l] + scaled[3 * l + 1] + scaled[3 * l + 2]);
     }
 
     // The cell interpolate() reads for p (its corners are (i..i+1, j..j+1, k..k+1)).
@@ -189,6 +239,11 @@ private:
 
     F4 o4{}, inv4{}, max4{};  // the constants as 4-wide vectors (fourth lane zero)
     I4 maxCell4{};            // largest cell index per axis
+    // The constants in locateRun()'s pattern: entry [c][l] is axis (8c + l) mod 3's.
+    struct RunConstants {
+        float o[3][kRun]{}, inv[3][kRun]{}, max[3][kRun]{};
+        int maxCell[3][kRun]{}, stride[3][kRun]{};
+    } run_;
 };
 
 // Trilinear sampling of one grid, for loops over many points.
@@ -226,8 +281,24 @@ public:
         const Lane* d = nullptr;
         GridCells cells;
 
-        T operator()(Vec3 p) const {
-            const Lane r = cells.interpolate(d, p);
+        T operator()(Vec3 p) const { return unpad(cells.interpolate(d, p)); }
+
+        // use(l, (*this)(p[l])) for l in [0, count), in order, count a multiple of
+        // GridCells::kRun: the cells are found a run at a time (GridCells::locateRun), the same
+        // values with fewer instructions.
+        template <class Use>
+        void sampleRuns(const Vec3* p, std::size_t count, Use&& use) const {
+            for (std::size_t r = 0; r < count; r += GridCells::kRun) {
+                std::uint32_t first[GridCells::kRun];
+                float t[3 * GridCells::kRun];
+                cells.locateRun(p + r, first, t);
+                for (int l = 0; l < GridCells::kRun; ++l)
+                    use(r + std::size_t(l), unpad(cells.interpolateAt(d, first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2])));
+            }
+        }
+
+    private:
+        static T unpad(const Lane& r) {
             T out;
             std::memcpy(static_cast<void*>(&out), &r, sizeof(T));
             return out;
