@@ -52,7 +52,7 @@ void combustStage(State& s, float dt) {
             v.flame[p] = std::min(v.flame[p] + dY, 1.0f);
             v.temperature[p] = std::max(T + heatPerFuel * dY, kMinTemperature);
         }
-    });
+    }, kVortonGrain);
 }
 
 void flameToSmokeStage(State& s, float dt) {
@@ -69,7 +69,7 @@ void flameToSmokeStage(State& s, float dt) {
             v.flame[p] = F - dF;
             v.smoke[p] = std::min(v.smoke[p] + dF, 1.0f - v.fuel[p] - v.flame[p]);
         }
-    });
+    }, kVortonGrain);
 }
 
 }  // namespace pyro::sim

@@ -40,7 +40,7 @@ void heatStage(State& s, float dt) {
             if (k > 0.0f) T = radiate(T, Ta, k * dt);
             v.temperature[p] = std::isfinite(T) ? T : Ta;
         }
-    });
+    }, kVortonGrain);
 }
 
 }  // namespace pyro::sim

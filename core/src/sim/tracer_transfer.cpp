@@ -48,25 +48,37 @@ void tracerTransferStage(State& s, float /*dt*/) {
     s.fluidGrid.reset(shape);
     FluidSample* out = s.fluidGrid.data();
     const float Vc = shape.cellVolume();
+    FluidSample ambient;
+    ambient.density = rho0;
+    ambient.temperature = Ta;
+    // By rows of points (one (j, k) each): a point's 8 cells are 4 pairs of x-neighbours, and
+    // each pair's vortons are one run of bin slots, cell i - 1's then cell i's.
+    const std::size_t nx = std::size_t(shape.nx), rows = std::size_t(shape.ny) * std::size_t(shape.nz);
     parallelFor(
-        shape.pointCount(),
-        [&](std::size_t b, std::size_t e) {
-            for (std::size_t idx = b; idx < e; ++idx) {
-                const int i = int(idx % std::size_t(shape.nx));
-                const int j = int((idx / std::size_t(shape.nx)) % std::size_t(shape.ny));
-                const int k = int(idx / (std::size_t(shape.nx) * std::size_t(shape.ny)));
-                double vol = 0, mass = 0, mT = 0, mFuel = 0, mFlame = 0, mSmoke = 0;
-                for (int dk = -1; dk <= 0; ++dk)
-                    for (int dj = -1; dj <= 0; ++dj)
-                        for (int di = -1; di <= 0; ++di) {
-                            const int ci = i + di, cj = j + dj, ck = k + dk;
-                            if (ci < 0 || cj < 0 || ck < 0 || ci >= cx || cj >= cy || ck >= cz) continue;
-                            const std::size_t c = (std::size_t(ck) * std::size_t(cy) + std::size_t(cj)) * std::size_t(cx) + std::size_t(ci);
-                            for (std::uint32_t s0 = s.binStart[c]; s0 < s.binStart[c + 1]; ++s0) {
+        rows,
+        [&](std::size_t r0, std::size_t r1) {
+            for (std::size_t row = r0; row < r1; ++row) {
+                const int j = int(row % std::size_t(shape.ny)), k = int(row / std::size_t(shape.ny));
+                for (int i = 0; i < shape.nx; ++i) {
+                    const std::size_t idx = row * nx + std::size_t(i);
+                    double vol = 0, mass = 0, mT = 0, mFuel = 0, mFlame = 0, mSmoke = 0;
+                    for (int dk = -1; dk <= 0; ++dk)
+                        for (int dj = -1; dj <= 0; ++dj) {
+                            const int cj = j + dj, ck = k + dk;
+                            if (cj < 0 || ck < 0 || cj >= cy || ck >= cz) continue;
+                            const std::size_t cRow =
+                                (std::size_t(ck) * std::size_t(cy) + std::size_t(cj)) * std::size_t(cx);
+                            // Slots of cell i - 1 (if any) are [first, mid), of cell i (if any) [mid, last).
+                            const std::uint32_t mid = s.binStart[cRow + std::size_t(std::min(i, cx))];
+                            const std::uint32_t first = i > 0 ? s.binStart[cRow + std::size_t(i - 1)] : mid;
+                            const std::uint32_t last = i < cx ? s.binStart[cRow + std::size_t(i) + 1] : mid;
+                            for (std::uint32_t s0 = first; s0 < last; ++s0) {
                                 const std::uint32_t p = s.binOrder[s0];
                                 const Vec3 t = s.binFrac[p];
-                                // This point is corner (-di, -dj, -dk) of the vorton's cell.
-                                const float w = (di ? t.x : 1 - t.x) * (dj ? t.y : 1 - t.y) * (dk ? t.z : 1 - t.z);
+                                // This point is corner (-di, -dj, -dk) of the vorton's cell, di = -1
+                                // for the slots before mid.
+                                const float wx = s0 < mid ? t.x : 1 - t.x;
+                                const float w = wx * (dj ? t.y : 1 - t.y) * (dk ? t.z : 1 - t.z);
                                 if (w <= 0.0f) continue;
                                 const float T = std::max(v.temperature[p], kMinTemperature);
                                 const double wv = double(w) * v.volume[p];
@@ -79,23 +91,32 @@ void tracerTransferStage(State& s, float /*dt*/) {
                                 mSmoke += wm * v.smoke[p];
                             }
                         }
-                const double ambientVol = std::max(0.0, double(Vc) - vol);
-                const double M = mass + ambientVol * rho0;
-                FluidSample f;
-                if (M > 0.0) {
-                    f.density = float(M / std::max(double(Vc), vol));
-                    f.temperature = float((mT + ambientVol * rho0 * Ta) / M);
-                    f.fuel = float(mFuel / M);
-                    f.flame = float(mFlame / M);
-                    f.smoke = float(mSmoke / M);
-                } else {
-                    f.density = rho0;
-                    f.temperature = Ta;
+                    if (vol == 0.0) {
+                        // No vorton reaches this point: ambient fluid. The general formulas below give
+                        // exactly these values here (Vc rho0 is exact in double, and the temperature's
+                        // quotient lies within two double ulps of Ta, which rounds back to Ta), without
+                        // their five divisions.
+                        out[idx] = ambient;
+                        continue;
+                    }
+                    const double ambientVol = std::max(0.0, double(Vc) - vol);
+                    const double M = mass + ambientVol * rho0;
+                    FluidSample f;
+                    if (M > 0.0) {
+                        f.density = float(M / std::max(double(Vc), vol));
+                        f.temperature = float((mT + ambientVol * rho0 * Ta) / M);
+                        f.fuel = float(mFuel / M);
+                        f.flame = float(mFlame / M);
+                        f.smoke = float(mSmoke / M);
+                    } else {
+                        f.density = rho0;
+                        f.temperature = Ta;
+                    }
+                    out[idx] = f;
                 }
-                out[idx] = f;
             }
         },
-        512);
+        std::max<std::size_t>(1, 512 / nx));
     // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
     // last substep; the fluid grid itself is rebuilt every substep when there are bodies.
     if (!s.lastSubstep) return;

@@ -21,8 +21,9 @@ namespace pyro {
 // Default number of elements per chunk for per-particle loops.
 inline constexpr std::size_t kDefaultGrain = 2048;
 // Elements per chunk for per-vorton loops: vortons are few (hundreds to tens of thousands) and
-// each costs much more than a tracer (a neighbour sum, a matrix exponential, a grid sample and
-// its gradient), so a scene of 1,000 vortons still splits over the threads.
+// each costs much more than a tracer (a neighbour sum, a matrix exponential, a reaction rate's
+// exponentials, a grid sample and its gradient), so a scene of 1,000 vortons still splits over
+// the threads.
 inline constexpr std::size_t kVortonGrain = 128;
 
 // Calls body(begin, end) for disjoint chunks covering [0, count), in parallel.
