@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "pyrograph/core/parallel.h"
 #include "pyrograph/core/vec3.h"
 
 namespace pyro {
@@ -307,15 +308,19 @@ public:
 
     PaddedSampler() = default;
     explicit PaddedSampler(const UniformGrid<T>& g) { assign(g); }
-    // Copies the grid (reusing the buffer) and takes its constants.
+    // Copies the grid (reusing the buffer; in parallel, as every sampling loop that follows
+    // is) and takes its constants.
     void assign(const UniformGrid<T>& g) {
         data_.resize(g.values().size());
         const T* src = g.data();
-        for (std::size_t i = 0; i < data_.size(); ++i) {
-            Lane l = {};
-            std::memcpy(&l, static_cast<const void*>(&src[i]), sizeof(T));
-            data_[i].v = l;
-        }
+        Point* dst = data_.data();
+        parallelFor(data_.size(), [src, dst](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                Lane l = {};
+                std::memcpy(&l, static_cast<const void*>(&src[i]), sizeof(T));
+                dst[i].v = l;
+            }
+        }, 4096);
         view_.d = reinterpret_cast<const Lane*>(data_.data());  // Point is its Lane (standard layout)
         view_.cells = GridCells(g.shape());
     }
