@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pyrograph/core/parallel.h"
 
@@ -76,9 +77,12 @@ void CellList::build(std::span<const Vec3> points, float cutoff) {
         keys_.resize(n);
         for (std::size_t s = 0; s < n; ++s) keys_[s] = pointKey_[order_[s]];
     }
-    sx_.resize(n);
-    sy_.resize(n);
-    sz_.resize(n);
+    // kSlotPadding entries past the last slot at +infinity, so that a vector of 8 slots may
+    // start at any slot: its lanes past the end lie beyond every cutoff.
+    const float far = std::numeric_limits<float>::infinity();
+    sx_.assign(n + kSlotPadding, far);
+    sy_.assign(n + kSlotPadding, far);
+    sz_.assign(n + kSlotPadding, far);
     parallelFor(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t s = b; s < e; ++s) {
             const Vec3 p = points[order_[s]];

@@ -62,11 +62,15 @@ public:
         });
     }
 
+    // Readable entries of x(), y() and z() past size() (at +infinity): loops may read 8 slots
+    // from any slot on.
+    static constexpr std::size_t kSlotPadding = 8;
+
     float cutoff() const { return cutoff_; }
     std::size_t size() const { return order_.size(); }
     // Slot s holds point order()[s] at (x()[s], y()[s], z()[s]).
     const std::uint32_t* order() const { return order_.data(); }
-    const float* x() const { return sx_.data(); }
+    const float* x() const { return sx_.data(); }  // size() + kSlotPadding entries
     const float* y() const { return sy_.data(); }
     const float* z() const { return sz_.data(); }
     bool dense() const { return dense_; }

@@ -34,7 +34,7 @@ void State::ensureCells() {
     // PSE and SPH pairs use eps_pq = (h_p + h_q)/2 <= hMax and reach kPseCutoff * eps_pq.
     cells.build(vortons.position, kPseCutoff * hMax);
     const std::size_t slots = cells.size();  // 0 when the cutoff is not usable
-    slotSpacing.resize(slots);
+    slotSpacing.assign(slots + CellList::kSlotPadding, 0.0f);  // padded as the slots' coordinates
     slotVolume.resize(slots);
     const std::uint32_t* order = cells.order();
     parallelFor(slots, [&](std::size_t b, std::size_t e) {

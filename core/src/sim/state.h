@@ -137,6 +137,7 @@ struct State {
     // the pair's eps = eps_pq.
     template <class Walk, class F>
     void forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const;
+    static constexpr std::uint32_t kNoSelf = std::uint32_t(-1);  // forEachPseCandidate: leave none out
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
@@ -165,6 +166,35 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
         for (std::size_t i = 0; i < k; ++i) kept(keptSlot[i], keptG[i]);
         k = 0;
     };
+    if (self == kNoSelf) {
+        // Without a vorton to leave out (the half walk), 8 slots at a time: the same arithmetic
+        // per slot in 8-lane vectors (the slot arrays are padded for reads past the last slot),
+        // then the same branch-free keep per slot, from the vectors' lanes.
+        typedef float F8 __attribute__((vector_size(32)));
+        typedef int I8 __attribute__((vector_size(32)));
+        typedef float F8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));
+        static_assert(CellList::kSlotPadding >= 8);
+        walk([&](std::size_t s0, std::size_t s1) {
+            for (std::size_t b = s0; b < s1; b += 8) {
+                const F8 dx = *reinterpret_cast<const F8u*>(X + b) - x.x;
+                const F8 dy = *reinterpret_cast<const F8u*>(Y + b) - x.y;
+                const F8 dz = *reinterpret_cast<const F8u*>(Z + b) - x.z;
+                const F8 r2 = dx * dx + dy * dy + dz * dz;
+                const F8 eps = 0.5f * (h + *reinterpret_cast<const F8u*>(H + b));
+                const I8 in = r2 < cut2 * (eps * eps);  // also rejects non-finite neighbours
+                const std::size_t lanes = std::min<std::size_t>(8, s1 - b);
+                for (std::size_t l = 0; l < lanes; ++l) {
+                    keptSlot[k] = std::uint32_t(b + l);
+                    keptR2[k] = r2[l];
+                    keptEps[k] = eps[l];
+                    k += std::size_t(in[l] & 1);
+                }
+                if (k >= kBatch) flush();
+            }
+        });
+        flush();
+        return;
+    }
     walk([&](std::size_t s0, std::size_t s1) {
         for (std::size_t b = s0; b < s1; b += kRun) {
             const std::size_t e = std::min(s1, b + kRun);
@@ -204,7 +234,7 @@ void State::forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& ru
     // one the full walk of either vorton computes (r^2 and eps are symmetric in the pair:
     // differences only change sign, sums commute). Slots after a never hold a itself.
     forEachPseCandidate(
-        {cells.x()[a], cells.y()[a], cells.z()[a]}, slotSpacing[a], std::uint32_t(-1),
+        {cells.x()[a], cells.y()[a], cells.z()[a]}, slotSpacing[a], kNoSelf,
         [&](auto&& row) {
             if (runs.ownRowEnd > a + 1) row(a + 1, runs.ownRowEnd);
             for (int r = 0; r < runs.count; ++r) row(runs.runBegin[r], runs.runEnd[r]);
