@@ -190,7 +190,8 @@ struct GridCells {
     // 8-lane vectors, so lane l of vector c always holds axis (8c + l) mod 3 and the constants
     // are laid out in that pattern (finiteBounds reads points the same way). Each coordinate
     // takes exactly cell()'s operations, 8 at a time instead of 3 (of 4 lanes) per point, and
-    // the cell offsets are the indices times the axes' strides summed per point.
+    // the cell offsets are the indices times the axes' strides summed per point, in 32-bit
+    // integers (the simulation's grids hold at most 128^3 points).
     static constexpr int kRun = 8;
     void locateRun(const Vec3* p, std::uint32_t* first, float* t) const {
         typedef float V8 __attribute__((vector_size(32)));
