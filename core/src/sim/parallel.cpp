@@ -2,6 +2,8 @@
 
 #include <tbb/global_control.h>
 
+#include "pyrograph/core/lanes8.h"
+
 namespace pyro {
 
 namespace {
@@ -16,8 +18,7 @@ namespace {
 // 32-byte load of them (a stalled store-to-load forward every run), and an array of running
 // vectors stayed on the stack; the pass took 5 cycles per point.
 Box finiteBox(const Vec3* pts, std::size_t b, std::size_t e) {
-    typedef float V8 __attribute__((vector_size(32)));
-    typedef float V8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));  // unaligned load
+    using V8 = lanes8::F8;
     static_assert(sizeof(Vec3) == 3 * sizeof(float));
     auto scalar = [&](Box box, std::size_t i0, std::size_t i1) {
         for (std::size_t i = i0; i < i1; ++i)
@@ -30,9 +31,9 @@ Box finiteBox(const Vec3* pts, std::size_t b, std::size_t e) {
     std::size_t i = b;
     for (; i + 8 <= e; i += 8) {
         const float* f = &pts[i].x;
-        const V8 v0 = *reinterpret_cast<const V8u*>(f);
-        const V8 v1 = *reinterpret_cast<const V8u*>(f + 8);
-        const V8 v2 = *reinterpret_cast<const V8u*>(f + 16);
+        const V8 v0 = lanes8::at(f);
+        const V8 v1 = lanes8::at(f + 8);
+        const V8 v2 = lanes8::at(f + 16);
         bad += (v0 - v0) + (v1 - v1) + (v2 - v2);
         lo0 = v0 < lo0 ? v0 : lo0;
         lo1 = v1 < lo1 ? v1 : lo1;

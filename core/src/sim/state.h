@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/lanes_exp.h"
+#include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/simulation.h"
 #include "pyrograph/core/velocity.h"
 #include "sim/neighbors.h"
@@ -170,17 +171,15 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
         // Without a vorton to leave out (the half walk), 8 slots at a time: the same arithmetic
         // per slot in 8-lane vectors (the slot arrays are padded for reads past the last slot),
         // then the same branch-free keep per slot, from the vectors' lanes.
-        typedef float F8 __attribute__((vector_size(32)));
-        typedef int I8 __attribute__((vector_size(32)));
-        typedef float F8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));
+        using lanes8::F8, lanes8::I8, lanes8::at;
         static_assert(CellList::kSlotPadding >= 8);
         walk([&](std::size_t s0, std::size_t s1) {
             for (std::size_t b = s0; b < s1; b += 8) {
-                const F8 dx = *reinterpret_cast<const F8u*>(X + b) - x.x;
-                const F8 dy = *reinterpret_cast<const F8u*>(Y + b) - x.y;
-                const F8 dz = *reinterpret_cast<const F8u*>(Z + b) - x.z;
+                const F8 dx = at(X + b) - x.x;
+                const F8 dy = at(Y + b) - x.y;
+                const F8 dz = at(Z + b) - x.z;
                 const F8 r2 = dx * dx + dy * dy + dz * dz;
-                const F8 eps = 0.5f * (h + *reinterpret_cast<const F8u*>(H + b));
+                const F8 eps = 0.5f * (h + at(H + b));
                 const I8 in = r2 < cut2 * (eps * eps);  // also rejects non-finite neighbours
                 const std::size_t lanes = std::min<std::size_t>(8, s1 - b);
                 for (std::size_t l = 0; l < lanes; ++l) {

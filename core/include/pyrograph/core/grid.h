@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/parallel.h"
 #include "pyrograph/core/vec3.h"
 
@@ -194,24 +195,20 @@ struct GridCells {
     // integers (the simulation's grids hold at most 128^3 points).
     static constexpr int kRun = 8;
     void locateRun(const Vec3* p, std::uint32_t* first, float* t) const {
-        typedef float V8 __attribute__((vector_size(32)));
-        typedef int I8 __attribute__((vector_size(32)));
-        typedef float V8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));
-        typedef int I8u __attribute__((vector_size(32), aligned(alignof(int)), may_alias));
+        using lanes8::F8, lanes8::I8, lanes8::at;
         static_assert(sizeof(Vec3) == 3 * sizeof(float));
         const float* f = &p->x;
         int scaled[3 * kRun];  // cell index times stride, per coordinate
         for (int c = 0; c < 3; ++c) {
-            const V8 q = *reinterpret_cast<const V8u*>(f + 8 * c);
-            V8 u = (q - *reinterpret_cast<const V8u*>(run_.o[c])) * *reinterpret_cast<const V8u*>(run_.inv[c]);
-            u = u >= 0.0f ? u : V8{};  // also catches NaN
-            const V8 top = *reinterpret_cast<const V8u*>(run_.max[c]);
+            F8 u = (at(f + 8 * c) - at(run_.o[c])) * at(run_.inv[c]);
+            u = u >= 0.0f ? u : F8{};  // also catches NaN
+            const F8 top = at(run_.max[c]);
             u = u <= top ? u : top;
             I8 k = __builtin_convertvector(u, I8);
-            const I8 kTop = *reinterpret_cast<const I8u*>(run_.maxCell[c]);
+            const I8 kTop = at(run_.maxCell[c]);
             k = k < kTop ? k : kTop;
-            *reinterpret_cast<V8u*>(t + 8 * c) = u - __builtin_convertvector(k, V8);
-            *reinterpret_cast<I8u*>(scaled + 8 * c) = k * *reinterpret_cast<const I8u*>(run_.stride[c]);
+            at(t + 8 * c) = u - __builtin_convertvector(k, F8);
+            at(scaled + 8 * c) = k * at(run_.stride[c]);
         }
         for (int l = 0; l < kRun; ++l)
             first[l] = std::uint32_t(scaled[3 * l] + scaled[3 * l + 1] + scaled[3 * l + 2]);
