@@ -134,16 +134,15 @@ struct State {
     void forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& runs, F&& f) const;
     // The shared loop of the two above: calls kept(slot, g) for every slot that walk(row) offers
     // (runs of slots, as CellList::forEachRow gives them) within the PSE cutoff of a vorton at x
-    // with spacing h, except the vorton `self`, with g = exp(-r^2/eps^2) / eps^5 (lanesExpNeg) for
-    // the pair's eps = eps_pq.
-    template <class Walk, class F>
+    // with spacing h, with g = exp(-r^2/eps^2) / eps^5 (lanesExpNeg) for the pair's eps = eps_pq;
+    // under LeaveSelfOut, except the vorton `self` (the half walk never meets its own vorton).
+    template <bool LeaveSelfOut, class Walk, class F>
     void forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const;
-    static constexpr std::uint32_t kNoSelf = std::uint32_t(-1);  // forEachPseCandidate: leave none out
     // Current wind velocity (m/s) at simulated time t.
     Vec3 windAt(double t) const;
 };
 
-template <class Walk, class F>
+template <bool LeaveSelfOut, class Walk, class F>
 void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk, F&& kept) const {
     const float cut2 = kPseCutoff * kPseCutoff;
     const std::uint32_t* order = cells.order();
@@ -151,13 +150,17 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
     const float* Y = cells.y();
     const float* Z = cells.z();
     const float* H = slotSpacing.data();
-    // The distance test keeps the slots inside the cutoff without a branch (about half the
-    // candidates pass, in no predictable pattern, so a branch per candidate mispredicted often).
-    // The kept ones are gathered over the runs (a run holds only a few slots), their kernel
-    // values computed together in one SIMD loop, then handed on in slot order.
-    constexpr std::size_t kRun = 32, kBatch = 64;
-    std::uint32_t keptSlot[kBatch + kRun];
-    float keptR2[kBatch + kRun], keptEps[kBatch + kRun], keptG[kBatch + kRun];
+    // The distance test runs 8 slots at a time in 8-lane vectors (the slot arrays are padded for
+    // reads past the last slot), then keeps the slots inside the cutoff lane by lane without a
+    // branch (about half the candidates pass, in no predictable pattern, so a branch per
+    // candidate mispredicted often). The kept ones are gathered over the runs (a run holds only
+    // a few slots), their kernel values computed together in one SIMD loop, then handed on in
+    // slot order.
+    using lanes8::F8, lanes8::I8, lanes8::at;
+    static_assert(CellList::kSlotPadding >= 8);
+    constexpr std::size_t kBatch = 64;
+    std::uint32_t keptSlot[kBatch + 8];
+    float keptR2[kBatch + 8], keptEps[kBatch + 8], keptG[kBatch + 8];
     std::size_t k = 0;
     auto flush = [&] {
         for (std::size_t i = 0; i < k; ++i) {
@@ -167,45 +170,22 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
         for (std::size_t i = 0; i < k; ++i) kept(keptSlot[i], keptG[i]);
         k = 0;
     };
-    if (self == kNoSelf) {
-        // Without a vorton to leave out (the half walk), 8 slots at a time: the same arithmetic
-        // per slot in 8-lane vectors (the slot arrays are padded for reads past the last slot),
-        // then the same branch-free keep per slot, from the vectors' lanes.
-        using lanes8::F8, lanes8::I8, lanes8::at;
-        static_assert(CellList::kSlotPadding >= 8);
-        walk([&](std::size_t s0, std::size_t s1) {
-            for (std::size_t b = s0; b < s1; b += 8) {
-                const F8 dx = at(X + b) - x.x;
-                const F8 dy = at(Y + b) - x.y;
-                const F8 dz = at(Z + b) - x.z;
-                const F8 r2 = dx * dx + dy * dy + dz * dz;
-                const F8 eps = 0.5f * (h + at(H + b));
-                const I8 in = r2 < cut2 * (eps * eps);  // also rejects non-finite neighbours
-                const std::size_t lanes = std::min<std::size_t>(8, s1 - b);
-                for (std::size_t l = 0; l < lanes; ++l) {
-                    keptSlot[k] = std::uint32_t(b + l);
-                    keptR2[k] = r2[l];
-                    keptEps[k] = eps[l];
-                    k += std::size_t(in[l] & 1);
-                }
-                if (k >= kBatch) flush();
-            }
-        });
-        flush();
-        return;
-    }
     walk([&](std::size_t s0, std::size_t s1) {
-        for (std::size_t b = s0; b < s1; b += kRun) {
-            const std::size_t e = std::min(s1, b + kRun);
-            for (std::size_t s = b; s < e; ++s) {
-                const float dx = X[s] - x.x, dy = Y[s] - x.y, dz = Z[s] - x.z;
-                const float r2 = dx * dx + dy * dy + dz * dz;
-                const float eps = 0.5f * (h + H[s]);
-                keptSlot[k] = std::uint32_t(s);
-                keptR2[k] = r2;
-                keptEps[k] = eps;
-                // Also rejects non-finite neighbours (r2 NaN).
-                k += std::size_t((r2 < cut2 * (eps * eps)) & (order[s] != self));
+        for (std::size_t b = s0; b < s1; b += 8) {
+            const F8 dx = at(X + b) - x.x;
+            const F8 dy = at(Y + b) - x.y;
+            const F8 dz = at(Z + b) - x.z;
+            const F8 r2 = dx * dx + dy * dy + dz * dz;
+            const F8 eps = 0.5f * (h + at(H + b));
+            const I8 in = r2 < cut2 * (eps * eps);  // also rejects non-finite neighbours
+            const std::size_t lanes = std::min<std::size_t>(8, s1 - b);
+            for (std::size_t l = 0; l < lanes; ++l) {
+                keptSlot[k] = std::uint32_t(b + l);
+                keptR2[k] = r2[l];
+                keptEps[k] = eps[l];
+                std::size_t keep = std::size_t(in[l] & 1);
+                if constexpr (LeaveSelfOut) keep &= std::size_t(order[b + l] != self);
+                k += keep;
             }
             if (k >= kBatch) flush();
         }
@@ -219,7 +199,7 @@ void State::forEachPseNeighbour(std::size_t p, F&& f) const {
     const float C = pseNormalisation();
     const std::uint32_t* order = cells.order();
     const float* V = slotVolume.data();
-    forEachPseCandidate(
+    forEachPseCandidate<true>(
         xp, spacing[p], std::uint32_t(p), [&](auto&& row) { cells.forEachRow(xp, row); },
         [&](std::uint32_t s, float g) { f(order[s], V[s] * C * g); });
 }
@@ -232,8 +212,8 @@ void State::forEachLaterPseNeighbour(std::size_t a, const CellList::CellRuns& ru
     // The kernel's arithmetic as in forEachPseNeighbour, so each weight is bit-identical to the
     // one the full walk of either vorton computes (r^2 and eps are symmetric in the pair:
     // differences only change sign, sums commute). Slots after a never hold a itself.
-    forEachPseCandidate(
-        {cells.x()[a], cells.y()[a], cells.z()[a]}, slotSpacing[a], kNoSelf,
+    forEachPseCandidate<false>(
+        {cells.x()[a], cells.y()[a], cells.z()[a]}, slotSpacing[a], 0,
         [&](auto&& row) {
             if (runs.ownRowEnd > a + 1) row(a + 1, runs.ownRowEnd);
             for (int r = 0; r < runs.count; ++r) row(runs.runBegin[r], runs.runEnd[r]);
