@@ -208,23 +208,36 @@ done
 echo
 
 # ---- threads ----
-echo "## Threads (campfire counts: 4096 vortons, 262144 tracers)"
+# Beside 1 and 2 threads, two copies of the scene run at once, one thread each ("bench --copies
+# 2": the copies never wait for each other): their throughput against one copy alone is the
+# most two threads can give this workload on this machine, whose two vCPUs share a host that
+# also runs other guests.
+echo "## Threads"
 echo
-echo "The VM's timings drift by 10-30% between runs (other guests share the host), so 1 and 2"
-echo "threads are run alternately, $THREAD_REPEATS times each, and the best of each is compared."
+echo "The VM's timings drift by 10-30% between runs (other guests share the host), so 1 thread,"
+echo "2 copies at once and 2 threads are run alternately, $THREAD_REPEATS times each, and the best of each"
+echo "is compared. Ceiling: 2 x (1 thread) / (the copies' ms per step at their mean rate, the"
+echo "harmonic mean of the two; each copy's own is in the last column, as c1+c2)."
 echo
-echo "| threads | best ms per step | all runs | speed-up |"
-echo "|---:|---:|---|---:|"
-one=""; two=""; ones=""; twos=""
-for r in $(seq "$THREAD_REPEATS"); do
-  a=$(bench "$CAMPFIRE" 4096 262144 1 | jq .ms_per_step)
-  b=$(bench "$CAMPFIRE" 4096 262144 2 | jq .ms_per_step)
-  ones="$ones $(f2 "$a")"; twos="$twos $(f2 "$b")"
-  one=$(awk -v a="$a" -v m="$one" 'BEGIN{print (m == "" || a < m) ? a : m}')
-  two=$(awk -v a="$b" -v m="$two" 'BEGIN{print (m == "" || a < m) ? a : m}')
+echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | all runs (1 / copies / 2) |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---|"
+best() { awk -v a="$1" -v m="$2" 'BEGIN{print (m == "" || a < m) ? a : m}'; }
+for spec in "small 1000 50000" "campfire 4096 262144"; do
+  read -r name v t <<<"$spec"
+  one=""; cop=""; two=""; runs=""
+  for r in $(seq "$THREAD_REPEATS"); do
+    a=$(bench "$CAMPFIRE" "$v" "$t" 1 | jq .ms_per_step)
+    log "bench $(basename "$CAMPFIRE") vortons=$v tracers=$t copies=2"
+    cj=$("$CLI" bench "$CAMPFIRE" --vortons "$v" --tracers "$t" --copies 2 --frames "$FRAMES" --json)
+    c=$(jq .ms_per_step <<<"$cj")
+    b=$(bench "$CAMPFIRE" "$v" "$t" 2 | jq .ms_per_step)
+    runs="$runs $(f2 "$a") / $(f2 "$(jq '.copy_ms_per_step[0]' <<<"$cj")")+$(f2 "$(jq '.copy_ms_per_step[1]' <<<"$cj")") / $(f2 "$b");"
+    one=$(best "$a" "$one"); cop=$(best "$c" "$cop"); two=$(best "$b" "$two")
+  done
+  ceiling=$(awk -v a="$one" -v c="$cop" 'BEGIN{print 2*a/c}')
+  speedup=$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')
+  echo "| $name | $v / $t | $(f2 "$one") | $(f2 "$cop") | $(f2 "$two") | $(f2 "$ceiling") | $(f2 "$speedup") | $(f2 "$(awk -v s="$speedup" -v c="$ceiling" 'BEGIN{print s/c}')") |$runs |"
 done
-echo "| 1 | $(f2 "$one") |$ones | 1.00 |"
-echo "| 2 | $(f2 "$two") |$twos | $(f2 "$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')") |"
 echo
 
 # ---- velocity solvers ----

@@ -1,6 +1,8 @@
 // bench: steady-state step timings per stage, velocity-solver comparison and a STREAM-style
 // triad for the machine's memory bandwidth.
 #include <algorithm>
+#include <array>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,12 +10,14 @@
 #include <numeric>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include "cli.h"
 #include "pyrograph/core/parallel.h"
@@ -298,7 +302,7 @@ json sceneAccuracy(const Simulation& sim) {
 int runBench(int argc, char** argv) {
     static const CommandSpec spec{
         "bench",
-        "FILE [--frames N] [--threads T] [--vortons V] [--tracers M] [--theta X] [--accuracy] [--json]\n"
+        "FILE [--frames N] [--threads T | --copies K] [--vortons V] [--tracers M] [--theta X] [--accuracy] [--json]\n"
         "       pyrograph-cli bench --velocity [--vortons V] [--threads T] [--json]\n"
         "       pyrograph-cli bench --bandwidth [--mb MB] [--threads T] [--json]",
         "Time N steady-state steps of a scene filled to V vortons and M tracers and print\n"
@@ -312,6 +316,11 @@ int runBench(int argc, char** argv) {
         "growing), then any shortfall is placed directly by copying existing particles (vorton\n"
         "volumes scaled to keep the total circulation).\n"
         "Then --warmup frames run untimed and N frames are timed.\n"
+        "--copies K runs K identical simulations at once, one thread each, with their timed frames\n"
+        "overlapping, and reports each copy's ms per step and, as ms_per_step, the harmonic mean\n"
+        "(the copies' mean rate): K x (1 thread) / that is the ceiling of the speed-up on K threads\n"
+        "that the machine's cores, shared with each other and with the host's other guests, leave\n"
+        "for this workload.\n"
         "--json prints {\"ms_per_step\":..,\"vortons\":..,\"tracers\":..,\"threads\":..,\"stages\":{..},..}.\n"
         "With FILE, --bandwidth also measures the triad in the same run and reports the tracer\n"
         "passes (advect + tracer_transfer) against two bounds: reading and writing every tracer\n"
@@ -325,6 +334,7 @@ int runBench(int argc, char** argv) {
         "state's velocity grid and vorton velocities (the scene's solver) with direct summation.",
         {{"--frames", "N", "timed steps (default 100)"},
          {"--threads", "T", "worker threads (default: all cores)"},
+         {"--copies", "K", "FILE: K simulations at once, one thread each (default 1)"},
          {"--vortons", "V", "vorton count (scene: raise the cap to V and fill)"},
          {"--tracers", "M", "tracer count (raise the cap to M and fill)"},
          {"--warmup", "W", "untimed steps after filling (default 10)"},
@@ -354,7 +364,10 @@ int runBench(int argc, char** argv) {
     const bool sceneMode = !args.positional().empty();
     if (!sceneMode && !velocity && !bandwidth) throw UsageError("needs FILE, --velocity or --bandwidth");
     if (sceneMode && velocity) throw UsageError("--velocity uses synthetic vortons: give no FILE");
-    const int threads = int(args.integer("--threads", 1, 1024).value_or(0));
+    const int copies = int(args.integer("--copies", 1, 64).value_or(1));
+    if (copies > 1 && !sceneMode) throw UsageError("--copies needs FILE");
+    if (copies > 1 && args.has("--threads")) throw UsageError("--copies runs one thread per copy: give no --threads");
+    const int threads = copies > 1 ? copies : int(args.integer("--threads", 1, 1024).value_or(0));
     ThreadLimit limit(threads);
     const int usedThreads = ThreadLimit::available();
 
@@ -433,70 +446,139 @@ int runBench(int argc, char** argv) {
         e.vortonRadius = float(e.vortonRadius / std::cbrt(kV));
     }
 
-    Simulation sim(desc);
-    ProgressBar bar("bench " + desc.name, double(maxFill + warmup + frames), !asJson && stderrIsTerminal());
-    int fillFrames = 0, lastGrowth = 0;
-    std::size_t prevV = sim.vortons().size(), prevT = sim.tracers().size();
-    auto reached = [&]() {
-        return sim.vortons().size() * 1000 >= targetV * 995 && sim.tracers().size() * 1000 >= targetT * 995;
+    // Fills one simulation to the counts, runs the warm-up, waits at `sync` (when copies run at
+    // once, so that every copy's timed frames overlap), then times the frames.
+    struct Timing {
+        int fillFrames = 0;
+        std::size_t placedV = 0, placedT = 0;
+        std::array<double, kStageCount> stageSum{};
+        double totalMs = 0, vSum = 0, tSum = 0, subSum = 0, pointSum = 0, computedSum = 0, lateSum = 0;
+        std::vector<double> frameMs;
+        std::vector<Clock::time_point> frameEnd;
+        bool interrupted = false;
     };
-    while (fillFrames < maxFill && !reached()) {
-        sim.step();
-        ++fillFrames;
-        const std::size_t nv = sim.vortons().size(), nt = sim.tracers().size();
-        if (nv > prevV || nt > prevT) lastGrowth = fillFrames;
-        prevV = std::max(prevV, nv);
-        prevT = std::max(prevT, nt);
-        if (fillFrames - lastGrowth > 60) break;  // counts have stopped growing (lifetimes, bursts)
-        bar.update(double(fillFrames), "filling: " + std::to_string(nv) + " vortons, " + std::to_string(nt) + " tracers");
-        if (gInterrupted) return kExitInterrupted;
-    }
-    // Place any shortfall directly.
-    std::size_t placedV = 0, placedT = 0;
-    {
-        Vortons& v = sim.mutableVortons();
-        const std::size_t n = v.size();
-        if (n > 0 && n < targetV) {
-            replicate(v, targetV);
-            placedV = targetV - n;
-            const float keep = float(double(n) / double(targetV));  // total strength is conserved
-            for (std::size_t i = 0; i < targetV; ++i) {
-                v.volume[i] *= keep;
-                if (i >= n) v.position[i] += unitVector(7, i) * (0.5f * v.radius[i]);
+    auto run = [&](Simulation& sim, ProgressBar* bar, std::barrier<>* sync) {
+        Timing r;
+        auto progress = [&](double at, const std::string& what) {
+            if (bar) bar->update(at, what);
+            return gInterrupted != 0;
+        };
+        int lastGrowth = 0;
+        std::size_t prevV = sim.vortons().size(), prevT = sim.tracers().size();
+        auto reached = [&]() {
+            return sim.vortons().size() * 1000 >= targetV * 995 && sim.tracers().size() * 1000 >= targetT * 995;
+        };
+        while (r.fillFrames < maxFill && !reached()) {
+            sim.step();
+            ++r.fillFrames;
+            const std::size_t nv = sim.vortons().size(), nt = sim.tracers().size();
+            if (nv > prevV || nt > prevT) lastGrowth = r.fillFrames;
+            prevV = std::max(prevV, nv);
+            prevT = std::max(prevT, nt);
+            if (r.fillFrames - lastGrowth > 60) break;  // counts have stopped growing (lifetimes, bursts)
+            if (progress(double(r.fillFrames),
+                         "filling: " + std::to_string(nv) + " vortons, " + std::to_string(nt) + " tracers"))
+                break;
+        }
+        // Place any shortfall directly.
+        {
+            Vortons& v = sim.mutableVortons();
+            const std::size_t n = v.size();
+            if (n > 0 && n < targetV) {
+                replicate(v, targetV);
+                r.placedV = targetV - n;
+                const float keep = float(double(n) / double(targetV));  // total strength is conserved
+                for (std::size_t i = 0; i < targetV; ++i) {
+                    v.volume[i] *= keep;
+                    if (i >= n) v.position[i] += unitVector(7, i) * (0.5f * v.radius[i]);
+                }
+            }
+            Tracers& t = sim.mutableTracers();
+            const std::size_t m = t.size();
+            if (m > 0 && m < targetT) {
+                replicate(t, targetT);
+                r.placedT = targetT - m;
+                for (std::size_t i = m; i < targetT; ++i)
+                    t.position[i] += unitVector(11, i) * (0.5f * std::max(t.radius[i], 0.01f));
             }
         }
-        Tracers& t = sim.mutableTracers();
-        const std::size_t m = t.size();
-        if (m > 0 && m < targetT) {
-            replicate(t, targetT);
-            placedT = targetT - m;
-            for (std::size_t i = m; i < targetT; ++i)
-                t.position[i] += unitVector(11, i) * (0.5f * std::max(t.radius[i], 0.01f));
+        for (int w = 0; w < warmup && !gInterrupted; ++w) {
+            sim.step();
+            progress(double(maxFill + w + 1), "warm-up");
+        }
+        if (sync) sync->arrive_and_wait();
+        for (int f = 0; f < frames; ++f) {
+            const auto t0 = Clock::now();
+            sim.step();
+            r.frameEnd.push_back(Clock::now());
+            r.frameMs.push_back(std::chrono::duration<double, std::milli>(r.frameEnd.back() - t0).count());
+            r.totalMs += r.frameMs.back();
+            const Diagnostics& d = sim.diagnostics();
+            for (int k = 0; k < kStageCount; ++k) r.stageSum[std::size_t(k)] += d.stageMs[std::size_t(k)];
+            r.vSum += double(d.vortons);
+            r.tSum += double(d.tracers);
+            r.subSum += d.substeps;
+            r.pointSum += double(d.gridPoints);
+            r.computedSum += double(d.gridPointsComputed);
+            r.lateSum += double(d.farMidpoints);
+            if (progress(double(maxFill + warmup + f + 1), "timing")) break;
+        }
+        r.interrupted = gInterrupted != 0;
+        return r;
+    };
+
+    // With --copies K, K identical simulations run at once, one thread each (each in a task arena
+    // of one thread, so its parallel loops run serially on it), and their timed frames overlap:
+    // what the machine gives K copies of this workload that never wait for each other, the
+    // ceiling for the speed-up of one simulation on K threads.
+    std::vector<Simulation> sims;
+    for (int c = 0; c < copies; ++c) sims.emplace_back(desc);
+    std::vector<Timing> timings(static_cast<std::size_t>(copies));
+    ProgressBar bar("bench " + desc.name, double(maxFill + warmup + frames), !asJson && stderrIsTerminal());
+    if (copies == 1) {
+        timings[0] = run(sims[0], &bar, nullptr);
+    } else {
+        std::barrier<> sync(copies);
+        std::vector<std::thread> workers;
+        for (int c = 0; c < copies; ++c)
+            workers.emplace_back([&, c] {
+                tbb::task_arena one(1);
+                one.execute([&] { timings[std::size_t(c)] = run(sims[std::size_t(c)], c == 0 ? &bar : nullptr, &sync); });
+            });
+        for (std::thread& w : workers) w.join();
+    }
+    for (const Timing& t : timings)
+        if (t.interrupted) return kExitInterrupted;
+    bar.finish();
+    const Simulation& sim = sims[0];
+    const Timing& first = timings[0];
+    const int fillFrames = first.fillFrames;
+    const std::size_t placedV = first.placedV, placedT = first.placedT;
+    const std::array<double, kStageCount>& stageSum = first.stageSum;
+    const double vSum = first.vSum, tSum = first.tSum, subSum = first.subSum, pointSum = first.pointSum,
+                 computedSum = first.computedSum, lateSum = first.lateSum;
+    // Copies: each copy's mean over the frames that ended while every copy was still timing
+    // (the copies run at slightly different speeds; the last one's tail runs alone).
+    std::vector<double> copyMs;
+    if (copies > 1) {
+        Clock::time_point overlapEnd = Clock::time_point::max();
+        for (const Timing& t : timings)
+            if (!t.frameEnd.empty()) overlapEnd = std::min(overlapEnd, t.frameEnd.back());
+        for (const Timing& t : timings) {
+            double sum = 0;
+            std::size_t n = 0;
+            for (std::size_t f = 0; f < t.frameMs.size() && t.frameEnd[f] <= overlapEnd; ++f, ++n) sum += t.frameMs[f];
+            copyMs.push_back(n > 0 ? sum / double(n) : 0.0);
         }
     }
-    for (int w = 0; w < warmup; ++w) {
-        sim.step();
-        bar.update(double(maxFill + w + 1), "warm-up");
-        if (gInterrupted) return kExitInterrupted;
+    // With copies, ms per step at the copies' mean rate (the harmonic mean of theirs: K steps in
+    // the time one copy alone would take K x this), so that the ceiling is 2 x (1 thread) / this.
+    double totalMs = first.totalMs;
+    if (copies > 1) {
+        double rate = 0;  // steps per ms, all copies
+        for (double ms : copyMs) rate += ms > 0 ? 1.0 / ms : 0.0;
+        totalMs = rate > 0 ? double(copies) / rate * double(frames) : 0.0;
     }
-    std::array<double, kStageCount> stageSum{};
-    double totalMs = 0, vSum = 0, tSum = 0, subSum = 0, pointSum = 0, computedSum = 0, lateSum = 0;
-    for (int f = 0; f < frames; ++f) {
-        const auto t0 = Clock::now();
-        sim.step();
-        totalMs += msSince(t0);
-        const Diagnostics& d = sim.diagnostics();
-        for (int k = 0; k < kStageCount; ++k) stageSum[std::size_t(k)] += d.stageMs[std::size_t(k)];
-        vSum += double(d.vortons);
-        tSum += double(d.tracers);
-        subSum += d.substeps;
-        pointSum += double(d.gridPoints);
-        computedSum += double(d.gridPointsComputed);
-        lateSum += double(d.farMidpoints);
-        bar.update(double(maxFill + warmup + f + 1), "timing");
-        if (gInterrupted) return kExitInterrupted;
-    }
-    bar.finish();
     const double nF = double(frames);
     const double msPerStep = totalMs / nF;
     const std::size_t bpv = bytesPerParticle(sim.vortons()), bpt = bytesPerParticle(sim.tracers());
@@ -507,8 +589,20 @@ int runBench(int argc, char** argv) {
     j["ms_per_step"] = msPerStep;
     j["vortons"] = vSum / nF;
     j["tracers"] = tSum / nF;
-    j["threads"] = usedThreads;
+    j["threads"] = copies > 1 ? 1 : usedThreads;
     j["frames"] = frames;
+    if (copies > 1) {
+        j["copies"] = copies;
+        j["copy_ms_per_step"] = json::array();
+        for (double ms : copyMs) j["copy_ms_per_step"].push_back(ms);
+        // Each copy's mean counts over its timed frames: the copies simulate the same scene.
+        j["copy_vortons"] = json::array();
+        j["copy_tracers"] = json::array();
+        for (const Timing& t : timings) {
+            j["copy_vortons"].push_back(t.vSum / nF);
+            j["copy_tracers"].push_back(t.tSum / nF);
+        }
+    }
     j["substeps"] = subSum / nF;
     j["stages"] = json::object();
     for (StageId id : defaultStages()) j["stages"][stageName(id)] = stageSum[std::size_t(id)] / nF;
@@ -556,6 +650,11 @@ int runBench(int argc, char** argv) {
         std::printf("%-16s %10.3f %6.1f%%\n", stageName(id), ms, stagesTotal > 0 ? 100.0 * ms / stagesTotal : 0.0);
     }
     std::printf("%-16s %10.3f\n", "ms per step", msPerStep);
+    if (copies > 1) {
+        std::printf("%d copies at once, one thread each; ms per step of each:", copies);
+        for (double ms : copyMs) std::printf(" %.3f", ms);
+        std::printf(" (the stages above are the first copy's)\n");
+    }
     std::printf("bytes per vorton %zu, per tracer %zu; peak RSS %.1f MiB\n", bpv, bpt,
                 double(peakRssBytes()) / 1048576.0);
     if (j.contains("accuracy")) {
