@@ -145,7 +145,7 @@ void advectStage(State& s, float dt) {
             top = std::max(top, moveVorton(m, p));
         }
         return top;
-    }, fastest, kVortonGrain);
+    }, fastest, kCheapVortonGrain);
 
     Tracers& t = s.tracers;
     const std::vector<BodyState>& bodies = s.bodies;

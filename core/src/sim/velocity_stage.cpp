@@ -190,7 +190,7 @@ void velocityStage(State& s, float /*dt*/) {
     const UniformGrid<Vec3>& grid = s.velocityGrid;
     parallelFor(v.size(), [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) v.velocity[i] = grid.sample(v.position[i]) + wind;
-    }, kVortonGrain);
+    }, kCheapVortonGrain);
 }
 
 }  // namespace pyro::sim

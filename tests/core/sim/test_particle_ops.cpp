@@ -101,23 +101,27 @@ private Q_SLOTS:
 
     void theKillStageKeepsExactlyTheSurvivorsInTheirOrder() {
         // Over several of the kill stage's 4096-particle chunks: the oldest at the front die
-        // (the survivors are one run), then also particles scattered through the set that left
-        // the escape radius or are not finite (the survivors are many runs). Every other
-        // particle survives, in its order, with all its fields.
+        // (the survivors are one run, shifted down by ranges of 8192 positions: with 1000 dead,
+        // with 4000, which leaves the last range shorter than the shift, and with 9000, more than
+        // a range), then also particles scattered through the set that left the escape radius or
+        // are not finite (the survivors are many runs). Every other particle survives, in its
+        // order, with all its fields.
         SimulationDesc d = simtest::onlyStages({StageId::Kill});
         d.lifetime.tracerMaxAge = 10.0f;
         d.solver.escapeRadius = 50.0f;
         const std::size_t n = 3 * 4096 + 77;
-        for (bool scattered : {false, true}) {
+        const std::pair<bool, std::size_t> cases[] = {{false, 1000}, {false, 4000}, {false, 9000}, {true, 1000}};
+        for (const auto& [scattered, dead] : cases) {
             Simulation sim(d);
             Tracers& t = sim.mutableTracers();
             t.resize(n);
             std::vector<std::size_t> expected;
             for (std::size_t i = 0; i < n; ++i) {
-                t.age[i] = i < 1000 ? 20.0f : 1.0f;      // the first 1000 are past their age
+                t.age[i] = i < dead ? 20.0f : 1.0f;      // the first `dead` are past their age
+                t.velocity[i] = {float(i), 0.0f, 0.0f};
                 t.smoke[i] = float(i);                   // identifies the particle
                 t.position[i] = {0.0f, float(i % 40), 0.0f};
-                bool dies = i < 1000;
+                bool dies = i < dead;
                 if (scattered && i % 997 == 3) {
                     t.position[i] = {60.0f, 0.0f, 0.0f};  // beyond the escape radius
                     dies = true;
@@ -134,6 +138,7 @@ private Q_SLOTS:
             for (std::size_t k = 0; k < expected.size(); ++k) {
                 QCOMPARE(r.smoke[k], float(expected[k]));
                 QCOMPARE(r.position[k].y, float(expected[k] % 40));
+                QCOMPARE(r.velocity[k].x, float(expected[k]));
             }
         }
     }

@@ -318,7 +318,7 @@ public:
                 std::memcpy(&l, static_cast<const void*>(&src[i]), sizeof(T));
                 dst[i].v = l;
             }
-        }, 4096);
+        }, 1024);
         view_.d = reinterpret_cast<const Lane*>(data_.data());  // Point is its Lane (standard layout)
         view_.cells = GridCells(g.shape());
     }

@@ -25,6 +25,11 @@ inline constexpr std::size_t kDefaultGrain = 2048;
 // exponentials, a grid sample and its gradient), so a scene of 1,000 vortons still splits over
 // the threads.
 inline constexpr std::size_t kVortonGrain = 128;
+// Elements per chunk for cheap per-vorton loops (a grid sample and a move: 10-20 ns a vorton),
+// about 10 us a chunk. With chunks of 128 such a loop over 1,000 vortons ran slower on two
+// threads than on one (fork-join, and reading lines the other core had just written), measured
+// frame by frame in one run (docs/performance.md, fourteenth pass).
+inline constexpr std::size_t kCheapVortonGrain = 1024;
 
 // Calls body(begin, end) for disjoint chunks covering [0, count), in parallel.
 // The chunking is fixed (simple_partitioner halves ranges down to <= grain).
