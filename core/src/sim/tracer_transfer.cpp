@@ -116,7 +116,7 @@ void tracerTransferStage(State& s, float /*dt*/) {
                 }
             }
         },
-        std::max<std::size_t>(1, 512 / nx));
+        std::max<std::size_t>(1, 128 / nx));  // rows of 128 points a chunk: a plume fills few rows
     // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
     // last substep; the fluid grid itself is rebuilt every substep when there are bodies.
     if (!s.lastSubstep) return;

@@ -812,7 +812,7 @@ void fillBlocks(const Treecode& tree, const GridShape& shape, const std::uint8_t
                         values[idx] = u;
                     }
         }
-    }, 4);
+    }, 1);  // a block a chunk: blocks cost from nothing (no point wanted) to tens of microseconds
 }
 
 }  // namespace
