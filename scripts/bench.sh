@@ -49,7 +49,7 @@ echo "## Machine"
 echo
 echo "| | |"
 echo "|---|---|"
-echo "| CPU | $(lscpu | sed -n 's/^Model name: *//p' | head -1) |"
+echo "| CPU | $(lscpu | sed -n 's/^Model name: *//p' | head -1) (family $(lscpu | sed -n 's/^CPU family: *//p' | head -1), model $(lscpu | sed -n 's/^Model: *//p' | head -1)) |"
 echo "| Cores used | $THREADS of $(nproc) |"
 echo "| Memory | $(free -g | awk '/^Mem:/{print $2}') GiB |"
 echo "| Compiler | $(c++ --version | head -1) |"
@@ -216,8 +216,9 @@ echo "## Threads"
 echo
 echo "The VM's timings drift by 10-30% between runs (other guests share the host), so 1 thread,"
 echo "2 copies at once and 2 threads are run alternately, $THREAD_REPEATS times each, and the best of each"
-echo "is compared. Ceiling: 2 x (1 thread) / (the copies' ms per step at their mean rate, the"
-echo "harmonic mean of the two; each copy's own is in the last column, as c1+c2)."
+echo "is compared. A 1-thread run is one run pinned to each vCPU in turn (taskset), the faster kept."
+echo "Ceiling: 2 x (1 thread) / (the copies' ms per step at their mean rate, the harmonic mean of"
+echo "the two; each copy's own is in the last column, as c1+c2)."
 echo
 echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | all runs (1 / copies / 2) |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---|"
@@ -226,7 +227,15 @@ for spec in "small 1000 50000" "campfire 4096 262144"; do
   read -r name v t <<<"$spec"
   one=""; cop=""; two=""; runs=""
   for r in $(seq "$THREAD_REPEATS"); do
-    a=$(bench "$CAMPFIRE" "$v" "$t" 1 | jq .ms_per_step)
+    a=""
+    # One thread on each vCPU in turn (taskset), the best kept: the vCPUs of this VM type have
+    # been measured to differ in speed by up to 1.35x, and a speed-up must be taken against the
+    # fastest single core, not against whichever one the scheduler picked.
+    for cpu in $(seq 0 $(($(nproc) - 1))); do
+      log "bench $(basename "$CAMPFIRE") vortons=$v tracers=$t threads=1 on cpu $cpu"
+      x=$(taskset -c "$cpu" "$CLI" bench "$CAMPFIRE" --vortons "$v" --tracers "$t" --threads 1 --frames "$FRAMES" --json | jq .ms_per_step)
+      a=$(best "$x" "${a:-}")
+    done
     log "bench $(basename "$CAMPFIRE") vortons=$v tracers=$t copies=2"
     cj=$("$CLI" bench "$CAMPFIRE" --vortons "$v" --tracers "$t" --copies 2 --frames "$FRAMES" --json)
     c=$(jq .ms_per_step <<<"$cj")
