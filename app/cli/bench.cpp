@@ -452,7 +452,7 @@ int runBench(int argc, char** argv) {
         int fillFrames = 0;
         std::size_t placedV = 0, placedT = 0;
         std::array<double, kStageCount> stageSum{};
-        double totalMs = 0, vSum = 0, tSum = 0, subSum = 0, pointSum = 0, computedSum = 0, lateSum = 0;
+        double vSum = 0, tSum = 0, subSum = 0, pointSum = 0, computedSum = 0, lateSum = 0;
         std::vector<double> frameMs;
         std::vector<Clock::time_point> frameEnd;
         bool interrupted = false;
@@ -512,7 +512,6 @@ int runBench(int argc, char** argv) {
             sim.step();
             r.frameEnd.push_back(Clock::now());
             r.frameMs.push_back(std::chrono::duration<double, std::milli>(r.frameEnd.back() - t0).count());
-            r.totalMs += r.frameMs.back();
             const Diagnostics& d = sim.diagnostics();
             for (int k = 0; k < kStageCount; ++k) r.stageSum[std::size_t(k)] += d.stageMs[std::size_t(k)];
             r.vSum += double(d.vortons);
@@ -573,7 +572,7 @@ int runBench(int argc, char** argv) {
     }
     // With copies, ms per step at the copies' mean rate (the harmonic mean of theirs: K steps in
     // the time one copy alone would take K x this), so that the ceiling is 2 x (1 thread) / this.
-    double totalMs = first.totalMs;
+    double totalMs = std::accumulate(first.frameMs.begin(), first.frameMs.end(), 0.0);
     if (copies > 1) {
         double rate = 0;  // steps per ms, all copies
         for (double ms : copyMs) rate += ms > 0 ? 1.0 / ms : 0.0;

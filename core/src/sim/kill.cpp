@@ -100,47 +100,35 @@ void compact(P& particles, P& spare, const Survivors& keep, Moved&& moved) {
         // task ran 1.5x slower on two threads than on one (docs/performance.md, fourteenth pass).
         // Range k writes [b_k, e_k) from [b_k + first, e_k + first), and range k + 1 overwrites
         // the first `first` of those; so each range first saves that tail, and once every range
-        // has, shifts the rest of its own and writes the tail behind it.
+        // has, shifts the rest of its own and writes the tail behind it. Ranges hold 8,192
+        // positions, or the dead if more died (a burst), so that only the next range ever
+        // overwrites what a range reads.
         const std::size_t first = keep.first;
-        constexpr std::size_t kRange = 8192;
-        if (first > 0 && first <= kRange) {
-            const std::size_t ranges = (m + kRange - 1) / kRange;
-            std::vector<std::function<void(std::size_t)>> save, shift;
-            particles.forEachField([&](auto& f) {
-                if (!moved(f)) return;
-                using T = typename std::decay_t<decltype(f)>::value_type;
-                auto tail = std::make_shared<std::vector<T>>(ranges * first);
-                save.push_back([&f, tail, first, m](std::size_t k) {
-                    const std::size_t e = std::min(m, (k + 1) * kRange);
-                    std::copy_n(f.begin() + std::ptrdiff_t(e), first, tail->begin() + std::ptrdiff_t(k * first));
-                });
-                shift.push_back([&f, tail, first, m](std::size_t k) {
-                    const std::size_t b = k * kRange, e = std::min(m, (k + 1) * kRange);
-                    if (e - b > first)
-                        std::copy(f.begin() + std::ptrdiff_t(b + first), f.begin() + std::ptrdiff_t(e), f.begin() + std::ptrdiff_t(b));
-                    const std::size_t from = e - b > first ? 0 : first - (e - b);  // a last range shorter than first
-                    std::copy(tail->begin() + std::ptrdiff_t(k * first + from), tail->begin() + std::ptrdiff_t((k + 1) * first),
-                              f.begin() + std::ptrdiff_t(e - (first - from)));
-                });
+        const std::size_t range = std::max<std::size_t>(8192, first);
+        const std::size_t ranges = first > 0 ? (m + range - 1) / range : 0;
+        std::vector<std::function<void(std::size_t)>> save, shift;
+        particles.forEachField([&](auto& f) {
+            if (ranges == 0 || !moved(f)) return;
+            using T = typename std::decay_t<decltype(f)>::value_type;
+            auto tail = std::make_shared<std::vector<T>>(ranges * first);
+            save.push_back([&f, tail, first, m, range](std::size_t k) {
+                const std::size_t e = std::min(m, (k + 1) * range);
+                std::copy_n(f.begin() + std::ptrdiff_t(e), first, tail->begin() + std::ptrdiff_t(k * first));
             });
-            for (auto* phase : {&save, &shift})
-                parallelFor(ranges, [&](std::size_t k0, std::size_t k1) {
-                    for (std::size_t k = k0; k < k1; ++k)
-                        for (auto& fn : *phase) fn(k);
-                }, 1);
-        } else if (first > 0) {
-            // More dead than a range holds (a burst of deaths): one field per task.
-            std::vector<std::function<void()>> shifts;
-            particles.forEachField([&](auto& f) {
-                if (moved(f))
-                    shifts.push_back([&f, first, m] {
-                        std::copy(f.begin() + std::ptrdiff_t(first), f.begin() + std::ptrdiff_t(first + m), f.begin());
-                    });
+            shift.push_back([&f, tail, first, m, range](std::size_t k) {
+                const std::size_t b = k * range, e = std::min(m, (k + 1) * range);
+                if (e - b > first)
+                    std::copy(f.begin() + std::ptrdiff_t(b + first), f.begin() + std::ptrdiff_t(e), f.begin() + std::ptrdiff_t(b));
+                const std::size_t from = e - b > first ? 0 : first - (e - b);  // a last range shorter than first
+                std::copy(tail->begin() + std::ptrdiff_t(k * first + from), tail->begin() + std::ptrdiff_t((k + 1) * first),
+                          f.begin() + std::ptrdiff_t(e - (first - from)));
             });
-            parallelFor(shifts.size(), [&](std::size_t b, std::size_t e) {
-                for (std::size_t i = b; i < e; ++i) shifts[i]();
+        });
+        for (auto* phase : {&save, &shift})
+            parallelFor(ranges, [&](std::size_t k0, std::size_t k1) {
+                for (std::size_t k = k0; k < k1; ++k)
+                    for (auto& fn : *phase) fn(k);
             }, 1);
-        }
         particles.forEachField([m](auto& f) { f.resize(m); });
         return;
     }

@@ -103,7 +103,7 @@ private Q_SLOTS:
         // Over several of the kill stage's 4096-particle chunks: the oldest at the front die
         // (the survivors are one run, shifted down by ranges of 8192 positions: with 1000 dead,
         // with 4000, which leaves the last range shorter than the shift, and with 9000, more than
-        // a range), then also particles scattered through the set that left the escape radius or
+        // 8192, for which the ranges grow to the dead), then also particles scattered through the set that left the escape radius or
         // are not finite (the survivors are many runs). Every other particle survives, in its
         // order, with all its fields.
         SimulationDesc d = simtest::onlyStages({StageId::Kill});
