@@ -35,14 +35,22 @@ CLI="$BUILD/app/cli/pyrograph-cli"
 CAMPFIRE="$ROOT/presets/campfire.json"
 
 log() { echo "bench.sh: $*" >&2; }
-# bench PRESET VORTONS TRACERS THREADS [extra args]: JSON of one scene benchmark
+# bench_cli PRESET VORTONS TRACERS [args]: JSON of one scene benchmark; with PIN=N set, pinned
+# to CPU N (taskset)
+bench_cli() {
+  local preset="$1" v="$2" t="$3"; shift 3
+  log "bench $(basename "$preset") vortons=$v tracers=$t $*${PIN:+ on cpu $PIN}"
+  ${PIN:+taskset -c "$PIN"} "$CLI" bench "$preset" --vortons "$v" --tracers "$t" --frames "$FRAMES" --json "$@"
+}
+# bench PRESET VORTONS TRACERS THREADS [extra args]: the same on THREADS threads
 bench() {
   local preset="$1" v="$2" t="$3" th="$4"; shift 4
-  log "bench $(basename "$preset") vortons=$v tracers=$t threads=$th $*"
-  "$CLI" bench "$preset" --vortons "$v" --tracers "$t" --threads "$th" --frames "$FRAMES" --json "$@"
+  bench_cli "$preset" "$v" "$t" --threads "$th" "$@"
 }
 f2() { printf "%.2f" "$1"; }
 f3() { printf "%.3f" "$1"; }
+# best A M: the smaller of A and M (M empty: A)
+best() { awk -v a="$1" -v m="$2" 'BEGIN{print (m == "" || a < m) ? a : m}'; }
 
 {
 echo "## Machine"
@@ -222,7 +230,6 @@ echo "the two; each copy's own is in the last column, as c1+c2)."
 echo
 echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | all runs (1 / copies / 2) |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---|"
-best() { awk -v a="$1" -v m="$2" 'BEGIN{print (m == "" || a < m) ? a : m}'; }
 for spec in "small 1000 50000" "campfire 4096 262144"; do
   read -r name v t <<<"$spec"
   one=""; cop=""; two=""; runs=""
@@ -232,12 +239,10 @@ for spec in "small 1000 50000" "campfire 4096 262144"; do
     # been measured to differ in speed by up to 1.35x, and a speed-up must be taken against the
     # fastest single core, not against whichever one the scheduler picked.
     for cpu in $(seq 0 $(($(nproc) - 1))); do
-      log "bench $(basename "$CAMPFIRE") vortons=$v tracers=$t threads=1 on cpu $cpu"
-      x=$(taskset -c "$cpu" "$CLI" bench "$CAMPFIRE" --vortons "$v" --tracers "$t" --threads 1 --frames "$FRAMES" --json | jq .ms_per_step)
-      a=$(best "$x" "${a:-}")
+      x=$(PIN=$cpu bench "$CAMPFIRE" "$v" "$t" 1 | jq .ms_per_step)
+      a=$(best "$x" "$a")
     done
-    log "bench $(basename "$CAMPFIRE") vortons=$v tracers=$t copies=2"
-    cj=$("$CLI" bench "$CAMPFIRE" --vortons "$v" --tracers "$t" --copies 2 --frames "$FRAMES" --json)
+    cj=$(bench_cli "$CAMPFIRE" "$v" "$t" --copies 2)
     c=$(jq .ms_per_step <<<"$cj")
     b=$(bench "$CAMPFIRE" "$v" "$t" 2 | jq .ms_per_step)
     runs="$runs $(f2 "$a") / $(f2 "$(jq '.copy_ms_per_step[0]' <<<"$cj")")+$(f2 "$(jq '.copy_ms_per_step[1]' <<<"$cj")") / $(f2 "$b");"
