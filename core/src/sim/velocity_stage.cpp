@@ -14,9 +14,13 @@
 //
 // Under auto-mollification the solve sees every core radius raised to a fraction of a grid
 // cell (SolverSettings::autoMollify).
+//
+// Beside the solve, the stage builds the vortons' PSE rows, which the diffusion, heat and
+// buoyancy stages read later in the substep (so their time counts in this stage's).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <span>
 #include <string>
 
 #include "pyrograph/core/parallel.h"
@@ -149,16 +153,34 @@ void velocityStage(State& s, float /*dt*/) {
                " needs more than 128^3 points; the grid is lowered to that budget");
     Vortons& v = s.vortons;
     if (v.size() > 0 && s.solver) {
-        s.solver->update({v.position, v.vorticity, solveRadii(s, shape), v.volume});
-        if (s.desc.solver.gridFill == VelocityGridFill::Whole) {
-            s.solver->fillGrid(shape, s.velocityGrid);
-            s.velocityComplete = true;
-        } else {
-            markWantedPoints(s, shape);
-            s.velocityGrid.reset(shape, Vec3{});
-            s.solver->fillGridPoints(shape, s.velocityComputed, s.velocityGrid);
-            s.velocityComplete = false;
-        }
+        const std::span<const float> radii = solveRadii(s, shape);
+        const bool whole = s.desc.solver.gridFill == VelocityGridFill::Whole;
+        // The marking reads every tracer, in the chunks the advection moves them in; run beside
+        // the rows below, one thread read them all, and the advection, writing them from both,
+        // took 1.4x longer on two threads (docs/performance.md, fifteenth pass).
+        if (!whole) markWantedPoints(s, shape);
+        auto solve = [&] {
+            s.solver->update({v.position, v.vorticity, radii, v.volume});
+            if (whole) {
+                s.solver->fillGrid(shape, s.velocityGrid);
+                s.velocityComplete = true;
+            } else {
+                s.velocityGrid.reset(shape, Vec3{});
+                s.solver->fillGridPoints(shape, s.velocityComputed, s.velocityGrid);
+                s.velocityComplete = false;
+            }
+        };
+        // The PSE rows of the diffusion, heat and buoyancy stages depend only on the vortons'
+        // positions and volumes, which no stage changes between this one and the bodies stage:
+        // they are built beside the solve, whose serial parts (the tree's topology and the sums
+        // above its subtrees) and uneven last chunks would otherwise leave a thread idle, as
+        // would the rows' own serial parts (the cell list's counting sort, the rows' prefix
+        // sum). The two write their own data only (the cell list and rows; the tree and the
+        // grid), so the results are those of building the rows in the diffusion stage. A stage
+        // that moves vortons before the rows are read marks them stale (positionsChanged), and
+        // they are built again.
+        if (s.pseRowsWanted()) parallelInvoke(solve, [&] { s.ensurePseWeights(); });
+        else solve();
         const std::vector<std::uint8_t>& c = s.velocityComputed;
         s.diag.gridPointsComputed = s.velocityComplete ? shape.pointCount()
                                                        : parallelReduce(c.size(), std::size_t{0}, [&](std::size_t b, std::size_t e) {

@@ -12,6 +12,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/partitioner.h>
 
 #include "pyrograph/core/vec3.h"
@@ -45,6 +46,15 @@ void parallelFor(std::size_t count, Body&& body, std::size_t grain = kDefaultGra
         tbb::blocked_range<std::size_t>(0, count, grain),
         [&body](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
         tbb::simple_partitioner());
+}
+
+// Runs a() and b() at once: two independent pieces of work, each of which may run parallel
+// loops of its own. Serial stretches of one (a sort, a tree's topology) then leave the other
+// threads to the other's loops instead of idle. Each result is what it would be alone, so the
+// determinism rule holds if a and b share no data they write.
+template <class A, class B>
+void parallelInvoke(A&& a, B&& b) {
+    tbb::parallel_invoke(std::forward<A>(a), std::forward<B>(b));
 }
 
 // Deterministic reduction: chunk c covers [c*grain, min((c+1)*grain, count)); each chunk's
