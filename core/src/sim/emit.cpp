@@ -2,7 +2,9 @@
 // fractional carry-over) and from the description's initial shapes.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "pyrograph/core/parallel.h"
 #include "sim/random.h"
 #include "sim/state.h"
 
@@ -20,44 +22,63 @@ float oxygenOf(const State& s, float fuel, float flame, float smoke) {
     return s.desc.combustion.ambientOxygen * std::max(0.0f, 1.0f - fuel - flame - smoke);
 }
 
-bool pushVorton(State& s, const NewVorton& n) {
-    if (s.vortons.size() >= s.desc.solver.maxVortons) {
-        s.warn("maxVortons (" + std::to_string(s.desc.solver.maxVortons) + ") reached: vorton emission stopped");
-        return false;
-    }
+// Vorton i (a slot that exists) becomes n.
+void setVorton(State& s, std::size_t i, const NewVorton& n) {
     Vortons& v = s.vortons;
-    v.position.push_back(n.position);
-    v.vorticity.push_back(n.vorticity);
-    v.velocity.push_back(Vec3{});
-    v.radius.push_back(n.radius);
-    v.volume.push_back(n.volume);
-    v.temperature.push_back(std::max(n.temperature, kMinTemperature));
-    v.fuel.push_back(n.fuel);
-    v.flame.push_back(n.flame);
-    v.smoke.push_back(n.smoke);
-    v.oxygen.push_back(oxygenOf(s, n.fuel, n.flame, n.smoke));
-    v.age.push_back(0.0f);
+    v.position[i] = n.position;
+    v.vorticity[i] = n.vorticity;
+    v.velocity[i] = Vec3{};
+    v.radius[i] = n.radius;
+    v.volume[i] = n.volume;
+    v.temperature[i] = std::max(n.temperature, kMinTemperature);
+    v.fuel[i] = n.fuel;
+    v.flame[i] = n.flame;
+    v.smoke[i] = n.smoke;
+    v.oxygen[i] = oxygenOf(s, n.fuel, n.flame, n.smoke);
+    v.age[i] = 0.0f;
+}
+
+// Tracer i (a slot that exists) becomes a new tracer at p.
+void setTracer(State& s, std::size_t i, Vec3 p, Vec3 vel, float temperature, float fuel, float flame, float smoke,
+               float size) {
+    Tracers& t = s.tracers;
+    const float T = std::max(temperature, kMinTemperature);
+    t.position[i] = p;
+    t.velocity[i] = vel;
+    t.density[i] = s.desc.fluid.ambientDensity * s.desc.fluid.ambientTemperature / T;
+    t.temperature[i] = T;
+    t.fuel[i] = fuel;
+    t.flame[i] = flame;
+    t.smoke[i] = smoke;
+    t.age[i] = 0.0f;
+    t.radius[i] = size;
+}
+
+// How many of `wanted` new particles fit under the cap `max` with `size` there already; when
+// not all do, a warning names the cap.
+std::size_t room(State& s, std::size_t size, std::size_t max, std::uint64_t wanted, const char* cap, const char* what) {
+    const std::size_t free = size < max ? max - size : 0;
+    if (wanted <= free) return std::size_t(wanted);
+    s.warn(std::string(cap) + " (" + std::to_string(max) + ") reached: " + what + " emission stopped");
+    return free;
+}
+
+bool pushVorton(State& s, const NewVorton& n) {
+    if (room(s, s.vortons.size(), s.desc.solver.maxVortons, 1, "maxVortons", "vorton") == 0) return false;
+    s.vortons.resize(s.vortons.size() + 1);
+    setVorton(s, s.vortons.size() - 1, n);
     return true;
 }
 
 bool pushTracer(State& s, Vec3 p, Vec3 vel, float temperature, float fuel, float flame, float smoke, float size) {
-    if (s.tracers.size() >= s.desc.solver.maxTracers) {
-        s.warn("maxTracers (" + std::to_string(s.desc.solver.maxTracers) + ") reached: tracer emission stopped");
-        return false;
-    }
-    Tracers& t = s.tracers;
-    const float T = std::max(temperature, kMinTemperature);
-    t.position.push_back(p);
-    t.velocity.push_back(vel);
-    t.density.push_back(s.desc.fluid.ambientDensity * s.desc.fluid.ambientTemperature / T);
-    t.temperature.push_back(T);
-    t.fuel.push_back(fuel);
-    t.flame.push_back(flame);
-    t.smoke.push_back(smoke);
-    t.age.push_back(0.0f);
-    t.radius.push_back(size);
+    if (room(s, s.tracers.size(), s.desc.solver.maxTracers, 1, "maxTracers", "tracer") == 0) return false;
+    s.tracers.resize(s.tracers.size() + 1);
+    setTracer(s, s.tracers.size() - 1, p, vel, temperature, fuel, flame, smoke, size);
     return true;
 }
+
+// Particles per chunk of the emission loops: each draws and places one in about 0.1-0.2 us.
+constexpr std::size_t kEmitGrain = 256;
 
 // A uniformly distributed point of the emitter's region, relative to its centre.
 Vec3 pointInEmitter(const EmitterDesc& e, CounterRng& r) {
@@ -109,25 +130,40 @@ void emitStage(State& s, float dt) {
         const Vec3 dir = speed > 0.0f ? e.velocity / speed : Vec3{};
         const float rc = crossRadius(e, dir);
         const float sigma = e.vortonRadius;
-        for (std::uint64_t k = 0; k < nv; ++k) {
-            CounterRng r(seed, s.emitted++, 1);
-            const Vec3 off = pointInEmitter(e, r);
-            // The emitter's outflow becomes the azimuthal vorticity of a jet with that plug
-            // speed: omega = 2 (v x r_perp) / R^2, whose circulation across the jet radius is |v|.
-            const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
-            const Vec3 rPerp = off - dir * dot(off, dir);
-            Vec3 omega = cross(v, rPerp) * (2.0f / (rc * rc));
-            omega += r.unitVector() * e.vorticity;
-            NewVorton n{e.center + off, omega, sigma, 8.0f * sigma * sigma * sigma, e.temperature, e.fuel, e.flame,
-                        e.smoke};
-            if (!pushVorton(s, n)) break;
-        }
-        for (std::uint64_t k = 0; k < nt; ++k) {
-            CounterRng r(seed, s.emitted++, 2);
-            const Vec3 off = pointInEmitter(e, r);
-            const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
-            if (!pushTracer(s, e.center + off, v, e.temperature, e.fuel, e.flame, e.smoke, 0.5f * sigma)) break;
-        }
+        // Particle k of this emission draws its numbers from serial emitted + k alone, so the
+        // particles are made in parallel, straight into their slots.
+        const std::uint64_t vortonSerial = s.emitted;
+        const std::size_t nvKept = room(s, s.vortons.size(), s.desc.solver.maxVortons, nv, "maxVortons", "vorton");
+        s.emitted += nvKept < nv ? nvKept + 1 : nv;  // a capped emission spent one more serial, as one by one
+        const std::size_t v0 = s.vortons.size();
+        s.vortons.resize(v0 + nvKept);
+        parallelFor(nvKept, [&](std::size_t b0, std::size_t b1) {
+            for (std::size_t k = b0; k < b1; ++k) {
+                CounterRng r(seed, vortonSerial + k, 1);
+                const Vec3 off = pointInEmitter(e, r);
+                // The emitter's outflow becomes the azimuthal vorticity of a jet with that plug
+                // speed: omega = 2 (v x r_perp) / R^2, whose circulation across the jet radius is |v|.
+                const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
+                const Vec3 rPerp = off - dir * dot(off, dir);
+                Vec3 omega = cross(v, rPerp) * (2.0f / (rc * rc));
+                omega += r.unitVector() * e.vorticity;
+                setVorton(s, v0 + k,
+                          {e.center + off, omega, sigma, 8.0f * sigma * sigma * sigma, e.temperature, e.fuel, e.flame, e.smoke});
+            }
+        }, kEmitGrain);
+        const std::uint64_t tracerSerial = s.emitted;
+        const std::size_t ntKept = room(s, s.tracers.size(), s.desc.solver.maxTracers, nt, "maxTracers", "tracer");
+        s.emitted += ntKept < nt ? ntKept + 1 : nt;
+        const std::size_t t0 = s.tracers.size();
+        s.tracers.resize(t0 + ntKept);
+        parallelFor(ntKept, [&](std::size_t b0, std::size_t b1) {
+            for (std::size_t k = b0; k < b1; ++k) {
+                CounterRng r(seed, tracerSerial + k, 2);
+                const Vec3 off = pointInEmitter(e, r);
+                const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
+                setTracer(s, t0 + k, e.center + off, v, e.temperature, e.fuel, e.flame, e.smoke, 0.5f * sigma);
+            }
+        }, kEmitGrain);
     }
     s.positionsChanged();
 }
