@@ -134,18 +134,21 @@ void advectStage(State& s, float dt) {
         v.age[p] += m.dt;
         return speed2(u);
     };
-    float vortonMax2 = parallelReduce(v.size(), 0.0f, [&](std::size_t b, std::size_t e) {
-        const Mover m = mover;
-        float top = 0.0f;
-        for (std::size_t p = b; p < e; ++p) {
-            if (!m.covered(v.velocity[p])) {
-                deferredVortons.local().push_back(std::uint32_t(p));
-                continue;
+    float vortonMax2 = 0.0f;
+    auto moveVortons = [&] {
+        vortonMax2 = parallelReduce(v.size(), 0.0f, [&](std::size_t b, std::size_t e) {
+            const Mover m = mover;
+            float top = 0.0f;
+            for (std::size_t p = b; p < e; ++p) {
+                if (!m.covered(v.velocity[p])) {
+                    deferredVortons.local().push_back(std::uint32_t(p));
+                    continue;
+                }
+                top = std::max(top, moveVorton(m, p));
             }
-            top = std::max(top, moveVorton(m, p));
-        }
-        return top;
-    }, fastest, kCheapVortonGrain);
+            return top;
+        }, fastest, kCheapVortonGrain);
+    };
 
     Tracers& t = s.tracers;
     const std::vector<BodyState>& bodies = s.bodies;
@@ -180,43 +183,49 @@ void advectStage(State& s, float dt) {
     // after it, and the batch's squared speeds are kept in an array and reduced after it. A call
     // in the loop, even one never taken, made the compiler keep its constants and the running
     // maximum on the stack (every x86-64 vector register is caller-saved).
-    float tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
-        const Mover m = forTracers;
-        const auto place = placeTracer;
-        const Vec3* const x0 = position;
-        const Vec3* const uPrev = velocity;
-        const float* const a0 = age;
-        constexpr std::size_t kBatch = 16;
-        static_assert(kBatch % GridCells::kRun == 0);
-        Vec3 u0[kBatch];
-        float speed2s[kBatch];
-        float top = 0.0f;
-        for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
-            const std::size_t n = std::min(kBatch, e - b0);
-            if (m.haveGrid && n == kBatch)
-                m.grid.sampleRuns(x0 + b0, kBatch, [&](std::size_t l, Vec3 u) { u0[l] = u + m.wind0; });
-            else
-                for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
-            std::uint32_t late = 0;  // bit l: tracer b0 + l is deferred
-            for (std::size_t l = 0; l < n; ++l) {
-                const std::size_t p = b0 + l;
-                const float a = a0[p];
-                if (!m.tracerCovered(u0[l], uPrev[p], a)) [[unlikely]] {
-                    late |= 1u << l;
-                    speed2s[l] = 0.0f;
-                    continue;
+    float tracerMax2 = 0.0f;
+    auto moveTracers = [&] {
+        tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
+            const Mover m = forTracers;
+            const auto place = placeTracer;
+            const Vec3* const x0 = position;
+            const Vec3* const uPrev = velocity;
+            const float* const a0 = age;
+            constexpr std::size_t kBatch = 16;
+            static_assert(kBatch % GridCells::kRun == 0);
+            Vec3 u0[kBatch];
+            float speed2s[kBatch];
+            float top = 0.0f;
+            for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
+                const std::size_t n = std::min(kBatch, e - b0);
+                if (m.haveGrid && n == kBatch)
+                    m.grid.sampleRuns(x0 + b0, kBatch, [&](std::size_t l, Vec3 u) { u0[l] = u + m.wind0; });
+                else
+                    for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
+                std::uint32_t late = 0;  // bit l: tracer b0 + l is deferred
+                for (std::size_t l = 0; l < n; ++l) {
+                    const std::size_t p = b0 + l;
+                    const float a = a0[p];
+                    if (!m.tracerCovered(u0[l], uPrev[p], a)) [[unlikely]] {
+                        late |= 1u << l;
+                        speed2s[l] = 0.0f;
+                        continue;
+                    }
+                    speed2s[l] = place(m, p, u0[l], m.tracerVelocity(x0[p], u0[l], uPrev[p], a));
                 }
-                speed2s[l] = place(m, p, u0[l], m.tracerVelocity(x0[p], u0[l], uPrev[p], a));
+                for (std::size_t l = 0; l < n; ++l) top = std::max(top, speed2s[l]);
+                if (late) [[unlikely]] {
+                    std::vector<std::uint32_t>& list = deferredTracers.local();
+                    for (std::size_t l = 0; l < n; ++l)
+                        if (late >> l & 1u) list.push_back(std::uint32_t(b0 + l));
+                }
             }
-            for (std::size_t l = 0; l < n; ++l) top = std::max(top, speed2s[l]);
-            if (late) [[unlikely]] {
-                std::vector<std::uint32_t>& list = deferredTracers.local();
-                for (std::size_t l = 0; l < n; ++l)
-                    if (late >> l & 1u) list.push_back(std::uint32_t(b0 + l));
-            }
-        }
-        return top;
-    }, fastest);
+            return top;
+        }, fastest);
+    };
+    // The two populations move at once: at 1,000 vortons the vortons' pass is one chunk, which
+    // the other thread spends on tracers.
+    parallelInvoke(moveVortons, moveTracers);
 
     // Particles whose midpoint may lie outside the computed points: complete the grid, then
     // move them exactly as the first pass would have with the whole grid.

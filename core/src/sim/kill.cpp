@@ -164,36 +164,47 @@ void killStage(State& s, float /*dt*/) {
     const float esc2 = s.desc.solver.escapeRadius * s.desc.solver.escapeRadius;
     const float vMax = s.desc.lifetime.vortonMaxAge, tMax = s.desc.lifetime.tracerMaxAge;
     Vortons& v = s.vortons;
-    const std::size_t nv = v.size();
-    const Survivors keptV = survivors(nv, s.scratchIndex, [&](std::size_t i) {
-        if (vMax > 0.0f && v.age[i] > vMax) return false;
-        const Vec3 x = v.position[i];
-        return isFinite(x) && lengthSquared(x) <= esc2 && isFinite(v.vorticity[i]) && std::isfinite(v.temperature[i]);
-    });
-    if (keptV.count != nv) {
-        compact(v, s.spareVortons, keptV, [](const auto&) { return true; });
-        s.positionsChanged();
-    }
+    auto cullVortons = [&] {
+        const std::size_t nv = v.size();
+        const Survivors keptV = survivors(nv, s.scratchIndex, [&](std::size_t i) {
+            if (vMax > 0.0f && v.age[i] > vMax) return false;
+            const Vec3 x = v.position[i];
+            return isFinite(x) && lengthSquared(x) <= esc2 && isFinite(v.vorticity[i]) && std::isfinite(v.temperature[i]);
+        });
+        if (keptV.count != nv) {
+            compact(v, s.spareVortons, keptV, [](const auto&) { return true; });
+            s.positionsChanged();
+        }
+    };
     // Tracers are passive: nothing reads them between substeps but advection, so they are culled
     // once per frame, after the last substep (each cull moves every surviving tracer, and the
     // oldest, which die first, sit at the front).
-    if (!s.lastSubstep) return;
+    if (!s.lastSubstep) {
+        cullVortons();
+        return;
+    }
     Tracers& t = s.tracers;
-    const std::size_t nt = t.size();
-    // One expression without branches (the scan runs over every tracer): a non-finite position
-    // fails the distance test (NaN compares false, an infinite coordinate gives r^2 = inf), as
-    // does a finite one whose r^2 overflows, which lies far beyond any escape radius (<= 1e6 m).
-    const float ageLimit = tMax > 0.0f ? tMax : INFINITY;
-    const Survivors keptT = survivors(nt, s.scratchIndex, [&](std::size_t i) {
-        return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2);
-    });
-    if (keptT.count == nt) return;
-    const bool resampled = transferFollows(s.desc.stages);
-    compact(t, s.spareTracers, keptT, [&](const auto& field) {
-        const void* f = &field;
-        const bool scalar = f == &t.density || f == &t.temperature || f == &t.fuel || f == &t.flame || f == &t.smoke;
-        return !(resampled && scalar);
-    });
+    auto cullTracers = [&] {
+        const std::size_t nt = t.size();
+        // One expression without branches (the scan runs over every tracer): a non-finite
+        // position fails the distance test (NaN compares false, an infinite coordinate gives
+        // r^2 = inf), as does a finite one whose r^2 overflows, which lies far beyond any escape
+        // radius (<= 1e6 m).
+        const float ageLimit = tMax > 0.0f ? tMax : INFINITY;
+        const Survivors keptT = survivors(nt, s.tracerScratchIndex, [&](std::size_t i) {
+            return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2);
+        });
+        if (keptT.count == nt) return;
+        const bool resampled = transferFollows(s.desc.stages);
+        compact(t, s.spareTracers, keptT, [&](const auto& field) {
+            const void* f = &field;
+            const bool scalar = f == &t.density || f == &t.temperature || f == &t.fuel || f == &t.flame || f == &t.smoke;
+            return !(resampled && scalar);
+        });
+    };
+    // The two populations are culled at once (each with its own index list and spare storage):
+    // at 1,000 vortons the vortons' cull is one chunk, which the other thread spends on tracers.
+    parallelInvoke(cullVortons, cullTracers);
 }
 
 }  // namespace pyro::sim

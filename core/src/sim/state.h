@@ -95,6 +95,7 @@ struct State {
     std::vector<float> scratchFloat;
     std::vector<float> scratchFloat2;
     std::vector<std::uint32_t> scratchIndex;
+    std::vector<std::uint32_t> tracerScratchIndex;  // the kill stage's tracer survivors (beside the vortons')
     std::vector<std::uint32_t> binStart, binOrder, binFill;
     std::vector<std::uint8_t> dilateScratch[2];  // the occupancy table dilated along x, then y
     std::vector<Vec3> binFrac;
