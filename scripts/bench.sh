@@ -191,6 +191,9 @@ versus '(.nodes[] | select(.type == "solver") | .params.tracer_advection) = "as_
 # ---- per-stage breakdown ----
 echo "## Per-stage milliseconds ($THREADS threads)"
 echo
+echo "The velocity stage's time includes the vortons' PSE rows, which it builds beside the solve"
+echo "for the diffusion, heat and buoyancy stages (those then only read them)."
+echo
 echo "| stage | small | large | campfire |"
 echo "|---|---:|---:|---:|"
 for stage in $(jq -r '.stages|keys_unsorted[]' <<<"${RESULT[campfire]}"); do
@@ -293,7 +296,9 @@ echo "## Scaling with vortons (65536 tracers, $THREADS threads)"
 echo
 echo "N log N cost means a constant velocity time per substep / (N log2 N). The velocity grid has"
 echo "4 points per vorton up to the preset's cap of 32 points along its longest axis (grid points"
-echo "column, last step), so past the cap the fill stops growing with the vortons."
+echo "column, last step), so past the cap the fill stops growing with the vortons. The velocity"
+echo "time includes the PSE rows (built beside the solve; linear in N at a fixed neighbour count),"
+echo "so the last column holds only the diffusion's iterations."
 echo
 echo "| vortons | ms per step | substeps | grid points | velocity ms per substep | velocity ns / (N log2 N) | diffuse ms per substep |"
 echo "|---:|---:|---:|---:|---:|---:|---:|"

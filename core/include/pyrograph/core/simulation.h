@@ -33,7 +33,8 @@ struct Diagnostics {
     std::size_t farMidpoints = 0;        // particles of the last frame whose advection midpoint lay
                                          // beyond those points (the rest of the grid was computed for them)
     double stepMs = 0.0;          // wall time of the last frame
-    std::array<double, kStageCount> stageMs{};  // wall time per stage in the last frame
+    std::array<double, kStageCount> stageMs{};  // wall time per stage in the last frame (the velocity
+                                                // stage's includes the PSE rows it builds for later stages)
     std::vector<std::string> warnings;          // graceful degradation notes (clamps, CFL, caps)
 };
 
