@@ -192,7 +192,8 @@ versus '(.nodes[] | select(.type == "solver") | .params.tracer_advection) = "as_
 echo "## Per-stage milliseconds ($THREADS threads)"
 echo
 echo "The velocity stage's time includes the vortons' PSE rows, which it builds beside the solve"
-echo "for the diffusion, heat and buoyancy stages (those then only read them)."
+echo "for the diffusion, heat and buoyancy stages (those then only read them), and the kill"
+echo "stage's the tracer transfer's gather of the vortons onto the fluid grid, beside its cull."
 echo
 echo "| stage | small | large | campfire |"
 echo "|---|---:|---:|---:|"

@@ -7,7 +7,9 @@
 // The stage runs before the tracer transfer, which samples every tracer's five fluid scalars
 // anew after a frame's last substep. When that transfer follows in the pipeline, the cull does
 // not move those scalars (20 of a tracer's 52 bytes): the transfer overwrites them before
-// anything reads them. Dead vortons likewise no longer reach the fluid grid.
+// anything reads them. Dead vortons likewise no longer reach the fluid grid. When the transfer
+// comes directly after this stage, the stage also gathers the culled vortons onto the transfer's
+// fluid grid, beside the tracers' cull (so its time includes the gather's).
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -158,6 +160,18 @@ bool transferFollows(const std::vector<StageId>& stages) {
     return kill != stages.end() && std::find(kill, stages.end(), StageId::TracerTransfer) != stages.end();
 }
 
+// True when every kill stage in `stages` is followed directly by the tracer transfer (nothing
+// can change the vortons between the two).
+bool transferIsNext(const std::vector<StageId>& stages) {
+    bool any = false;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+        if (stages[i] != StageId::Kill) continue;
+        if (i + 1 == stages.size() || stages[i + 1] != StageId::TracerTransfer) return false;
+        any = true;
+    }
+    return any;
+}
+
 }  // namespace
 
 void killStage(State& s, float /*dt*/) {
@@ -204,7 +218,19 @@ void killStage(State& s, float /*dt*/) {
     };
     // The two populations are culled at once (each with its own index list and spare storage):
     // at 1,000 vortons the vortons' cull is one chunk, which the other thread spends on tracers.
-    parallelInvoke(cullVortons, cullTracers);
+    // When the tracer transfer comes next, the culled vortons are also gathered onto its fluid
+    // grid beside the tracers' cull, which moves memory and gains little from a second thread.
+    // The gather reads only vortons and the velocity grid's shape, which the tracers' cull does
+    // not touch, so the grid is the one the transfer would gather.
+    const bool gather = !s.velocityGrid.empty() && transferIsNext(s.desc.stages);
+    parallelInvoke(
+        [&] {
+            cullVortons();
+            if (!gather) return;
+            gatherFluidGrid(s, s.velocityGrid.shape());
+            s.fluidGridAhead = true;
+        },
+        cullTracers);
 }
 
 }  // namespace pyro::sim

@@ -314,6 +314,7 @@ struct Simulation::Impl {
             return;
         }
         repairSizes();
+        s.fluidGridAhead = false;  // a gather left by a frame that threw is not this frame's
         const SolverSettings& so = s.desc.solver;
         int n = so.substeps;
         if (s.maxSpeed > 0.0f && s.gridSpacing > 0.0f) {

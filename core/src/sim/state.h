@@ -54,6 +54,10 @@ struct State {
     bool velocityComplete = true;
     std::vector<std::uint8_t> cellOccupied;  // scratch: grid cells holding a particle or a body centre
 
+    // The kill stage gathered this substep's fluid grid beside its tracers' cull, for the tracer
+    // transfer that follows it directly (which then only samples it).
+    bool fluidGridAhead = false;
+
     double time = 0.0;            // s, simulated time at the start of the current substep
     bool lastSubstep = true;      // the substep running is the frame's last (tracers are sampled then)
     std::uint64_t frame = 0;
@@ -238,6 +242,9 @@ void bodiesStage(State& s, float dt);
 void advectStage(State& s, float dt);
 void killStage(State& s, float dt);
 void tracerTransferStage(State& s, float dt);
+// The tracer transfer's first half: every vorton's mass, temperature and fractions gathered onto
+// s.fluidGrid, of the given shape.
+void gatherFluidGrid(State& s, const GridShape& shape);
 
 // Particles from the description's initial shapes (construction and reset).
 void applyInitialShapes(State& s);

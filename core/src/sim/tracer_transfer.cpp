@@ -14,11 +14,7 @@
 
 namespace pyro::sim {
 
-void tracerTransferStage(State& s, float /*dt*/) {
-    // Bodies read the fluid grid every substep; without them only the tracers' samples after a
-    // frame's last substep (and callers between frames) do.
-    if (!s.lastSubstep && s.bodies.empty()) return;
-    const GridShape shape = s.velocityGrid.empty() ? domainGridShape(s) : s.velocityGrid.shape();
+void gatherFluidGrid(State& s, const GridShape& shape) {
     Vortons& v = s.vortons;
     const std::size_t n = v.size();
     const FluidSettings& fl = s.desc.fluid;
@@ -117,6 +113,14 @@ void tracerTransferStage(State& s, float /*dt*/) {
             }
         },
         std::max<std::size_t>(1, 128 / nx));  // rows of 128 points a chunk: a plume fills few rows
+}
+
+void tracerTransferStage(State& s, float /*dt*/) {
+    // Bodies read the fluid grid every substep; without them only the tracers' samples after a
+    // frame's last substep (and callers between frames) do.
+    if (!s.lastSubstep && s.bodies.empty()) return;
+    if (s.fluidGridAhead) s.fluidGridAhead = false;  // the kill stage gathered it, beside its cull
+    else gatherFluidGrid(s, s.velocityGrid.empty() ? domainGridShape(s) : s.velocityGrid.shape());
     // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
     // last substep; the fluid grid itself is rebuilt every substep when there are bodies.
     if (!s.lastSubstep) return;

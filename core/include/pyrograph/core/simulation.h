@@ -34,7 +34,8 @@ struct Diagnostics {
                                          // beyond those points (the rest of the grid was computed for them)
     double stepMs = 0.0;          // wall time of the last frame
     std::array<double, kStageCount> stageMs{};  // wall time per stage in the last frame (the velocity
-                                                // stage's includes the PSE rows it builds for later stages)
+                                                // stage's includes the PSE rows it builds for later stages,
+                                                // the kill stage's the transfer's fluid-grid gather)
     std::vector<std::string> warnings;          // graceful degradation notes (clamps, CFL, caps)
 };
 
