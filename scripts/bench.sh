@@ -209,7 +209,9 @@ echo
 echo "Two bounds at the triad bandwidth measured in the same run. \"Fields\": every tracer field"
 echo "read and written once per step (2 x the size of all fields). \"Moved\": the bytes the passes"
 echo "move, 44 per tracer per substep (advection under the midpoint rule; 56 under Adams–Bashforth,"
-echo "which also reads the stored velocity) plus 32 per frame (transfer)."
+echo "which also reads the stored velocity) plus 32 per frame (transfer). The transfer's time is"
+echo "its samples at the tracers: its gather of the vortons onto the fluid grid (work per grid point"
+echo "and vorton, not per tracer) runs in the kill stage, beside the tracers' cull."
 echo
 echo "| scene | tracers | bytes per tracer | bytes moved per step | advect + transfer ms | fields bound ms | ratio | moved bound ms | ratio | triad GB/s |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
