@@ -80,6 +80,27 @@ bool pushTracer(State& s, Vec3 p, Vec3 vel, float temperature, float fuel, float
 // Particles per chunk of the emission loops: each draws and places one in about 0.1-0.2 us.
 constexpr std::size_t kEmitGrain = 256;
 
+// Emits `wanted` particles into `particles` (the vortons or the tracers), at most up to the cap
+// `max`: particle k draws its numbers from serial s.emitted + k alone, in random stream
+// `stream`, so make(rng, slot) fills the new slots in parallel. The serials spent are those of
+// emitting one by one, which stops at the first particle over the cap after drawing it.
+template <class P, class Make>
+void emitInto(State& s, P& particles, std::size_t max, std::uint64_t wanted, const char* cap, const char* what,
+              std::uint64_t stream, Make&& make) {
+    const std::uint64_t serial = s.emitted;
+    const std::size_t kept = room(s, particles.size(), max, wanted, cap, what);
+    s.emitted += kept < wanted ? kept + 1 : wanted;
+    const std::size_t first = particles.size();
+    particles.resize(first + kept);
+    const std::uint64_t seed = s.desc.solver.seed;
+    parallelFor(kept, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) {
+            CounterRng r(seed, serial + k, stream);
+            make(r, first + k);
+        }
+    }, kEmitGrain);
+}
+
 // A uniformly distributed point of the emitter's region, relative to its centre.
 Vec3 pointInEmitter(const EmitterDesc& e, CounterRng& r) {
     switch (e.shape) {
@@ -112,7 +133,6 @@ float crossRadius(const EmitterDesc& e, Vec3 dir) {
 }  // namespace
 
 void emitStage(State& s, float dt) {
-    const std::uint64_t seed = s.desc.solver.seed;
     for (std::size_t i = 0; i < s.desc.emitters.size(); ++i) {
         const EmitterDesc& e = s.desc.emitters[i];
         EmitterState& st = s.emitters[i];
@@ -130,40 +150,24 @@ void emitStage(State& s, float dt) {
         const Vec3 dir = speed > 0.0f ? e.velocity / speed : Vec3{};
         const float rc = crossRadius(e, dir);
         const float sigma = e.vortonRadius;
-        // Particle k of this emission draws its numbers from serial emitted + k alone, so the
-        // particles are made in parallel, straight into their slots.
-        const std::uint64_t vortonSerial = s.emitted;
-        const std::size_t nvKept = room(s, s.vortons.size(), s.desc.solver.maxVortons, nv, "maxVortons", "vorton");
-        s.emitted += nvKept < nv ? nvKept + 1 : nv;  // a capped emission spent one more serial, as one by one
-        const std::size_t v0 = s.vortons.size();
-        s.vortons.resize(v0 + nvKept);
-        parallelFor(nvKept, [&](std::size_t b0, std::size_t b1) {
-            for (std::size_t k = b0; k < b1; ++k) {
-                CounterRng r(seed, vortonSerial + k, 1);
-                const Vec3 off = pointInEmitter(e, r);
-                // The emitter's outflow becomes the azimuthal vorticity of a jet with that plug
-                // speed: omega = 2 (v x r_perp) / R^2, whose circulation across the jet radius is |v|.
-                const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
-                const Vec3 rPerp = off - dir * dot(off, dir);
-                Vec3 omega = cross(v, rPerp) * (2.0f / (rc * rc));
-                omega += r.unitVector() * e.vorticity;
-                setVorton(s, v0 + k,
-                          {e.center + off, omega, sigma, 8.0f * sigma * sigma * sigma, e.temperature, e.fuel, e.flame, e.smoke});
-            }
-        }, kEmitGrain);
-        const std::uint64_t tracerSerial = s.emitted;
-        const std::size_t ntKept = room(s, s.tracers.size(), s.desc.solver.maxTracers, nt, "maxTracers", "tracer");
-        s.emitted += ntKept < nt ? ntKept + 1 : nt;
-        const std::size_t t0 = s.tracers.size();
-        s.tracers.resize(t0 + ntKept);
-        parallelFor(ntKept, [&](std::size_t b0, std::size_t b1) {
-            for (std::size_t k = b0; k < b1; ++k) {
-                CounterRng r(seed, tracerSerial + k, 2);
-                const Vec3 off = pointInEmitter(e, r);
-                const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
-                setTracer(s, t0 + k, e.center + off, v, e.temperature, e.fuel, e.flame, e.smoke, 0.5f * sigma);
-            }
-        }, kEmitGrain);
+        emitInto(s, s.vortons, s.desc.solver.maxVortons, nv, "maxVortons", "vorton", 1,
+                 [&](CounterRng& r, std::size_t slot) {
+                     const Vec3 off = pointInEmitter(e, r);
+                     // The emitter's outflow becomes the azimuthal vorticity of a jet with that plug
+                     // speed: omega = 2 (v x r_perp) / R^2, whose circulation across the jet radius is |v|.
+                     const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
+                     const Vec3 rPerp = off - dir * dot(off, dir);
+                     Vec3 omega = cross(v, rPerp) * (2.0f / (rc * rc));
+                     omega += r.unitVector() * e.vorticity;
+                     setVorton(s, slot, {e.center + off, omega, sigma, 8.0f * sigma * sigma * sigma, e.temperature,
+                                         e.fuel, e.flame, e.smoke});
+                 });
+        emitInto(s, s.tracers, s.desc.solver.maxTracers, nt, "maxTracers", "tracer", 2,
+                 [&](CounterRng& r, std::size_t slot) {
+                     const Vec3 off = pointInEmitter(e, r);
+                     const Vec3 v = e.velocity + r.unitVector() * (e.jitter * speed * r.uniform());
+                     setTracer(s, slot, e.center + off, v, e.temperature, e.fuel, e.flame, e.smoke, 0.5f * sigma);
+                 });
     }
     s.positionsChanged();
 }
