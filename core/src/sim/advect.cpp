@@ -113,6 +113,64 @@ inline float speed2(Vec3 u) {
 
 auto fastest = [](float a, float b) { return std::max(a, b); };
 
+// The Adams-Bashforth batch of the advection when every one of its K tracers extrapolates and
+// no body is in the scene: the move is then the same expression on every float of the batch's
+// positions, so it runs on them as flat arrays of 3K floats (vector code), where the tracer by
+// tracer loop works on one Vec3 at a time. At 1,000 vortons and 50,000 tracers the advect
+// stage took 263-278 us before and 202-212 after (2 threads, three alternating runs).
+// Moves tracer p with start velocity u0 and move velocity u, keeping it out of the bodies;
+// returns its squared speed.
+struct TracerPlacer {
+    std::span<const BodyState> bodies;
+    Vec3* position;
+    Vec3* velocity;
+    float* age;
+
+    float operator()(const Mover& m, std::size_t p, Vec3 u0, Vec3 u) const {
+        Vec3 x = position[p] + u * m.dt;
+        for (const BodyState& body : bodies) {  // no flow through bodies
+            const Vec3 r = x - body.position;
+            const float d2 = lengthSquared(r);
+            if (d2 < body.radius * body.radius) {
+                const float d = std::sqrt(d2);
+                x = body.position + (d > 0.0f ? r / d : Vec3{0, 1, 0}) * body.radius;
+            }
+        }
+        position[p] = x;
+        velocity[p] = u0;
+        age[p] += m.dt;
+        return speed2(u);
+    }
+};
+
+template <std::size_t K>
+bool allExtrapolate(const Mover& m, const Vec3 (&u0)[K], const Vec3* uPrev, const float* age) {
+    bool all = true;
+    for (std::size_t l = 0; l < K; ++l) all &= m.extrapolates(u0[l], uPrev[l], age[l]);
+    return all;
+}
+
+template <std::size_t K>
+void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3* velocity, float* age,
+                      float (&speed2s)[K]) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(float), "Vec3 arrays are read as flat floats");
+    const float* __restrict in = &u0[0].x;
+    float* __restrict x = &position[0].x;
+    float* __restrict uPrev = &velocity[0].x;
+    float u[3 * K];
+    for (std::size_t i = 0; i < 3 * K; ++i) {
+        // The same expressions as Mover::tracerVelocity and TracerPlacer. Written in this
+        // order, GCC fuses the same products into FMAs as in the scalar path (x86-64-v3), so
+        // both paths give the same floats: the dumps are byte-identical with and without it.
+        const float back = uPrev[i] * m.previous;
+        u[i] = in[i] * m.now - back;
+        x[i] = x[i] + u[i] * m.dt;
+        uPrev[i] = in[i];
+    }
+    for (std::size_t l = 0; l < K; ++l) age[l] += m.dt;
+    for (std::size_t l = 0; l < K; ++l) speed2s[l] = speed2(Vec3{u[3 * l], u[3 * l + 1], u[3 * l + 2]});
+}
+
 }  // namespace
 
 void advectStage(State& s, float dt) {
@@ -155,23 +213,7 @@ void advectStage(State& s, float dt) {
     Vec3* position = t.position.data();
     Vec3* velocity = t.velocity.data();
     float* age = t.age.data();
-    // Moves tracer p with start velocity u0 and move velocity u.
-    auto placeTracer = [bodies = std::span<const BodyState>(bodies), position, velocity, age](
-                           const Mover& m, std::size_t p, Vec3 u0, Vec3 u) {
-        Vec3 x = position[p] + u * m.dt;
-        for (const BodyState& body : bodies) {  // no flow through bodies
-            const Vec3 r = x - body.position;
-            const float d2 = lengthSquared(r);
-            if (d2 < body.radius * body.radius) {
-                const float d = std::sqrt(d2);
-                x = body.position + (d > 0.0f ? r / d : Vec3{0, 1, 0}) * body.radius;
-            }
-        }
-        position[p] = x;
-        velocity[p] = u0;
-        age[p] += m.dt;
-        return speed2(u);
-    };
+    const TracerPlacer placeTracer{bodies, position, velocity, age};
     // Tracers go in batches: first every start velocity of the batch, then every midpoint
     // sample, each followed by its tracer's move. The start samples are independent, so the
     // processor overlaps several (each is a chain of dependent loads and interpolations);
@@ -187,7 +229,7 @@ void advectStage(State& s, float dt) {
     auto moveTracers = [&] {
         tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {
             const Mover m = forTracers;
-            const auto place = placeTracer;
+            const TracerPlacer place = placeTracer;
             const Vec3* const x0 = position;
             const Vec3* const uPrev = velocity;
             const float* const a0 = age;
@@ -202,6 +244,11 @@ void advectStage(State& s, float dt) {
                     m.grid.sampleRuns(x0 + b0, kBatch, [&](std::size_t l, Vec3 u) { u0[l] = u + m.wind0; });
                 else
                     for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
+                if (n == kBatch && m.extrapolate && place.bodies.empty() && allExtrapolate(m, u0, uPrev + b0, a0 + b0)) {
+                    extrapolateBatch(m, u0, place.position + b0, place.velocity + b0, place.age + b0, speed2s);
+                    for (std::size_t l = 0; l < kBatch; ++l) top = std::max(top, speed2s[l]);
+                    continue;
+                }
                 std::uint32_t late = 0;  // bit l: tracer b0 + l is deferred
                 for (std::size_t l = 0; l < n; ++l) {
                     const std::size_t p = b0 + l;
