@@ -25,6 +25,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
 
@@ -143,11 +144,29 @@ struct TracerPlacer {
     }
 };
 
+// Squared lengths of 8 consecutive Vec3 as flat floats at p, as lengthSquared() computes them.
+inline lanes8::F8 lengthSquared8(const float* p) {
+    lanes8::F8 x, y, z;
+    lanes8::splitXyz(p, x, y, z);
+    return x * x + y * y + z * z;
+}
+
+// Mover::extrapolates for every tracer of the batch (m.extrapolate is known to be set), on the
+// batch's flat floats 8 tracers at a time.
 template <std::size_t K>
 bool allExtrapolate(const Mover& m, const Vec3 (&u0)[K], const Vec3* uPrev, const float* age) {
-    bool all = true;
-    for (std::size_t l = 0; l < K; ++l) all &= m.extrapolates(u0[l], uPrev[l], age[l]);
-    return all;
+    static_assert(sizeof(Vec3) == 3 * sizeof(float), "Vec3 arrays are read as flat floats");
+    static_assert(K % 8 == 0);
+    const float* in = &u0[0].x;
+    const float* prev = &uPrev[0].x;
+    float d[3 * K];
+    for (std::size_t i = 0; i < 3 * K; ++i) d[i] = in[i] - prev[i];
+    const lanes8::F8 zero{}, jump2 = zero + m.jump2;
+    lanes8::I8 ok = (zero == zero);
+    for (std::size_t l = 0; l < K; l += 8) ok &= (lanes8::at(age + l) > zero) & (lengthSquared8(d + 3 * l) <= jump2);
+    int all = -1;
+    for (int j = 0; j < 8; ++j) all &= ok[j];
+    return all != 0;
 }
 
 template <std::size_t K>
@@ -168,7 +187,11 @@ void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3*
         uPrev[i] = in[i];
     }
     for (std::size_t l = 0; l < K; ++l) age[l] += m.dt;
-    for (std::size_t l = 0; l < K; ++l) speed2s[l] = speed2(Vec3{u[3 * l], u[3 * l + 1], u[3 * l + 2]});
+    const lanes8::F8 zero{}, huge = zero + 3.0e38f;
+    for (std::size_t l = 0; l < K; l += 8) {  // speed2()
+        const lanes8::F8 q = lengthSquared8(u + 3 * l);
+        lanes8::at(speed2s + l) = q < huge ? q : zero;
+    }
 }
 
 }  // namespace

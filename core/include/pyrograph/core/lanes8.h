@@ -22,4 +22,14 @@ inline detail::F8u& at(float* p) { return *reinterpret_cast<detail::F8u*>(p); }
 inline const detail::I8u& at(const int* p) { return *reinterpret_cast<const detail::I8u*>(p); }
 inline detail::I8u& at(int* p) { return *reinterpret_cast<detail::I8u*>(p); }
 
+// The x, y and z of 8 consecutive 3-float records at p (24 floats, e.g. Vec3 p[0 .. 8)), one
+// vector each: three loads and six two-vector shuffles.
+inline void splitXyz(const float* p, F8& x, F8& y, F8& z) {
+    // a = x0 y0 z0 x1 y1 z1 x2 y2 | b = z2 x3 y3 z3 x4 y4 z4 x5 | c = y5 z5 x6 y6 z6 x7 y7 z7
+    const F8 a = at(p), b = at(p + 8), c = at(p + 16);
+    x = __builtin_shuffle(__builtin_shuffle(a, b, I8{0, 3, 6, 9, 12, 15, 0, 0}), c, I8{0, 1, 2, 3, 4, 5, 10, 13});
+    y = __builtin_shuffle(__builtin_shuffle(a, b, I8{1, 4, 7, 10, 13, 0, 0, 0}), c, I8{0, 1, 2, 3, 4, 8, 11, 14});
+    z = __builtin_shuffle(__builtin_shuffle(a, b, I8{2, 5, 8, 11, 14, 0, 0, 0}), c, I8{0, 1, 2, 3, 4, 9, 12, 15});
+}
+
 }  // namespace pyro::lanes8
