@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 
+#include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
 
@@ -31,9 +32,18 @@ struct Survivors {
     std::vector<std::uint32_t>* index = nullptr;
 };
 
-template <class Keep>
-Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, Keep&& keep) {
+// A keep predicate for 8 particles at once that says only whether all 8 are kept: the
+// default, for predicates without one, always says "ask each".
+struct NoBlockTest {
+    bool operator()(std::size_t) const { return false; }
+};
+
+// keepAll8(i), for i a multiple of 8 with i + 8 <= n, is true only when keep(i .. i + 7) all
+// are (false sends the block to keep() particle by particle).
+template <class Keep, class KeepAll8 = NoBlockTest>
+Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, Keep&& keep, KeepAll8&& keepAll8 = {}) {
     constexpr std::size_t grain = 4096;
+    static_assert(grain % 8 == 0);
     const std::size_t chunks = (n + grain - 1) / grain;
     struct Chunk {
         std::uint32_t count = 0, first = 0, last = 0;  // kept in this chunk: how many, the first and last index
@@ -46,11 +56,20 @@ Survivors survivors(std::size_t n, std::vector<std::uint32_t>& index, Keep&& kee
         [&](std::size_t c0, std::size_t c1) {
             for (std::size_t c = c0; c < c1; ++c) {
                 std::uint32_t k = 0, first = 0, last = 0;
-                for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i) {
-                    const std::uint32_t kept = std::uint32_t(keep(i));
-                    first = k == 0 && kept ? std::uint32_t(i) : first;
-                    last = kept ? std::uint32_t(i) : last;
-                    k += kept;
+                const std::size_t e = std::min(n, (c + 1) * grain);
+                for (std::size_t i0 = c * grain; i0 < e; i0 += 8) {
+                    if (i0 + 8 <= e && keepAll8(i0)) {
+                        first = k == 0 ? std::uint32_t(i0) : first;
+                        last = std::uint32_t(i0 + 7);
+                        k += 8;
+                        continue;
+                    }
+                    for (std::size_t i = i0; i < std::min(e, i0 + 8); ++i) {
+                        const std::uint32_t kept = std::uint32_t(keep(i));
+                        first = k == 0 && kept ? std::uint32_t(i) : first;
+                        last = kept ? std::uint32_t(i) : last;
+                        k += kept;
+                    }
                 }
                 chunk[c] = {k, first, last};
             }
@@ -205,9 +224,22 @@ void killStage(State& s, float /*dt*/) {
         // r^2 = inf), as does a finite one whose r^2 overflows, which lies far beyond any escape
         // radius (<= 1e6 m).
         const float ageLimit = tMax > 0.0f ? tMax : INFINITY;
-        const Survivors keptT = survivors(nt, s.tracerScratchIndex, [&](std::size_t i) {
-            return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2);
-        });
+        // Eight at a time (the same comparisons on lanes: splitXyz gives the coordinates) where
+        // all eight are kept, as nearly all are.
+        const lanes8::F8 zero{}, age8 = zero + ageLimit, esc8 = zero + esc2;
+        const float* const age = t.age.data();
+        const float* const position = reinterpret_cast<const float*>(t.position.data());  // Vec3 = 3 floats
+        const Survivors keptT = survivors(
+            nt, s.tracerScratchIndex,
+            [&](std::size_t i) { return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2); },
+            [=](std::size_t i) {
+                lanes8::F8 x, y, z;
+                lanes8::splitXyz(position + 3 * i, x, y, z);
+                const lanes8::I8 kept = (lanes8::at(age + i) <= age8) & (x * x + y * y + z * z <= esc8);
+                int all = -1;
+                for (int j = 0; j < 8; ++j) all &= kept[j];
+                return all != 0;
+            });
         if (keptT.count == nt) return;
         const bool resampled = transferFollows(s.desc.stages);
         compact(t, s.spareTracers, keptT, [&](const auto& field) {
