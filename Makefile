@@ -6,7 +6,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PRESET_FILE ?= presets/campfire.json
 
-.PHONY: all deps configure build test test-asan tsan run bench soak fuzz clean
+.PHONY: all deps configure build test test-asan tsan run bench tracer-instructions soak fuzz clean
 
 all: build
 
@@ -45,6 +45,12 @@ bench: deps
 	@if [ ! -f build-release/build.ninja ]; then cmake --preset release; fi
 	cmake --build build-release -j $(JOBS)
 	bash scripts/bench.sh
+
+# Instructions per tracer of the tracer passes and their instructions per cycle (callgrind).
+tracer-instructions: deps
+	@if [ ! -f build-release/build.ninja ]; then cmake --preset release; fi
+	cmake --build build-release -j $(JOBS)
+	bash scripts/tracer-instructions.sh
 
 soak: build
 	bash scripts/soak.sh

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package Pyrograph needs to build, test, fuzz and run.
+# Installs every Debian 12 package Pyrograph needs to build, test, fuzz, profile and run.
 # Does nothing (and needs no network) when they are all installed already.
 set -euo pipefail
 
@@ -10,7 +10,7 @@ PACKAGES=(
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev zlib1g-dev
   libgl-dev libegl-dev libglx-dev libgl1-mesa-dri
   xvfb xauth
-  clang-14 libclang-rt-14-dev llvm-14 ccache jq
+  clang-14 libclang-rt-14-dev llvm-14 ccache jq valgrind
 )
 
 missing=()
