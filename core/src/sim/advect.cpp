@@ -114,11 +114,6 @@ inline float speed2(Vec3 u) {
 
 auto fastest = [](float a, float b) { return std::max(a, b); };
 
-// The Adams-Bashforth batch of the advection when every one of its K tracers extrapolates and
-// no body is in the scene: the move is then the same expression on every float of the batch's
-// positions, so it runs on them as flat arrays of 3K floats (vector code), where the tracer by
-// tracer loop works on one Vec3 at a time. At 1,000 vortons and 50,000 tracers the advect
-// stage took 263-278 us before and 202-212 after (2 threads, three alternating runs).
 // Moves tracer p with start velocity u0 and move velocity u, keeping it out of the bodies;
 // returns its squared speed.
 struct TracerPlacer {
@@ -143,6 +138,13 @@ struct TracerPlacer {
         return speed2(u);
     }
 };
+
+// The Adams-Bashforth batch of the advection when every one of its K tracers extrapolates and
+// no body is in the scene: the move is then the same expression on every float of the batch's
+// positions, so it runs on them as flat arrays of 3K floats (vector code), where the tracer by
+// tracer loop works on one Vec3 at a time. At 1,000 vortons and 50,000 tracers the advect
+// stage took 263-278 us before and 202-212 after (2 threads, three alternating
+// runs); the guard's test and the squared speeds 8 at a time (below) took it to 193-198 us.
 
 // Squared lengths of 8 consecutive Vec3 as flat floats at p, as lengthSquared() computes them.
 inline lanes8::F8 lengthSquared8(const float* p) {
