@@ -37,8 +37,9 @@ for f in 10 40; do
     --vortons "$VORTONS" --tracers "$TRACERS" --threads 1 --frames "$f" --json >"$TMP/b$f.json" 2>/dev/null &
 done
 wait
-# instructions of every function whose name contains $2, in callgrind file $1
-instr() { callgrind_annotate "$1" 2>/dev/null | awk -v pat="$2" 'index($0, pat) && $1 ~ /^[0-9,]+$/ { gsub(",", "", $1); s += $1 } END { printf "%.0f\n", s }'; }
+# instructions of every function whose name contains $2, in callgrind file $1 (all functions:
+# the default threshold lists only those that make up 99% of the total)
+instr() { callgrind_annotate --threshold=100 "$1" 2>/dev/null | awk -v pat="$2" 'index($0, pat) && $1 ~ /^[0-9,]+$/ { gsub(",", "", $1); s += $1 } END { printf "%.0f\n", s }'; }
 tracers=$(jq .tracers "$TMP/b40.json")
 substeps=$(jq .substeps "$TMP/b40.json")
 a10=$(instr "$TMP/cg10" advectStage); a40=$(instr "$TMP/cg40" advectStage)
