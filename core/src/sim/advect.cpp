@@ -146,13 +146,6 @@ struct TracerPlacer {
 // stage took 263-278 us before and 202-212 after (2 threads, three alternating
 // runs); the guard's test and the squared speeds 8 at a time (below) took it to 193-198 us.
 
-// Squared lengths of 8 consecutive Vec3 as flat floats at p, as lengthSquared() computes them.
-inline lanes8::F8 lengthSquared8(const float* p) {
-    lanes8::F8 x, y, z;
-    lanes8::splitXyz(p, x, y, z);
-    return x * x + y * y + z * z;
-}
-
 // Mover::extrapolates for every tracer of the batch (m.extrapolate is known to be set), on the
 // batch's flat floats 8 tracers at a time.
 template <std::size_t K>
@@ -165,10 +158,12 @@ bool allExtrapolate(const Mover& m, const Vec3 (&u0)[K], const Vec3* uPrev, cons
     for (std::size_t i = 0; i < 3 * K; ++i) d[i] = in[i] - prev[i];
     const lanes8::F8 zero{}, jump2 = zero + m.jump2;
     lanes8::I8 ok = (zero == zero);
-    for (std::size_t l = 0; l < K; l += 8) ok &= (lanes8::at(age + l) > zero) & (lengthSquared8(d + 3 * l) <= jump2);
-    int all = -1;
-    for (int j = 0; j < 8; ++j) all &= ok[j];
-    return all != 0;
+    for (std::size_t l = 0; l < K; l += 8) {
+        lanes8::F8 d2;
+        lanes8::lengthSquaredXyz(d + 3 * l, d2);
+        ok &= (lanes8::at(age + l) > zero) & (d2 <= jump2);
+    }
+    return lanes8::allOf(ok);
 }
 
 template <std::size_t K>
@@ -191,7 +186,8 @@ void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3*
     for (std::size_t l = 0; l < K; ++l) age[l] += m.dt;
     const lanes8::F8 zero{}, huge = zero + 3.0e38f;
     for (std::size_t l = 0; l < K; l += 8) {  // speed2()
-        const lanes8::F8 q = lengthSquared8(u + 3 * l);
+        lanes8::F8 q;
+        lanes8::lengthSquaredXyz(u + 3 * l, q);
         lanes8::at(speed2s + l) = q < huge ? q : zero;
     }
 }

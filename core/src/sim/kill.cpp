@@ -224,8 +224,8 @@ void killStage(State& s, float /*dt*/) {
         // r^2 = inf), as does a finite one whose r^2 overflows, which lies far beyond any escape
         // radius (<= 1e6 m).
         const float ageLimit = tMax > 0.0f ? tMax : INFINITY;
-        // Eight at a time (the same comparisons on lanes: splitXyz gives the coordinates) where
-        // all eight are kept, as nearly all are.
+        // Eight at a time (the same comparisons on lanes) where all eight are kept, as nearly
+        // all are.
         const lanes8::F8 zero{}, age8 = zero + ageLimit, esc8 = zero + esc2;
         const float* const age = t.age.data();
         const float* const position = reinterpret_cast<const float*>(t.position.data());  // Vec3 = 3 floats
@@ -233,12 +233,9 @@ void killStage(State& s, float /*dt*/) {
             nt, s.tracerScratchIndex,
             [&](std::size_t i) { return (t.age[i] <= ageLimit) & (lengthSquared(t.position[i]) <= esc2); },
             [=](std::size_t i) {
-                lanes8::F8 x, y, z;
-                lanes8::splitXyz(position + 3 * i, x, y, z);
-                const lanes8::I8 kept = (lanes8::at(age + i) <= age8) & (x * x + y * y + z * z <= esc8);
-                int all = -1;
-                for (int j = 0; j < 8; ++j) all &= kept[j];
-                return all != 0;
+                lanes8::F8 r2;
+                lanes8::lengthSquaredXyz(position + 3 * i, r2);
+                return lanes8::allOf((lanes8::at(age + i) <= age8) & (r2 <= esc8));
             });
         if (keptT.count == nt) return;
         const bool resampled = transferFollows(s.desc.stages);

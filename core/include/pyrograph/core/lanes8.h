@@ -32,4 +32,19 @@ inline void splitXyz(const float* p, F8& x, F8& y, F8& z) {
     z = __builtin_shuffle(__builtin_shuffle(a, b, I8{2, 5, 8, 11, 14, 0, 0, 0}), c, I8{0, 1, 2, 3, 4, 9, 12, 15});
 }
 
+// The squared lengths of those 8 records, x^2 + y^2 + z^2 in that order (as lengthSquared of
+// a Vec3 computes them), into q.
+inline void lengthSquaredXyz(const float* p, F8& q) {
+    F8 x, y, z;
+    splitXyz(p, x, y, z);
+    q = x * x + y * y + z * z;
+}
+
+// True when every lane of a comparison's result is set.
+inline bool allOf(const I8& m) {
+    int all = -1;
+    for (int j = 0; j < 8; ++j) all &= m[j];
+    return all != 0;
+}
+
 }  // namespace pyro::lanes8
