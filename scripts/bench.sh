@@ -11,8 +11,6 @@
 # Needs: cmake, ninja, jq. Uses 2 threads unless THREADS is set.
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${BUILD:-$ROOT/build-release}"
 FRAMES="${FRAMES:-100}"
 THREAD_REPEATS="${THREAD_REPEATS:-3}"
 TARGET_REPEATS="${TARGET_REPEATS:-3}"
@@ -27,11 +25,7 @@ while [[ $# -gt 0 ]]; do
 done
 command -v jq >/dev/null || { echo "bench.sh: jq is required (apt-get install jq)" >&2; exit 1; }
 
-if [[ ! -f "$BUILD/build.ninja" ]]; then
-  (cd "$ROOT" && cmake --preset release >&2)
-fi
-cmake --build "$BUILD" --target pyrograph-cli >&2
-CLI="$BUILD/app/cli/pyrograph-cli"
+source "$(dirname "${BASH_SOURCE[0]}")/release-cli.sh"  # ROOT, BUILD, CLI (built)
 CAMPFIRE="$ROOT/presets/campfire.json"
 
 log() { echo "bench.sh: $*" >&2; }

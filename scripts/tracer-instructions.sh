@@ -14,19 +14,13 @@
 # (scripts/clock.cpp). Needs valgrind, jq and a C++ compiler; takes a few minutes.
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${BUILD:-$ROOT/build-release}"
 VORTONS="${VORTONS:-1000}"
 TRACERS="${TRACERS:-50000}"
 CPU="${CPU:-0}"
 for tool in valgrind callgrind_annotate jq c++; do
   command -v "$tool" >/dev/null || { echo "tracer-instructions.sh: $tool is required (apt-get install valgrind jq g++)" >&2; exit 1; }
 done
-if [[ ! -f "$BUILD/build.ninja" ]]; then
-  (cd "$ROOT" && cmake --preset release >&2)
-fi
-cmake --build "$BUILD" --target pyrograph-cli >&2
-CLI="$BUILD/app/cli/pyrograph-cli"
+source "$(dirname "${BASH_SOURCE[0]}")/release-cli.sh"  # ROOT, BUILD, CLI (built)
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 c++ -O2 -o "$TMP/clock" "$ROOT/scripts/clock.cpp"
