@@ -620,56 +620,44 @@ void accumulatePart(const ListPart& list, Vec3 x, float* uxOut, float* uyOut, fl
         uz[l] = uzOut[l];
     }
     for (std::size_t b = 0; b < list.far.blocks(); ++b) {
+        // Every field is read at a constant offset from the block's one pointer: with arrays
+        // of per-field pointers (M[9], Q[18]) GCC built the pointers in vector registers and
+        // extracted each one before its load, a fifth of the loop's instructions.
         const float* E = list.far.block(b);
-        const float* cx = E + fCx * kLanes;
-        const float* cy = E + fCy * kLanes;
-        const float* cz = E + fCz * kLanes;
-        const float* Ax = E + fAx * kLanes;
-        const float* Ay = E + fAy * kLanes;
-        const float* Az = E + fAz * kLanes;
-        const float* is2 = E + fIs2 * kLanes;
-        const float* c1 = E + fCoef * kLanes;
-        const float* c2 = E + fCoef2 * kLanes;
-        const float* c3 = E + fCoef3 * kLanes;
-        const float* M[9];
-        for (int j = 0; j < 9; ++j) M[j] = E + (fM0 + j) * kLanes;
-        const float* Vx = E + fV0 * kLanes;
-        const float* Vy = E + (fV0 + 1) * kLanes;
-        const float* Vz = E + (fV0 + 2) * kLanes;
-        const float* Q[18];
-        for (int j = 0; j < 18; ++j) Q[j] = E + (fQ0 + j) * kLanes;
-        const float* Tx = E + fT0 * kLanes;
-        const float* Ty = E + (fT0 + 1) * kLanes;
-        const float* Tz = E + (fT0 + 2) * kLanes;
         for (std::size_t l = 0; l < kLanes; ++l) {
-            const float rx = x.x - cx[l], ry = x.y - cy[l], rz = x.z - cz[l];
+            const auto F = [E, l](int field) { return E[std::size_t(field) * kLanes + l]; };
+            const auto M = [&F](int j) { return F(fM0 + j); };
+            const auto Q = [&F](int j) { return F(fQ0 + j); };
+            const float rx = x.x - F(fCx), ry = x.y - F(fCy), rz = x.z - F(fCz);
             const float r2 = rx * rx + ry * ry + rz * rz;
             float q0, q1, q2;
-            Kern::lanesQd(r2 * is2[l], q0, q1, q2);
+            Kern::lanesQd(r2 * F(fIs2), q0, q1, q2);
             // Same expansion as addFarVelocity: F = K/(4 pi r^3), F' = dF/d(r^2).
-            const float f = q0 * c1[l];
-            const float f1 = q1 * c2[l];
-            const float f3 = 2.0f * q2 * c3[l];
-            const float wx = M[0][l] * rx + M[3][l] * ry + M[6][l] * rz;
-            const float wy = M[1][l] * rx + M[4][l] * ry + M[7][l] * rz;
-            const float wz = M[2][l] * rx + M[5][l] * ry + M[8][l] * rz;
+            const float f = q0 * F(fCoef);
+            const float f1 = q1 * F(fCoef2);
+            const float f3 = 2.0f * q2 * F(fCoef3);
+            const float wx = M(0) * rx + M(3) * ry + M(6) * rz;
+            const float wy = M(1) * rx + M(4) * ry + M(7) * rz;
+            const float wz = M(2) * rx + M(5) * ry + M(8) * rz;
             float P[9];
             for (int k = 0; k < 3; ++k) {
-                P[0 + k] = Q[0 + k][l] * rx + Q[3 + k][l] * ry + Q[6 + k][l] * rz;
-                P[3 + k] = Q[3 + k][l] * rx + Q[9 + k][l] * ry + Q[12 + k][l] * rz;
-                P[6 + k] = Q[6 + k][l] * rx + Q[12 + k][l] * ry + Q[15 + k][l] * rz;
+                P[0 + k] = Q(0 + k) * rx + Q(3 + k) * ry + Q(6 + k) * rz;
+                P[3 + k] = Q(3 + k) * rx + Q(9 + k) * ry + Q(12 + k) * rz;
+                P[6 + k] = Q(6 + k) * rx + Q(12 + k) * ry + Q(15 + k) * rz;
             }
             const float Sx = rx * P[0] + ry * P[3] + rz * P[6];
             const float Sy = rx * P[1] + ry * P[4] + rz * P[7];
             const float Sz = rx * P[2] + ry * P[5] + rz * P[8];
             const float px = P[5] - P[7], py = P[6] - P[2], pz = P[1] - P[3];
             const float g = 2.0f * f1;
-            ux[l] += f * (Ay[l] * rz - Az[l] * ry + Vx[l]) + g * (ry * wz - rz * wy) - g * px -
-                     f1 * (ry * Tz[l] - rz * Ty[l]) - f3 * (ry * Sz - rz * Sy);
-            uy[l] += f * (Az[l] * rx - Ax[l] * rz + Vy[l]) + g * (rz * wx - rx * wz) - g * py -
-                     f1 * (rz * Tx[l] - rx * Tz[l]) - f3 * (rz * Sx - rx * Sz);
-            uz[l] += f * (Ax[l] * ry - Ay[l] * rx + Vz[l]) + g * (rx * wy - ry * wx) - g * pz -
-                     f1 * (rx * Ty[l] - ry * Tx[l]) - f3 * (rx * Sy - ry * Sx);
+            const float Ax = F(fAx), Ay = F(fAy), Az = F(fAz);
+            const float Tx = F(fT0), Ty = F(fT0 + 1), Tz = F(fT0 + 2);
+            ux[l] += f * (Ay * rz - Az * ry + F(fV0)) + g * (ry * wz - rz * wy) - g * px -
+                     f1 * (ry * Tz - rz * Ty) - f3 * (ry * Sz - rz * Sy);
+            uy[l] += f * (Az * rx - Ax * rz + F(fV0 + 1)) + g * (rz * wx - rx * wz) - g * py -
+                     f1 * (rz * Tx - rx * Tz) - f3 * (rz * Sx - rx * Sz);
+            uz[l] += f * (Ax * ry - Ay * rx + F(fV0 + 2)) + g * (rx * wy - ry * wx) - g * pz -
+                     f1 * (rx * Ty - ry * Tx) - f3 * (rx * Sy - ry * Sx);
         }
     }
     for (std::size_t b = 0; b < list.near.blocks(); ++b) {
