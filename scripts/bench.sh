@@ -226,14 +226,18 @@ echo "The VM's timings drift by 10-30% between runs (other guests share the host
 echo "2 copies at once and 2 threads are run alternately, $THREAD_REPEATS times each, and the best of each"
 echo "is compared. A 1-thread run is one run pinned to each vCPU in turn (taskset), the faster kept."
 echo "Ceiling: 2 x (1 thread) / (the copies' ms per step at their mean rate, the harmonic mean of"
-echo "the two; each copy's own is in the last column, as c1+c2)."
+echo "the two; each copy's own is in the last column, as c1+c2). Round trip: a cache line handed"
+echo "between the two vCPUs and back (\`bench --latency\`, median of 5), measured before each"
+echo "alternation: what every loop pays when one core reads what the other has just written."
 echo
-echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | all runs (1 / copies / 2) |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---|"
+echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | round trip ns | all runs (round trip ns: 1 / copies / 2) |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
 for spec in "small 1000 50000" "campfire 4096 262144"; do
   read -r name v t <<<"$spec"
-  one=""; cop=""; two=""; runs=""
+  one=""; cop=""; two=""; runs=""; trips=""
   for r in $(seq "$THREAD_REPEATS"); do
+    trip=$("$CLI" bench --latency --json | jq '.latency.round_trip_ns // empty')
+    trips="$trips ${trip:-nan}"
     a=""
     # One thread on each vCPU in turn (taskset), the best kept: the vCPUs of this VM type have
     # been measured to differ in speed by up to 1.35x, and a speed-up must be taken against the
@@ -245,12 +249,14 @@ for spec in "small 1000 50000" "campfire 4096 262144"; do
     cj=$(bench_cli "$CAMPFIRE" "$v" "$t" --copies 2)
     c=$(jq .ms_per_step <<<"$cj")
     b=$(bench "$CAMPFIRE" "$v" "$t" 2 | jq .ms_per_step)
-    runs="$runs $(f2 "$a") / $(f2 "$(jq '.copy_ms_per_step[0]' <<<"$cj")")+$(f2 "$(jq '.copy_ms_per_step[1]' <<<"$cj")") / $(f2 "$b");"
+    runs="$runs ${trip:+$(printf "%.0f" "$trip") ns: }$(f2 "$a") / $(f2 "$(jq '.copy_ms_per_step[0]' <<<"$cj")")+$(f2 "$(jq '.copy_ms_per_step[1]' <<<"$cj")") / $(f2 "$b");"
     one=$(best "$a" "$one"); cop=$(best "$c" "$cop"); two=$(best "$b" "$two")
   done
   ceiling=$(awk -v a="$one" -v c="$cop" 'BEGIN{print 2*a/c}')
   speedup=$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')
-  echo "| $name | $v / $t | $(f2 "$one") | $(f2 "$cop") | $(f2 "$two") | $(f2 "$ceiling") | $(f2 "$speedup") | $(f2 "$(awk -v s="$speedup" -v c="$ceiling" 'BEGIN{print s/c}')") |$runs |"
+  # The median of the round trips measured before the alternations (blank on one CPU).
+  trip=$({ tr ' ' '\n' <<<"$trips" | grep -v -e '^$' -e nan || true; } | sort -g | awk '{a[NR]=$1} END{if (NR) printf "%.0f", a[int((NR+1)/2)]}')
+  echo "| $name | $v / $t | $(f2 "$one") | $(f2 "$cop") | $(f2 "$two") | $(f2 "$ceiling") | $(f2 "$speedup") | $(f2 "$(awk -v s="$speedup" -v c="$ceiling" 'BEGIN{print s/c}')") | $trip |$runs |"
 done
 echo
 

@@ -1,7 +1,8 @@
-// bench: steady-state step timings per stage, velocity-solver comparison and a STREAM-style
-// triad for the machine's memory bandwidth.
+// bench: steady-state step timings per stage, velocity-solver comparison, a STREAM-style
+// triad for the machine's memory bandwidth and a core-to-core round trip for its latency.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <barrier>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
+
+#if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 #include "cli.h"
 #include "pyrograph/core/parallel.h"
@@ -124,6 +130,107 @@ json bandwidthJson(const Bandwidth& bw) {
     j["best_ms"] = bw.bestMs;
     j["array_mib"] = double(bw.elements * sizeof(double)) / (1024.0 * 1024.0);
     j["repeats"] = bw.repeats;
+    return j;
+}
+
+// ---- core-to-core round trip ------------------------------------------------------------
+// Two threads, one pinned to each of the first two CPUs the process may use, hand one cache
+// line back and forth: each writes the next value and waits for the other's. A round trip is
+// two transfers of the line between the cores, the cost every loop pays when one core reads
+// what the other has just written (a fork-join, a reduction, an array half written by each).
+
+struct Latency {
+    bool measured = false;            // false when the process may use only one CPU
+    double bestNs = 0, medianNs = 0;  // per round trip, over the repeats
+    int cpus[2] = {-1, -1};           // the CPUs the threads were pinned to (-1: not pinned)
+    int repeats = 0;
+    long roundTrips = 0;              // per repeat
+};
+
+#if defined(__linux__)
+// The first two CPUs of the process's affinity mask (fewer when it holds fewer).
+std::vector<int> allowedCpus() {
+    std::vector<int> out;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return out;
+    for (int c = 0; c < CPU_SETSIZE && out.size() < 2; ++c)
+        if (CPU_ISSET(c, &set)) out.push_back(c);
+    return out;
+}
+bool pinThisThread(int cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+}
+bool currentAffinity(cpu_set_t& set) { return pthread_getaffinity_np(pthread_self(), sizeof set, &set) == 0; }
+#endif
+
+Latency measureRoundTrip(int repeats, long roundTrips) {
+    Latency lat;
+    lat.repeats = repeats;
+    lat.roundTrips = roundTrips;
+#if defined(__linux__)
+    const std::vector<int> cpus = allowedCpus();
+    const bool pinned = cpus.size() == 2;
+    cpu_set_t saved;
+    const bool restore = pinned && currentAffinity(saved);
+    if (pinned) {
+        lat.cpus[0] = cpus[0];
+        lat.cpus[1] = cpus[1];
+    }
+    // On one CPU the two spinning threads would take turns a time slice at a time.
+    if (!pinned) return lat;
+#else
+    const bool pinned = false;
+    if (std::thread::hardware_concurrency() < 2) return lat;
+#endif
+    struct alignas(64) Line {
+        std::atomic<long> value{0};
+    };
+    std::vector<double> ns;
+    for (int r = 0; r < repeats; ++r) {
+        Line line;
+        std::thread other([&] {
+#if defined(__linux__)
+            if (pinned) pinThisThread(lat.cpus[1]);
+#endif
+            for (long i = 0; i < roundTrips; ++i) {
+                while (line.value.load(std::memory_order_acquire) != 2 * i + 1) {
+                }
+                line.value.store(2 * i + 2, std::memory_order_release);
+            }
+        });
+#if defined(__linux__)
+        if (pinned) pinThisThread(lat.cpus[0]);
+#endif
+        const auto t0 = Clock::now();
+        for (long i = 0; i < roundTrips; ++i) {
+            line.value.store(2 * i + 1, std::memory_order_release);
+            while (line.value.load(std::memory_order_acquire) != 2 * i + 2) {
+            }
+        }
+        ns.push_back(msSince(t0) * 1e6 / double(roundTrips));
+        other.join();
+    }
+#if defined(__linux__)
+    if (restore) pthread_setaffinity_np(pthread_self(), sizeof saved, &saved);
+#endif
+    std::sort(ns.begin(), ns.end());
+    lat.measured = true;
+    lat.bestNs = ns.front();
+    lat.medianNs = ns[ns.size() / 2];
+    return lat;
+}
+
+json latencyJson(const Latency& lat) {
+    json j;
+    j["round_trip_ns"] = lat.measured ? json(lat.medianNs) : json(nullptr);
+    j["best_round_trip_ns"] = lat.measured ? json(lat.bestNs) : json(nullptr);
+    j["cpus"] = lat.cpus[0] >= 0 ? json::array({lat.cpus[0], lat.cpus[1]}) : json::array();
+    j["repeats"] = lat.repeats;
+    j["round_trips_per_repeat"] = lat.roundTrips;
     return j;
 }
 
@@ -304,10 +411,11 @@ int runBench(int argc, char** argv) {
         "bench",
         "FILE [--frames N] [--threads T | --copies K] [--vortons V] [--tracers M] [--theta X] [--accuracy] [--json]\n"
         "       pyrograph-cli bench --velocity [--vortons V] [--threads T] [--json]\n"
-        "       pyrograph-cli bench --bandwidth [--mb MB] [--threads T] [--json]",
+        "       pyrograph-cli bench --bandwidth [--mb MB] [--threads T] [--json]\n"
+        "       pyrograph-cli bench --latency [--repeat R] [--json]",
         "Time N steady-state steps of a scene filled to V vortons and M tracers and print\n"
         "milliseconds per step and per stage; or compare the velocity solvers; or measure memory\n"
-        "bandwidth with a STREAM-style triad.",
+        "bandwidth with a STREAM-style triad; or the round trip of a cache line between two cores.",
         "Filling: the caps are raised to V and M and the emitter rates scaled so that rate x\n"
         "lifetime reaches them (the steady state), each emitted vorton's core radius shrunk by the\n"
         "cube root of the rate's scale so the emitted fluid volume per second stays the preset's:\n"
@@ -331,7 +439,10 @@ int runBench(int argc, char** argv) {
         "--field solenoidal (default) gives the ball a smooth divergence-free vorticity, --field\n"
         "random an independent random vector per vorton (not divergence-free: the worst case).\n"
         "With FILE, --theta overrides the preset's opening angle, and --accuracy compares the last\n"
-        "state's velocity grid and vorton velocities (the scene's solver) with direct summation.",
+        "state's velocity grid and vorton velocities (the scene's solver) with direct summation.\n"
+        "--latency pins one thread to each of the first two CPUs the process may use and times a\n"
+        "cache line handed back and forth between them (nanoseconds per round trip, the median of\n"
+        "R repeats of 200,000): what each loop pays when one core reads what the other just wrote.",
         {{"--frames", "N", "timed steps (default 100)"},
          {"--threads", "T", "worker threads (default: all cores)"},
          {"--copies", "K", "FILE: K simulations at once, one thread each (default 1)"},
@@ -347,9 +458,10 @@ int runBench(int argc, char** argv) {
          {"--kernel", "K", "gaussian | winckelmans-leonard | tophat (default gaussian)"},
          {"--grid", "R", "Poisson grid resolution for --velocity (default 32)"},
          {"--field", "F", "vorticity of the --velocity ball: solenoidal (default) or random"},
-         {"--repeat", "R", "repeats for --velocity (default 3) / --bandwidth (default 10)"},
+         {"--repeat", "R", "repeats for --velocity (default 3) / --bandwidth (default 10) / --latency (default 5)"},
          {"--bandwidth", "", "STREAM-style triad bandwidth"},
-         {"--mb", "MB", "MiB per triad array (default 128)"}},
+         {"--mb", "MB", "MiB per triad array (default 128)"},
+         {"--latency", "", "core-to-core round trip of a cache line"}},
         0,
         1};
     Args args(spec, argc, argv, 2);
@@ -360,9 +472,12 @@ int runBench(int argc, char** argv) {
     const std::string cmd = argv[1];
     const bool velocity = args.has("--velocity") || cmd == "bench-velocity";
     const bool bandwidth = args.has("--bandwidth") || cmd == "bench-bandwidth";
+    const bool latency = args.has("--latency");
     const bool asJson = args.has("--json");
     const bool sceneMode = !args.positional().empty();
-    if (!sceneMode && !velocity && !bandwidth) throw UsageError("needs FILE, --velocity or --bandwidth");
+    if (!sceneMode && !velocity && !bandwidth && !latency)
+        throw UsageError("needs FILE, --velocity, --bandwidth or --latency");
+    if (latency && (sceneMode || velocity)) throw UsageError("--latency runs on its own: give no FILE or --velocity");
     if (sceneMode && velocity) throw UsageError("--velocity uses synthetic vortons: give no FILE");
     const int copies = int(args.integer("--copies", 1, 64).value_or(1));
     if (copies > 1 && !sceneMode) throw UsageError("--copies needs FILE");
@@ -392,6 +507,20 @@ int runBench(int argc, char** argv) {
                 throw UsageError("--field: expected solenoidal or random, got '" + field + "'");
             j["velocity"] = benchVelocity(n, reps, vs, field == "random" ? BallField::Random : BallField::Solenoidal,
                                           !asJson);
+        }
+        if (latency) {
+            const Latency lat = measureRoundTrip(int(args.integer("--repeat", 1, 1000).value_or(5)), 200000);
+            j["latency"] = latencyJson(lat);
+            if (!asJson) {
+                if (!lat.measured)
+                    std::printf("core-to-core round trip: not measured (the process may use only one CPU)\n");
+                else if (lat.cpus[0] >= 0)
+                    std::printf("core-to-core round trip: %.1f ns (CPUs %d and %d, median of %d; best %.1f ns)\n",
+                                lat.medianNs, lat.cpus[0], lat.cpus[1], lat.repeats, lat.bestNs);
+                else
+                    std::printf("core-to-core round trip: %.1f ns (threads not pinned; median of %d; best %.1f ns)\n",
+                                lat.medianNs, lat.repeats, lat.bestNs);
+            }
         }
         if (bw) {
             j["bandwidth"] = bandwidthJson(*bw);
