@@ -229,15 +229,19 @@ echo "Ceiling: 2 x (1 thread) / (the copies' ms per step at their mean rate, the
 echo "the two; each copy's own is in the last column, as c1+c2). Round trip: a cache line handed"
 echo "between the two vCPUs and back (\`bench --latency\`, median of 5), measured before each"
 echo "alternation: what every loop pays when one core reads what the other has just written."
+echo "Fork-join: the same command's parallel loop of 8 chunks of 1.25 us on 2 threads, its time"
+echo "over work / 2 (the median of the alternations' measurements)."
 echo
-echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | round trip ns | all runs (round trip ns: 1 / copies / 2) |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
+echo "| scene | vortons / tracers | 1 thread ms | 2 copies at once, ms each | 2 threads ms | ceiling | speed-up | speed-up / ceiling | round trip ns | fork-join us | all runs (round trip ns: 1 / copies / 2) |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"
 for spec in "small 1000 50000" "campfire 4096 262144"; do
   read -r name v t <<<"$spec"
-  one=""; cop=""; two=""; runs=""; trips=""
+  one=""; cop=""; two=""; runs=""; trips=""; forks=""
   for r in $(seq "$THREAD_REPEATS"); do
-    trip=$("$CLI" bench --latency --json | jq '.latency.round_trip_ns // empty')
+    lj=$("$CLI" bench --latency --threads 2 --json)
+    trip=$(jq '.latency.round_trip_ns // empty' <<<"$lj")
     trips="$trips ${trip:-nan}"
+    forks="$forks $(jq '.latency.fork_join.overhead_us' <<<"$lj")"
     a=""
     # One thread on each vCPU in turn (taskset), the best kept: the vCPUs of this VM type have
     # been measured to differ in speed by up to 1.35x, and a speed-up must be taken against the
@@ -256,7 +260,8 @@ for spec in "small 1000 50000" "campfire 4096 262144"; do
   speedup=$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')
   # The median of the round trips measured before the alternations (blank on one CPU).
   trip=$({ tr ' ' '\n' <<<"$trips" | grep -v -e '^$' -e nan || true; } | sort -g | awk '{a[NR]=$1} END{if (NR) printf "%.0f", a[int((NR+1)/2)]}')
-  echo "| $name | $v / $t | $(f2 "$one") | $(f2 "$cop") | $(f2 "$two") | $(f2 "$ceiling") | $(f2 "$speedup") | $(f2 "$(awk -v s="$speedup" -v c="$ceiling" 'BEGIN{print s/c}')") | $trip |$runs |"
+  fork=$(tr ' ' '\n' <<<"$forks" | grep -v '^$' | sort -g | awk '{a[NR]=$1} END{if (NR) printf "%.1f", a[int((NR+1)/2)]}')
+  echo "| $name | $v / $t | $(f2 "$one") | $(f2 "$cop") | $(f2 "$two") | $(f2 "$ceiling") | $(f2 "$speedup") | $(f2 "$(awk -v s="$speedup" -v c="$ceiling" 'BEGIN{print s/c}')") | $trip | $fork |$runs |"
 done
 echo
 

@@ -224,6 +224,46 @@ Latency measureRoundTrip(int repeats, long roundTrips) {
     return lat;
 }
 
+// The cost of one parallel loop on the threads TBB may use, as a stage of a step meets it: a
+// loop of 8 chunks of `chunkUs` microseconds of work each (a spin on the clock, the same on
+// any core), after a gap of `gapUs` of serial work, timed over `loops` loops. The overhead is
+// the loop's time minus its work (the same chunks run one after another, timed in between)
+// divided by the threads: what the fork (the other threads finding the chunks) and the join
+// (the last chunk's end reaching the caller) cost.
+struct ForkJoin {
+    int threads = 1;
+    double loopUs = 0, workUs = 0, overheadUs = 0;
+};
+
+ForkJoin measureForkJoin(int loops, double chunkUs, double gapUs) {
+    auto spin = [](double microseconds) {
+        const auto t0 = Clock::now();
+        while (msSince(t0) * 1e3 < microseconds) {
+        }
+    };
+    ForkJoin fj;
+    fj.threads = ThreadLimit::available();
+    constexpr std::size_t kChunks = 8;
+    double total = 0, work = 0;
+    for (int i = 0; i < loops; ++i) {
+        spin(gapUs);
+        auto t0 = Clock::now();
+        parallelFor(kChunks, [&](std::size_t b, std::size_t e) {
+            for (std::size_t c = b; c < e; ++c) spin(chunkUs);
+        }, 1);
+        total += msSince(t0) * 1e3;
+        // The same chunks one after another on this thread: the work itself, spin overshoot
+        // included.
+        t0 = Clock::now();
+        for (std::size_t c = 0; c < kChunks; ++c) spin(chunkUs);
+        work += msSince(t0) * 1e3;
+    }
+    fj.loopUs = total / double(loops);
+    fj.workUs = work / double(loops);
+    fj.overheadUs = fj.loopUs - fj.workUs / double(std::max(1, std::min<int>(fj.threads, int(kChunks))));
+    return fj;
+}
+
 json latencyJson(const Latency& lat) {
     json j;
     j["round_trip_ns"] = lat.measured ? json(lat.medianNs) : json(nullptr);
@@ -442,7 +482,9 @@ int runBench(int argc, char** argv) {
         "state's velocity grid and vorton velocities (the scene's solver) with direct summation.\n"
         "--latency pins one thread to each of the first two CPUs the process may use and times a\n"
         "cache line handed back and forth between them (nanoseconds per round trip, the median of\n"
-        "R repeats of 200,000): what each loop pays when one core reads what the other just wrote.",
+        "R repeats of 200,000): what each loop pays when one core reads what the other just wrote;\n"
+        "and times a parallel loop of 8 chunks of 1.25 us of work on T threads (2,000 loops, each\n"
+        "after 10 us of serial work): its overhead is its time minus the work divided by the threads.",
         {{"--frames", "N", "timed steps (default 100)"},
          {"--threads", "T", "worker threads (default: all cores)"},
          {"--copies", "K", "FILE: K simulations at once, one thread each (default 1)"},
@@ -511,6 +553,9 @@ int runBench(int argc, char** argv) {
         if (latency) {
             const Latency lat = measureRoundTrip(int(args.integer("--repeat", 1, 1000).value_or(5)), 200000);
             j["latency"] = latencyJson(lat);
+            const ForkJoin fj = measureForkJoin(2000, 1.25, 10.0);
+            j["latency"]["fork_join"] = {{"threads", fj.threads}, {"chunks", 8}, {"work_us", fj.workUs},
+                                         {"loop_us", fj.loopUs}, {"overhead_us", fj.overheadUs}};
             if (!asJson) {
                 if (!lat.measured)
                     std::printf("core-to-core round trip: not measured (the process may use only one CPU)\n");
@@ -520,6 +565,8 @@ int runBench(int argc, char** argv) {
                 else
                     std::printf("core-to-core round trip: %.1f ns (threads not pinned; median of %d; best %.1f ns)\n",
                                 lat.medianNs, lat.repeats, lat.bestNs);
+                std::printf("parallel loop of 8 chunks, %.1f us of work, on %d thread%s: %.2f us, %.2f us over work / threads\n",
+                            fj.workUs, fj.threads, fj.threads == 1 ? "" : "s", fj.loopUs, fj.overheadUs);
             }
         }
         if (bw) {

@@ -1,7 +1,8 @@
 // "bench --latency measures a round trip between two CPUs, or says why it cannot": the
 // core-to-core round trip that bench.sh puts beside the thread speed-ups. With two CPUs the
 // JSON names two distinct CPUs and a positive, finite time; on one CPU it reports none instead
-// of spinning two threads on one core. No timing is asserted.
+// of spinning two threads on one core. The parallel loop's cost is reported either way. No
+// timing is asserted.
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -23,6 +24,10 @@ private Q_SLOTS:
         const QJsonObject lat = QJsonDocument::fromJson(QByteArray::fromStdString(r.out)).object().value("latency").toObject();
         QVERIFY2(!lat.isEmpty(), r.describe().c_str());
         QCOMPARE(lat.value("repeats").toInt(), 1);
+        // The parallel loop's timing is there whatever the CPU count.
+        const QJsonObject fj = lat.value("fork_join").toObject();
+        QVERIFY2(fj.value("threads").toInt() >= 1, r.describe().c_str());
+        QVERIFY(fj.value("work_us").toDouble() > 0.0 && fj.value("loop_us").toDouble() > 0.0);
         const QJsonValue trip = lat.value("round_trip_ns");
         const QJsonArray cpus = lat.value("cpus").toArray();
         if (trip.isNull()) {
