@@ -183,9 +183,10 @@ Latency measureRoundTrip(int repeats, long roundTrips) {
     // On one CPU the two spinning threads would take turns a time slice at a time.
     if (!pinned) return lat;
 #else
-    const bool pinned = false;
+    [[maybe_unused]] const bool pinned = false;
     if (std::thread::hardware_concurrency() < 2) return lat;
 #endif
+    std::atomic<bool> pinFailed{false};  // a refused pin: the times are then not between two known CPUs
     struct alignas(64) Line {
         std::atomic<long> value{0};
     };
@@ -194,7 +195,7 @@ Latency measureRoundTrip(int repeats, long roundTrips) {
         Line line;
         std::thread other([&] {
 #if defined(__linux__)
-            if (pinned) pinThisThread(lat.cpus[1]);
+            if (pinned && !pinThisThread(lat.cpus[1])) pinFailed = true;
 #endif
             for (long i = 0; i < roundTrips; ++i) {
                 while (line.value.load(std::memory_order_acquire) != 2 * i + 1) {
@@ -203,7 +204,7 @@ Latency measureRoundTrip(int repeats, long roundTrips) {
             }
         });
 #if defined(__linux__)
-        if (pinned) pinThisThread(lat.cpus[0]);
+        if (pinned && !pinThisThread(lat.cpus[0])) pinFailed = true;
 #endif
         const auto t0 = Clock::now();
         for (long i = 0; i < roundTrips; ++i) {
@@ -217,6 +218,7 @@ Latency measureRoundTrip(int repeats, long roundTrips) {
 #if defined(__linux__)
     if (restore) pthread_setaffinity_np(pthread_self(), sizeof saved, &saved);
 #endif
+    if (pinFailed) lat.cpus[0] = lat.cpus[1] = -1;
     std::sort(ns.begin(), ns.end());
     lat.measured = true;
     lat.bestNs = ns.front();
@@ -452,7 +454,7 @@ int runBench(int argc, char** argv) {
         "FILE [--frames N] [--threads T | --copies K] [--vortons V] [--tracers M] [--theta X] [--accuracy] [--json]\n"
         "       pyrograph-cli bench --velocity [--vortons V] [--threads T] [--json]\n"
         "       pyrograph-cli bench --bandwidth [--mb MB] [--threads T] [--json]\n"
-        "       pyrograph-cli bench --latency [--repeat R] [--json]",
+        "       pyrograph-cli bench --latency [--repeat R] [--threads T] [--json]",
         "Time N steady-state steps of a scene filled to V vortons and M tracers and print\n"
         "milliseconds per step and per stage; or compare the velocity solvers; or measure memory\n"
         "bandwidth with a STREAM-style triad; or the round trip of a cache line between two cores.",
