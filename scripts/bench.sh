@@ -260,7 +260,7 @@ for spec in "small 1000 50000" "campfire 4096 262144"; do
   speedup=$(awk -v a="$one" -v b="$two" 'BEGIN{print a/b}')
   # The median of the round trips measured before the alternations (blank on one CPU).
   trip=$({ tr ' ' '\n' <<<"$trips" | grep -v -e '^$' -e nan || true; } | sort -g | awk '{a[NR]=$1} END{if (NR) printf "%.0f", a[int((NR+1)/2)]}')
-  fork=$(tr ' ' '\n' <<<"$forks" | grep -v '^$' | sort -g | awk '{a[NR]=$1} END{if (NR) printf "%.1f", a[int((NR+1)/2)]}')
+  fork=$({ tr ' ' '\n' <<<"$forks" | grep -v -e '^$' -e null || true; } | sort -g | awk '{a[NR]=$1} END{if (NR) printf "%.1f", a[int((NR+1)/2)]}')
   echo "| $name | $v / $t | $(f2 "$one") | $(f2 "$cop") | $(f2 "$two") | $(f2 "$ceiling") | $(f2 "$speedup") | $(f2 "$(awk -v s="$speedup" -v c="$ceiling" 'BEGIN{print s/c}')") | $trip | $fork |$runs |"
 done
 echo
