@@ -29,6 +29,12 @@
 namespace pyro::sim {
 namespace {
 
+// Bytes of the wanted-point table counted per chunk for the diagnostics: a summed byte is a
+// fraction of a nanosecond, so a table of the campfire's size (14,000 points) is one chunk of
+// a few microseconds, less than a fork and join cost here (docs/performance.md, seventeenth
+// pass), while a 128^3 grid still splits.
+constexpr std::size_t kCountGrain = std::size_t{1} << 16;
+
 // Marks in s.velocityComputed the points to compute, as described above.
 void markWantedPoints(State& s, const GridShape& shape) {
     const int cx = std::max(shape.nx - 1, 1), cy = std::max(shape.ny - 1, 1), cz = std::max(shape.nz - 1, 1);
@@ -187,7 +193,8 @@ void velocityStage(State& s, float /*dt*/) {
                                                              std::size_t k = 0;
                                                              for (std::size_t i = b; i < e; ++i) k += c[i];
                                                              return k;
-                                                         }, [](std::size_t a, std::size_t b) { return a + b; });
+                                                         }, [](std::size_t a, std::size_t b) { return a + b; },
+                                                         kCountGrain);
     } else {
         s.velocityGrid.reset(shape, Vec3{});
         s.velocityComplete = true;
