@@ -31,8 +31,8 @@ namespace {
 
 // Bytes of the wanted-point table counted per chunk for the diagnostics: a summed byte is a
 // fraction of a nanosecond, so a table of the campfire's size (14,000 points) is one chunk of
-// a few microseconds, less than a fork and join cost here (docs/performance.md, seventeenth
-// pass), while a 128^3 grid still splits.
+// about a microsecond, less than a fork and join costs here (3.8-4.1 us, docs/performance.md,
+// seventeenth pass), while a 128^3 grid still splits.
 constexpr std::size_t kCountGrain = std::size_t{1} << 16;
 
 // Marks in s.velocityComputed the points to compute, as described above.
