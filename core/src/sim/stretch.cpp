@@ -13,50 +13,14 @@
 
 #include "pyrograph/core/parallel.h"
 #include "pyrograph/core/velocity.h"
+#include "sim/exponential.h"
 #include "sim/state.h"
 
 namespace pyro::sim {
+
 namespace {
 
 constexpr float kFourPi = 12.5663706144f;
-
-// exp(A) for a 3x3 matrix by scaling and squaring of a degree-6 Taylor polynomial.
-Mat3 expm(const Mat3& A) {
-    float norm = 0.0f;
-    for (int i = 0; i < 3; ++i)
-        norm = std::max(norm, std::fabs(A.m[i][0]) + std::fabs(A.m[i][1]) + std::fabs(A.m[i][2]));
-    int sq = 0;
-    while (norm > 0.5f && sq < 40) {
-        norm *= 0.5f;
-        ++sq;
-    }
-    const float scale = std::ldexp(1.0f, -sq);
-    Mat3 B, E, term;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-            B.m[i][j] = A.m[i][j] * scale;
-            E.m[i][j] = term.m[i][j] = (i == j) ? 1.0f : 0.0f;
-        }
-    auto mul = [](const Mat3& a, const Mat3& b) {
-        Mat3 c;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) c.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
-        return c;
-    };
-    // term_k = term_(k-1) B / k, by the reciprocal (a division per entry cost more than the
-    // products, for a difference in the last bit).
-    constexpr float kInverse[7] = {0.0f, 1.0f, 1.0f / 2.0f, 1.0f / 3.0f, 1.0f / 4.0f, 1.0f / 5.0f, 1.0f / 6.0f};
-    for (int k = 1; k <= 6; ++k) {
-        term = mul(term, B);
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-                term.m[i][j] *= kInverse[k];
-                E.m[i][j] += term.m[i][j];
-            }
-    }
-    for (int k = 0; k < sq; ++k) E = mul(E, E);
-    return E;
-}
 
 // Largest growth of |omega| one substep of grid stretching may cause (an under-resolved strain
 // would otherwise amplify vorticity without bound); a warning says when it acts.
@@ -142,7 +106,7 @@ void stretchStage(State& s, float dt) {
                 for (int i = 0; i < 3; ++i)
                     for (int j = 0; j < 3; ++j) A.m[i][j] = G.m[j][i] * dt;
                 const Vec3 w0 = v.vorticity[p];
-                Vec3 w = expm(A) * w0;
+                Vec3 w = expTimes(A, w0);
                 const float l0 = length(w0), l1 = length(w);
                 const float cap = std::max(l0, std::min(kMaxStretchGrowth * l0, uLimit / std::max(v.radius[p], 1e-6f)));
                 if (l1 > cap) {

@@ -6,6 +6,8 @@ pyrograph_add_test(NAME sim_the_subgrid_model_drains_enstrophy_and_conserves_vor
 pyrograph_add_test(NAME sim_computing_only_the_grid_points_particles_read_changes_no_result
                    SOURCES ${_sim}/test_grid_fill.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_stretching_conserves_total_vorticity SOURCES ${_sim}/test_stretch.cpp LIBS pyrograph::core)
+# The stretch test also checks the stage's core-internal matrix exponential against closed forms.
+target_include_directories(sim_stretching_conserves_total_vorticity PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 pyrograph_add_test(NAME sim_combustion_follows_its_rate_laws SOURCES ${_sim}/test_combustion.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_hot_fluid_and_heated_bodies_rise SOURCES ${_sim}/test_buoyancy.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_emitters_and_caps_keep_their_counts SOURCES ${_sim}/test_particle_ops.cpp LIBS pyrograph::core)
