@@ -6,7 +6,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PRESET_FILE ?= presets/campfire.json
 
-.PHONY: all deps configure build test test-asan tsan run bench tracer-instructions soak fuzz clean
+.PHONY: all deps configure build test test-asan tsan run bench tracer-instructions thread-profile soak fuzz clean
 
 all: build
 
@@ -51,6 +51,12 @@ tracer-instructions: deps
 	@if [ ! -f build-release/build.ninja ]; then cmake --preset release; fi
 	cmake --build build-release -j $(JOBS)
 	bash scripts/tracer-instructions.sh
+
+# Where a second thread's time goes: CPU time per function on one thread and on two (perf).
+thread-profile: deps
+	@if [ ! -f build-release/build.ninja ]; then cmake --preset release; fi
+	cmake --build build-release -j $(JOBS)
+	bash scripts/thread-profile.sh
 
 soak: build
 	bash scripts/soak.sh

@@ -10,9 +10,11 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "common/lanes_exp.h"
+#include "pyrograph/core/parallel.h"
 #include "sim/neighbors.h"  // core-internal: the neighbour search PSE and SPH sums stand on
 #include "sim/state.h"      // core-internal: the stored PSE rows
 #include "sim_test_util.h"
@@ -237,6 +239,40 @@ private Q_SLOTS:
         QCOMPARE(std::count(rowsOf.begin(), rowsOf.end(), 1), std::ptrdiff_t(rowsOf.size()));
         qInfo("%zu row entries compared", entries);
         QVERIFY(entries > 10 * s.vortons.size());
+    }
+
+    // The rows are built from pairs found in parallel chunks of slots and transposed in parallel
+    // blocks of chunks: the determinism rule asks for the same rows, bit for bit, on any number
+    // of threads (here up to more than the machine has, and with fewer chunks than threads).
+    void thePseRowsAreTheSameOnAnyNumberOfThreads_data() {
+        QTest::addColumn<int>("vortons");
+        QTest::addColumn<float>("extent");
+        QTest::newRow("2,500 vortons") << 2500 << 1.0f;
+        QTest::newRow("300 vortons (3 chunks)") << 300 << 0.4f;
+    }
+    void thePseRowsAreTheSameOnAnyNumberOfThreads() {
+        QFETCH(int, vortons);
+        QFETCH(float, extent);
+        auto build = [&](int threads) {
+            ThreadLimit limit(threads);
+            std::mt19937 rng(5);
+            std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+            sim::State s;
+            for (int i = 0; i < vortons; ++i) {
+                const float h = 0.07f * (1.0f + 0.5f * u(rng));
+                simtest::addVorton(s.vortons, Vec3{u(rng), 0.5f * u(rng), u(rng)} * extent, h * h * h, h, 300.0f);
+            }
+            s.ensurePseWeights();
+            return std::tuple{s.pseStart, s.pseIndex, s.pseWeight};
+        };
+        const auto one = build(1);
+        QVERIFY(std::get<1>(one).size() > 10 * std::size_t(vortons));
+        for (int threads : {2, 3, 7}) {
+            const auto many = build(threads);
+            QVERIFY2(std::get<0>(many) == std::get<0>(one), qPrintable(QString("row starts on %1 threads").arg(threads)));
+            QVERIFY2(std::get<1>(many) == std::get<1>(one), qPrintable(QString("neighbours on %1 threads").arg(threads)));
+            QVERIFY2(std::get<2>(many) == std::get<2>(one), qPrintable(QString("weights on %1 threads").arg(threads)));
+        }
     }
 };
 
