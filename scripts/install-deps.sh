@@ -10,7 +10,7 @@ PACKAGES=(
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev zlib1g-dev
   libgl-dev libegl-dev libglx-dev libgl1-mesa-dri
   xvfb xauth
-  clang-14 libclang-rt-14-dev llvm-14 ccache jq valgrind
+  clang-14 libclang-rt-14-dev llvm-14 ccache jq valgrind linux-perf python3
 )
 
 missing=()
