@@ -185,7 +185,14 @@ void velocityStage(State& s, float /*dt*/) {
         // grid), so the results are those of building the rows in the diffusion stage. A stage
         // that moves vortons before the rows are read marks them stale (positionsChanged), and
         // they are built again.
-        if (s.pseRowsWanted()) parallelInvoke(solve, [&] { s.ensurePseWeights(); });
+        // The rows' loops all run on the thread that takes this branch (runOnThisThread), so
+        // the pairs each chunk finds stay in that core's cache for the transpose, and the other
+        // thread spends itself on the solve, whose grid points take no data from the rows.
+        // Spread over both threads, the rows' loops took time from the solve: at 4,096 /
+        // 262,144 on two threads the velocity stage 7.22-7.50 -> 7.05-7.25 ms and the step
+        // 11.49-11.82 -> 11.24-11.46, five alternating runs (docs/performance.md, eighteenth
+        // pass); at 1,000 / 50,000 no change.
+        if (s.pseRowsWanted()) parallelInvoke(solve, [&] { runOnThisThread([&] { s.ensurePseWeights(); }); });
         else solve();
         const std::vector<std::uint8_t>& c = s.velocityComputed;
         s.diag.gridPointsComputed = s.velocityComplete ? shape.pointCount()

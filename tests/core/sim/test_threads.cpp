@@ -2,9 +2,12 @@
 // parallel bounding box (finiteBounds) is exactly the plain scan's.
 #include <QtTest>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "pyrograph/core/parallel.h"
@@ -112,6 +115,52 @@ private Q_SLOTS:
                     QVERIFY(got.max.x < 40.0f && got.min.y > -40.0f);
                 }
         QVERIFY(finiteBounds(std::vector<Vec3>(9, Vec3{NAN, 0.0f, 0.0f})).empty());
+    }
+
+    // runOnThisThread keeps a branch's loops on the thread that runs it: inside it, every chunk
+    // of a loop, of a reduction and of a nested pair of branches runs on the calling thread,
+    // while the other branch of a parallelInvoke may still spread; the reduction gives what it
+    // gives spread over the threads (its chunks do not depend on them).
+    void loopsInsideRunOnThisThreadStayOnTheCallingThread() {
+        ThreadLimit limit(2);
+        const std::size_t n = 64 * 1024;
+        std::vector<std::thread::id> ranOn(n);
+        std::vector<float> values(n);
+        for (std::size_t i = 0; i < n; ++i) values[i] = std::sin(0.01f * float(i));
+        auto sum = [&] {
+            return parallelReduce(
+                n, 0.0f,
+                [&](std::size_t b, std::size_t e) {
+                    float acc = 0.0f;
+                    for (std::size_t i = b; i < e; ++i) acc += values[i];
+                    return acc;
+                },
+                [](float a, float b) { return a + b; }, 64);
+        };
+        const float spread = sum();
+        float here = 0.0f;
+        std::thread::id caller, other[2];
+        std::atomic<int> otherChunks{0};
+        parallelInvoke(
+            [&] {
+                runOnThisThread([&] {
+                    caller = std::this_thread::get_id();
+                    parallelFor(n, [&](std::size_t b, std::size_t e) {
+                        for (std::size_t i = b; i < e; ++i) ranOn[i] = std::this_thread::get_id();
+                    }, 16);
+                    here = sum();
+                    parallelInvoke([&] { other[0] = std::this_thread::get_id(); },
+                                   [&] { other[1] = std::this_thread::get_id(); });
+                });
+            },
+            [&] {
+                parallelFor(n, [&](std::size_t, std::size_t) { ++otherChunks; }, 16);
+            });
+        QCOMPARE(std::count(ranOn.begin(), ranOn.end(), caller), std::ptrdiff_t(n));
+        QCOMPARE(other[0], caller);
+        QCOMPARE(other[1], caller);
+        QVERIFY(std::memcmp(&here, &spread, sizeof(float)) == 0);
+        QVERIFY(otherChunks.load() >= int(n / 16));  // the other branch ran every chunk of its loop
     }
 };
 

@@ -32,13 +32,18 @@ inline constexpr std::size_t kVortonGrain = 128;
 // frame by frame in one run (docs/performance.md, fourteenth pass).
 inline constexpr std::size_t kCheapVortonGrain = 1024;
 
+namespace detail {
+// Nesting depth of runOnThisThread() on the calling thread (0: loops may spread).
+inline thread_local int onThisThread = 0;
+}  // namespace detail
+
 // Calls body(begin, end) for disjoint chunks covering [0, count), in parallel.
 // The chunking is fixed (simple_partitioner halves ranges down to <= grain).
 template <class Body>
 void parallelFor(std::size_t count, Body&& body, std::size_t grain = kDefaultGrain) {
     if (count == 0) return;
     if (grain == 0) grain = 1;
-    if (count <= grain) {
+    if (count <= grain || detail::onThisThread > 0) {
         body(std::size_t{0}, count);
         return;
     }
@@ -54,7 +59,25 @@ void parallelFor(std::size_t count, Body&& body, std::size_t grain = kDefaultGra
 // determinism rule holds if a and b share no data they write.
 template <class A, class B>
 void parallelInvoke(A&& a, B&& b) {
+    if (detail::onThisThread > 0) {
+        a();
+        b();
+        return;
+    }
     tbb::parallel_invoke(std::forward<A>(a), std::forward<B>(b));
+}
+
+// Runs f() with every parallelFor, parallelReduce and parallelInvoke it makes on the calling
+// thread run there, one chunk after another: for a branch of parallelInvoke whose data should
+// stay in one core's cache while the other branch spreads over the rest. Results are the same
+// (the determinism rule: chunks do not depend on the threads).
+template <class F>
+void runOnThisThread(F&& f) {
+    struct Scope {
+        Scope() { ++detail::onThisThread; }
+        ~Scope() { --detail::onThisThread; }
+    } scope;
+    f();
 }
 
 // Deterministic reduction: chunk c covers [c*grain, min((c+1)*grain, count)); each chunk's
