@@ -149,7 +149,7 @@ std::unique_ptr<VelocitySolver> makeVelocitySolver(const VelocitySettings& setti
 
 void velocityGradient(const UniformGrid<Vec3>& velocity, UniformGrid<Mat3>& gradient) {
     const GridShape& s = velocity.shape();
-    gradient.reset(s);
+    gradient.reshape(s);  // the loop below writes every point
     if (velocity.empty()) return;
     const int n[3] = {s.nx, s.ny, s.nz};
     const float h[3] = {s.spacing.x, s.spacing.y, s.spacing.z};

@@ -79,6 +79,13 @@ public:
         shape_ = s;
         data_.assign(s.pointCount(), fill);
     }
+    // Takes the shape without filling: points keep whatever the buffer held (new ones are
+    // value-initialised). For a caller that writes every point next, where reset() would first
+    // clear the whole grid on one thread.
+    void reshape(const GridShape& s) {
+        shape_ = s;
+        data_.resize(s.pointCount());
+    }
     const GridShape& shape() const { return shape_; }
     bool empty() const { return data_.empty(); }
     std::size_t size() const { return data_.size(); }
