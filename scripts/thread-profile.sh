@@ -59,7 +59,7 @@ def short(sym):
         return "tbb::parallel_sort (the tree's keys)" if "quick_sort" in sym else sym[:60]
     name = m.group(1)
     name = re.sub(r"^(sim|velocity_detail)::", "", name).replace("(anonymous namespace)::", "")
-    lam = re.search(r"\{lambda\([^)]*\)#(\d+)\}", s[m.end():] if m else s)
+    lam = re.search(r"\{lambda\([^)]*\)#(\d+)\}", s[m.end():])
     return name + (f" (loop {lam.group(1)})" if lam else "")
 
 def load(t):

@@ -43,11 +43,7 @@ template <class Body>
 void parallelFor(std::size_t count, Body&& body, std::size_t grain = kDefaultGrain) {
     if (count == 0) return;
     if (grain == 0) grain = 1;
-    if (count <= grain) {
-        body(std::size_t{0}, count);
-        return;
-    }
-    if (detail::onThisThread > 0) {  // runOnThisThread: the chunks one after another, here
+    if (count <= grain || detail::onThisThread > 0) {  // one chunk, or runOnThisThread: here, in turn
         for (std::size_t b = 0; b < count; b += grain) body(b, b + grain < count ? b + grain : count);
         return;
     }
