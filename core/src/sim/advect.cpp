@@ -21,6 +21,7 @@
 // second pass that runs after the rest of the grid has been computed (rare: the CFL limit asks
 // for half a cell per substep).
 #include <cmath>
+#include <cstring>
 #include <span>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -166,9 +167,11 @@ bool allExtrapolate(const Mover& m, const Vec3 (&u0)[K], const Vec3* uPrev, cons
     return lanes8::allOf(ok);
 }
 
+// The batch's squared speeds go into the running maximum top8, lane by lane (the chunk's
+// maximum is the largest lane at its end).
 template <std::size_t K>
 void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3* velocity, float* age,
-                      float (&speed2s)[K]) {
+                      lanes8::F8& top8) {
     static_assert(sizeof(Vec3) == 3 * sizeof(float), "Vec3 arrays are read as flat floats");
     const float* __restrict in = &u0[0].x;
     float* __restrict x = &position[0].x;
@@ -188,7 +191,8 @@ void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3*
     for (std::size_t l = 0; l < K; l += 8) {  // speed2()
         lanes8::F8 q;
         lanes8::lengthSquaredXyz(u + 3 * l, q);
-        lanes8::at(speed2s + l) = q < huge ? q : zero;
+        q = q < huge ? q : zero;
+        top8 = top8 < q ? q : top8;
     }
 }
 
@@ -256,18 +260,29 @@ void advectStage(State& s, float dt) {
             const float* const a0 = age;
             constexpr std::size_t kBatch = 16;
             static_assert(kBatch % GridCells::kRun == 0);
-            Vec3 u0[kBatch];
+            // The batch's start velocities, and one float beyond them: each is stored as its padded
+            // sample (16 bytes, one store), whose fourth float the next tracer's overwrites.
+            struct {
+                Vec3 v[kBatch];
+                float spare;
+            } starts;
+            Vec3 (&u0)[kBatch] = starts.v;
+            typedef PaddedVec3Sampler::Lane Lane;
+            const Lane wind4 = {m.wind0.x, m.wind0.y, m.wind0.z, 0.0f};
             float speed2s[kBatch];
             float top = 0.0f;
+            lanes8::F8 top8{};
             for (std::size_t b0 = b; b0 < e; b0 += kBatch) {
                 const std::size_t n = std::min(kBatch, e - b0);
                 if (m.haveGrid && n == kBatch)
-                    m.grid.sampleRuns(x0 + b0, kBatch, [&](std::size_t l, Vec3 u) { u0[l] = u + m.wind0; });
+                    m.grid.sampleRunsPadded(x0 + b0, kBatch, [&](std::size_t l, const Lane& u) {
+                        const Lane w = u + wind4;
+                        std::memcpy(static_cast<void*>(&u0[l]), &w, sizeof w);
+                    });
                 else
                     for (std::size_t l = 0; l < n; ++l) u0[l] = m.field(x0[b0 + l], m.wind0);
                 if (n == kBatch && m.extrapolate && place.bodies.empty() && allExtrapolate(m, u0, uPrev + b0, a0 + b0)) {
-                    extrapolateBatch(m, u0, place.position + b0, place.velocity + b0, place.age + b0, speed2s);
-                    for (std::size_t l = 0; l < kBatch; ++l) top = std::max(top, speed2s[l]);
+                    extrapolateBatch(m, u0, place.position + b0, place.velocity + b0, place.age + b0, top8);
                     continue;
                 }
                 std::uint32_t late = 0;  // bit l: tracer b0 + l is deferred
@@ -288,6 +303,7 @@ void advectStage(State& s, float dt) {
                         if (late >> l & 1u) list.push_back(std::uint32_t(b0 + l));
                 }
             }
+            for (int l = 0; l < 8; ++l) top = std::max(top, top8[l]);
             return top;
         }, fastest);
     };

@@ -287,23 +287,58 @@ public:
         const Lane* d = nullptr;
         GridCells cells;
 
-        T operator()(Vec3 p) const { return unpad(cells.interpolate(d, p)); }
+        T operator()(Vec3 p) const {
+            float tx, ty, tz;
+            const std::size_t c = cells.locate(p, tx, ty, tz);
+            return unpad(interpolated(c, tx, ty, tz));
+        }
 
         // use(l, (*this)(p[l])) for l in [0, count), in order, count a multiple of
         // GridCells::kRun: the cells are found a run at a time (GridCells::locateRun), the same
         // values with fewer instructions.
         template <class Use>
         void sampleRuns(const Vec3* p, std::size_t count, Use&& use) const {
+            sampleRunsPadded(p, count, [&](std::size_t l, const Lane& v) { use(l, unpad(v)); });
+        }
+        // The same, giving each sample padded (its Lanes floats, the padding zero).
+        template <class Use>
+        void sampleRunsPadded(const Vec3* p, std::size_t count, Use&& use) const {
             for (std::size_t r = 0; r < count; r += GridCells::kRun) {
                 std::uint32_t first[GridCells::kRun];
                 float t[3 * GridCells::kRun];
                 cells.locateRun(p + r, first, t);
                 for (int l = 0; l < GridCells::kRun; ++l)
-                    use(r + std::size_t(l), unpad(cells.interpolateAt(d, first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2])));
+                    use(r + std::size_t(l), interpolated(first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2]));
             }
         }
 
     private:
+        // The trilinear interpolation in the cell whose first corner is point `first`.
+        // Points of 4 floats (a padded Vec3): a cell's two corners along x are adjacent, 32
+        // bytes, so each x-pair is one 8-float vector and the four pairs are four loads (eight
+        // with one corner per load). The interpolation runs along y, then z on the pairs, 8
+        // floats at a time, and last along x between the pair's halves: 9 vector operations
+        // where corner by corner it takes 14 (GridCells::interpolateAt, x first, whose order
+        // the wider points keep).
+        Lane interpolated(std::size_t first, float tx, float ty, float tz) const {
+            if constexpr (Lanes == 4) {
+                typedef float F8 __attribute__((vector_size(32)));
+                typedef float Pair __attribute__((vector_size(32), aligned(alignof(Lane)), may_alias));
+                const Lane* c = d + first;
+                const Lane* cy = c + cells.sy;
+                const Lane* cz = c + cells.sz;
+                const Lane* cyz = cz + cells.sy;
+                const F8 p00 = *reinterpret_cast<const Pair*>(c), p10 = *reinterpret_cast<const Pair*>(cy);
+                const F8 p01 = *reinterpret_cast<const Pair*>(cz), p11 = *reinterpret_cast<const Pair*>(cyz);
+                const F8 p0 = p00 + (p10 - p00) * ty;
+                const F8 p1 = p01 + (p11 - p01) * ty;
+                const F8 q = p0 + (p1 - p0) * tz;
+                const Lane lo = __builtin_shufflevector(q, q, 0, 1, 2, 3), hi = __builtin_shufflevector(q, q, 4, 5, 6, 7);
+                return lo + (hi - lo) * tx;
+            } else {
+                return cells.interpolateAt(d, first, tx, ty, tz);
+            }
+        }
         static T unpad(const Lane& r) {
             T out;
             std::memcpy(static_cast<void*>(&out), &r, sizeof(T));
