@@ -307,8 +307,17 @@ public:
                 std::uint32_t first[GridCells::kRun];
                 float t[3 * GridCells::kRun];
                 cells.locateRun(p + r, first, t);
-                for (int l = 0; l < GridCells::kRun; ++l)
-                    use(r + std::size_t(l), interpolated(first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2]));
+                auto one = [&](int l) { use(r + std::size_t(l), interpolated(first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2])); };
+                if constexpr (Lanes == 4) {
+                    for (int l = 0; l < GridCells::kRun; ++l) one(l);  // GCC unrolls this one itself
+                } else {
+                    // Unrolled, the 8-float samples read their fractions from registers: the fluid
+                    // transfer 1.04x faster (one pinned thread, 1,000 / 50,000, three alternating
+                    // runs: 210-213 -> 201 us). The same pragma on the Vec3 loop above made the
+                    // advection 1.02x slower.
+#pragma GCC unroll 8
+                    for (int l = 0; l < GridCells::kRun; ++l) one(l);
+                }
             }
         }
 
