@@ -23,3 +23,5 @@ pyrograph_add_test(NAME sim_grid_samplers_reproduce_linear_fields_and_clamp_outs
                    SOURCES ${_sim}/test_grid_sampling.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_auto_mollification_bounds_a_vortons_self_push_and_keeps_the_far_flow
                    SOURCES ${_sim}/test_auto_mollify.cpp LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_eight_lane_helpers_agree_with_lane_by_lane_code SOURCES ${_sim}/test_lanes8.cpp
+                   LIBS pyrograph::core)

@@ -40,11 +40,13 @@ inline void lengthSquaredXyz(const float* p, F8& q) {
     q = x * x + y * y + z * z;
 }
 
-// True when every lane of a comparison's result is set.
+// True when every lane of a comparison's result (each lane 0 or -1) is set: the AND of its
+// four 64-bit halves of lane pairs is all ones. Four extracts and three ANDs, where lane by
+// lane it took eight extracts and seven.
 inline bool allOf(const I8& m) {
-    int all = -1;
-    for (int j = 0; j < 8; ++j) all &= m[j];
-    return all != 0;
+    typedef long long Q4 __attribute__((vector_size(32)));
+    const Q4 q = reinterpret_cast<Q4>(m);
+    return (q[0] & q[1] & q[2] & q[3]) == -1;
 }
 
 }  // namespace pyro::lanes8

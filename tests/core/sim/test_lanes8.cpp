@@ -1,0 +1,53 @@
+// The eight-lane helpers the tracer and kill loops test and split particles with
+// (pyrograph/core/lanes8.h) agree with the same operation written lane by lane.
+//
+// Law: allOf(m) holds exactly when each of the 8 lanes of the comparison mask m is set, for
+// every one of the 256 masks; splitXyz returns the x, y and z of 8 consecutive 3-float records
+// and lengthSquaredXyz their squared lengths, bit for bit as lengthSquared computes them for
+// one Vec3 (x^2 + y^2 + z^2, in that order).
+#include <QtTest>
+
+#include <cstring>
+#include <random>
+
+#include "pyrograph/core/lanes8.h"
+#include "pyrograph/core/vec3.h"
+
+using namespace pyro;
+
+class Lanes8 : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void allOfHoldsOnlyWhenEveryLaneIsSet() {
+        for (int bits = 0; bits < 256; ++bits) {
+            float a[8], b[8];
+            for (int l = 0; l < 8; ++l) {
+                a[l] = float(l);
+                b[l] = (bits >> l & 1) ? float(l) + 1.0f : float(l) - 1.0f;  // a < b exactly in the set lanes
+            }
+            const lanes8::I8 mask = lanes8::at(a) < lanes8::at(b);
+            QCOMPARE(lanes8::allOf(mask), bits == 255);
+        }
+    }
+
+    void splitXyzReturnsEachRecordsCoordinatesAndLengths() {
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<float> u(-10.0f, 10.0f);
+        Vec3 p[8];
+        for (Vec3& v : p) v = {u(rng), u(rng), u(rng)};
+        lanes8::F8 x, y, z, q;
+        lanes8::splitXyz(&p[0].x, x, y, z);
+        lanes8::lengthSquaredXyz(&p[0].x, q);
+        for (int l = 0; l < 8; ++l) {
+            QCOMPARE(x[l], p[l].x);
+            QCOMPARE(y[l], p[l].y);
+            QCOMPARE(z[l], p[l].z);
+            const float want = lengthSquared(p[l]);
+            const float got = q[l];
+            QVERIFY(std::memcmp(&got, &want, sizeof got) == 0);
+        }
+    }
+};
+
+QTEST_APPLESS_MAIN(Lanes8)
+#include "test_lanes8.moc"
