@@ -266,6 +266,7 @@ void advectStage(State& s, float dt) {
                 Vec3 v[kBatch];
                 float spare;
             } starts;
+            static_assert(sizeof(starts) == (3 * kBatch + 1) * sizeof(float), "the spare float ends the starts");
             Vec3 (&u0)[kBatch] = starts.v;
             typedef PaddedVec3Sampler::Lane Lane;
             const Lane wind4 = {m.wind0.x, m.wind0.y, m.wind0.z, 0.0f};

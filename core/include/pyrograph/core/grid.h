@@ -331,8 +331,8 @@ public:
         // the wider points keep).
         Lane interpolated(std::size_t first, float tx, float ty, float tz) const {
             if constexpr (Lanes == 4) {
-                typedef float F8 __attribute__((vector_size(32)));
-                typedef float Pair __attribute__((vector_size(32), aligned(alignof(Lane)), may_alias));
+                using lanes8::F8;  // one x-pair: two padded points
+                typedef float Pair __attribute__((vector_size(32), aligned(4 * sizeof(float)), may_alias));
                 const Lane* c = d + first;
                 const Lane* cy = c + cells.sy;
                 const Lane* cz = c + cells.sz;
