@@ -247,9 +247,10 @@ void advectStage(State& s, float dt) {
     // velocity instead of a second sample (except for tracers in their first substep).
     // The loop's pointers are copies local to the chunk (placeTracer holds its own), and the
     // loop over a batch makes no call: tracers to defer are marked in a bit mask and listed
-    // after it, and the batch's squared speeds are kept in an array and reduced after it. A call
-    // in the loop, even one never taken, made the compiler keep its constants and the running
-    // maximum on the stack (every x86-64 vector register is caller-saved).
+    // after it, and the batch's squared speeds are kept in an array and reduced after it (a
+    // batch that extrapolates whole folds them into an 8-lane maximum instead). A call in the
+    // loop, even one never taken, made the compiler keep its constants and the running maximum
+    // on the stack (every x86-64 vector register is caller-saved).
     float tracerMax2 = 0.0f;
     auto moveTracers = [&] {
         tracerMax2 = parallelReduce(t.size(), 0.0f, [&](std::size_t b, std::size_t e) {

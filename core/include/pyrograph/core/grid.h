@@ -265,9 +265,11 @@ private:
 };
 
 // Trilinear sampling of a grid of small float structs (a Vec3, the fluid scalars) from a copy
-// padded to `Lanes` floats per point, for the per-particle loops: each corner is one aligned
-// load and each interpolation one `Lanes`-wide operation (GCC vector extensions: SSE for 4
-// lanes on any x86-64; AVX for 8 in the x86-64-v3 build, two SSE operations otherwise). Same
+// padded to `Lanes` floats per point, for the per-particle loops: with 8 lanes each corner is
+// one aligned load and each interpolation one 8-wide operation; with 4 (a Vec3) a cell's two
+// corners along x are one 8-float load and the interpolation runs on such pairs (View's
+// interpolated()). GCC vector extensions: AVX for 8 floats in the x86-64-v3 build, two SSE
+// operations otherwise. Same
 // cells as GridSampler; results agree with it to rounding. Loops take a View (a pointer and the
 // constants, copied into registers) so stores to particle arrays cannot make the compiler
 // reload the constants.
