@@ -29,6 +29,13 @@ struct EmitterState {
     double tracerCarry = 0.0;
 };
 
+// The fluid scalars a tracer interpolates, one padded point (16 bytes). Its density is not among
+// them: it follows from the temperature (tracerTransferStage).
+struct TracerScalars {
+    float temperature;           // K
+    float fuel, flame, smoke;    // mass fractions
+};
+
 struct State {
     SimulationDesc desc;
     Vortons vortons;
@@ -46,7 +53,7 @@ struct State {
     UniformGrid<Mat3> gradientGrid;       // 1/s
     PaddedVec3Sampler velocitySampler;    // copy of velocityGrid for the advection loops
     UniformGrid<FluidSample> fluidGrid;   // from the tracer-transfer stage
-    PaddedSampler<FluidSample, 8> fluidSampler;  // copy of fluidGrid for the tracers' samples
+    PaddedSampler<TracerScalars, 4> fluidSampler;  // of fluidGrid, the fields tracers interpolate
     bool gradientValid = false;
     // Velocity-grid points computed this substep, one flag per point (VelocityGridFill): the
     // rest hold zero until completeVelocityGrid() computes them.

@@ -1,7 +1,8 @@
 // Tracer-transfer stage, fused: every vorton's mass, temperature and fractions go to the fluid
 // grid in one gather pass (vortons are binned by grid cell, then each grid point sums the
 // trilinear shares of the vortons in its 8 neighbouring cells: deterministic, no atomics), and
-// every tracer then samples all five quantities in one pass, once per frame.
+// every tracer then samples its temperature and mass fractions in one pass, once per frame,
+// its density following from its temperature.
 //
 // A grid point's cell volume V_c holds the vortons' share of volume sum w V and, when that is
 // less than V_c, ambient fluid for the rest. Density is total mass over volume; temperature and
@@ -123,25 +124,48 @@ void tracerTransferStage(State& s, float /*dt*/) {
     else gatherFluidGrid(s, s.velocityGrid.empty() ? domainGridShape(s) : s.velocityGrid.shape());
     // Only rendering reads the tracers' scalars, so they are sampled once per frame, after its
     // last substep; the fluid grid itself is rebuilt every substep when there are bodies.
-    if (!s.lastSubstep) return;
-    // The five scalars are interpolated together, padded to eight floats (one 8-wide operation
-    // per corner instead of five scalar ones).
-    s.fluidSampler.assign(s.fluidGrid);
-    const PaddedSampler<FluidSample, 8>::View sampler = s.fluidSampler.view();
+    //
+    // A tracer interpolates four scalars, temperature and the three mass fractions, as one
+    // padded point of 16 bytes, and its density follows from its temperature by the ideal-gas
+    // law at ambient pressure, rho = rho0 T0 / T (as at emission). The grid itself obeys that
+    // law at every point: a vorton of volume share w V and temperature T carries the mass
+    // w V rho0 T0 / T, so sum(m T) = rho0 T0 sum(w V), and with the ambient fluid's share the
+    // point's mass-weighted temperature is rho0 T0 V / M for the density M / V (V the cell
+    // volume, or the vortons' volume where that is larger). The interpolated density differs
+    // from rho0 T0 / (interpolated T) only by the curvature of 1/T across a cell, and the law is
+    // what the buoyancy and the bodies take density to be.
+    // Four floats sample as the velocity does, by x-pairs (4 loads and 9 vector operations);
+    // five took eight 8-float corners (8 loads and 14 operations).
+    s.fluidSampler.assign(s.fluidGrid, [](const FluidSample& f) { return TracerScalars{f.temperature, f.fuel, f.flame, f.smoke}; });
+    const PaddedSampler<TracerScalars, 4>::View sampler = s.fluidSampler.view();
+    const float rhoT = s.desc.fluid.ambientDensity * s.desc.fluid.ambientTemperature;  // kg K / m^3
     Tracers& tr = s.tracers;
     parallelFor(tr.size(), [&](std::size_t b, std::size_t e) {
-        const PaddedSampler<FluidSample, 8>::View f8 = sampler;
-        auto store = [&tr](std::size_t p, const FluidSample& f) {
-            tr.density[p] = f.density;
-            tr.temperature[p] = f.temperature;
-            tr.fuel[p] = f.fuel;
-            tr.flame[p] = f.flame;
-            tr.smoke[p] = f.smoke;
+        const PaddedSampler<TracerScalars, 4>::View f4 = sampler;
+        const Vec3* const x = tr.position.data();
+        float* const __restrict T = tr.temperature.data();
+        float* const __restrict fuel = tr.fuel.data();
+        float* const __restrict flame = tr.flame.data();
+        float* const __restrict smoke = tr.smoke.data();
+        float* const __restrict density = tr.density.data();
+        auto store = [=](std::size_t p, const TracerScalars& f) {
+            T[p] = f.temperature;
+            fuel[p] = f.fuel;
+            flame[p] = f.flame;
+            smoke[p] = f.smoke;
         };
-        // Whole runs of tracers find their cells together (GridCells::locateRun); the rest one by one.
-        const std::size_t runs = (e - b) / GridCells::kRun * GridCells::kRun;
-        f8.sampleRuns(&tr.position[b], runs, [&](std::size_t l, const FluidSample& f) { store(b + l, f); });
-        for (std::size_t p = b + runs; p < e; ++p) store(p, f8(tr.position[p]));
+        // Blocks of tracers: the samples, then the block's densities as one vector loop (a
+        // division per tracer inside the sampling loop would wait on the divider).
+        constexpr std::size_t kBlock = 512;
+        static_assert(kBlock % GridCells::kRun == 0);
+        for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
+            const std::size_t e0 = std::min(e, b0 + kBlock);
+            // Whole runs find their cells together (GridCells::locateRun); the rest one by one.
+            const std::size_t runs = (e0 - b0) / GridCells::kRun * GridCells::kRun;
+            f4.sampleRuns(x + b0, runs, [&](std::size_t l, const TracerScalars& f) { store(b0 + l, f); });
+            for (std::size_t p = b0 + runs; p < e0; ++p) store(p, f4(x[p]));
+            for (std::size_t p = b0; p < e0; ++p) density[p] = rhoT / T[p];
+        }
     });
 }
 

@@ -178,11 +178,48 @@ private Q_SLOTS:
             // The stage's sampler and sample() may differ in the last bits of the cell search.
             QVERIFY2(std::fabs(r.temperature[k] - f.temperature) <= 1e-4f * f.temperature, "temperature");
             QVERIFY2(std::fabs(r.smoke[k] - f.smoke) <= 1e-5f, "smoke");
-            QVERIFY2(std::fabs(r.density[k] - f.density) <= 1e-4f * f.density, "density");
+            // The density follows from the tracer's own temperature by the ideal-gas law.
+            const float rho = d.fluid.ambientDensity * d.fluid.ambientTemperature / r.temperature[k];
+            QVERIFY2(std::fabs(r.density[k] - rho) <= 1e-6f * rho, "density");
             tMin = std::min(tMin, r.temperature[k]);
             tMax = std::max(tMax, r.temperature[k]);
         }
         QVERIFY2(tMax - tMin > 50.0f, "the fluid must vary along the tracers' line for this test to mean anything");
+    }
+
+    void theFluidGridObeysTheIdealGasLawAtAmbientPressureAtEveryPoint() {
+        // A vorton of temperature T carries the mass rho0 T0 / T per unit volume, so wherever
+        // vortons of any temperatures and volumes share a grid point with ambient fluid, the
+        // point's density and mass-weighted temperature satisfy rho T = rho0 T0: the law the
+        // tracers' densities follow. Exact but for four float roundings of relative 2^-24 each
+        // (a vorton's rho0 T0 / T, the product rho0 T0 itself, and the two quotients stored);
+        // the tolerance allows eight.
+        // Overlapping vortons of random temperatures (300-1,800 K) and volumes, some sharing
+        // cells with more than their cell's volume.
+        SimulationDesc d = simtest::onlyStages({StageId::TracerTransfer});
+        Simulation sim(d);
+        Vortons& v = sim.mutableVortons();
+        std::uint32_t seed = 12345u;
+        auto uniform = [&seed] {
+            seed = seed * 1664525u + 1013904223u;
+            return float(seed >> 8) / float(1u << 24);
+        };
+        for (int i = 0; i < 300; ++i)
+            simtest::addVorton(v, {0.4f * uniform(), 0.4f * uniform(), 0.4f * uniform()}, 1e-3f, 0.05f,
+                               300.0f + 1500.0f * uniform(), {}, 0.3f * uniform(), 0.2f * uniform(), 0.1f * uniform());
+        for (std::size_t p = 0; p < v.size(); ++p) v.volume[p] *= 1.0f + 400.0f * uniform();
+        sim.step();
+        const UniformGrid<FluidSample>& fluid = sim.fluidGrid();
+        QVERIFY(!fluid.empty());
+        const double law = double(d.fluid.ambientDensity) * double(d.fluid.ambientTemperature);
+        std::size_t hot = 0;
+        for (const FluidSample& f : fluid.values()) {
+            const double rhoT = double(f.density) * double(f.temperature);
+            QVERIFY2(std::fabs(rhoT - law) <= 8.0 * std::ldexp(1.0, -24) * law,
+                     qPrintable(QString("rho T = %1, rho0 T0 = %2").arg(rhoT, 0, 'g', 9).arg(law, 0, 'g', 9)));
+            hot += f.temperature > d.fluid.ambientTemperature + 100.0f;
+        }
+        QVERIFY2(hot > 10, "the vortons must heat some points for this test to mean anything");
     }
 
     void resetRestartsAndUpdateDescriptionKeepsParticles() {

@@ -362,13 +362,20 @@ public:
     // Copies the grid (reusing the buffer; in parallel, as every sampling loop that follows
     // is) and takes its constants.
     void assign(const UniformGrid<T>& g) {
+        assign(g, [](const T& x) { return x; });
+    }
+    // The same for a grid of S, whose point x is sampled as project(x) (a T: e.g. some of x's
+    // fields).
+    template <class S, class Project>
+    void assign(const UniformGrid<S>& g, Project&& project) {
         data_.resize(g.values().size());
-        const T* src = g.data();
+        const S* src = g.data();
         Point* dst = data_.data();
-        parallelFor(data_.size(), [src, dst](std::size_t b, std::size_t e) {
+        parallelFor(data_.size(), [src, dst, &project](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
+                const T x = project(src[i]);
                 Lane l = {};
-                std::memcpy(&l, static_cast<const void*>(&src[i]), sizeof(T));
+                std::memcpy(&l, static_cast<const void*>(&x), sizeof(T));
                 dst[i].v = l;
             }
         }, 1024);
