@@ -803,7 +803,8 @@ int runBench(int argc, char** argv) {
         // Bound from the bytes the two passes actually move per tracer and step: advection reads
         // position and age (and, under Adams-Bashforth, the stored velocity) and writes
         // position, velocity and age every substep (16 or 28, + 28 bytes); the transfer reads the
-        // position and writes the five sampled scalars once per frame (12 + 20 bytes).
+        // position and writes the five scalars once per frame (12 + 20 bytes; the density comes
+        // from the temperature it has just written, still in cache).
         const bool extrapolating = desc.solver.tracerAdvection == pyro::TracerAdvection::AdamsBashforth2;
         const double advectBytes = extrapolating ? 56.0 : 44.0;
         const double moved = advectBytes * (subSum / nF) + 32.0;

@@ -4,7 +4,7 @@
 // warmed up; when the survivors are one run, as when only the oldest die, an in-place shift of
 // each field, with no index list).
 //
-// The stage runs before the tracer transfer, which samples every tracer's five fluid scalars
+// The stage runs before the tracer transfer, which writes every tracer's five fluid scalars
 // anew after a frame's last substep. When that transfer follows in the pipeline, the cull does
 // not move those scalars (20 of a tracer's 52 bytes): the transfer overwrites them before
 // anything reads them. Dead vortons likewise no longer reach the fluid grid. When the transfer

@@ -45,7 +45,7 @@ struct Vortons {
 struct Tracers {
     std::vector<Vec3> position;     // m
     std::vector<Vec3> velocity;     // m/s
-    std::vector<float> density;     // kg/m^3, sampled from the fluid
+    std::vector<float> density;     // kg/m^3, rho0 T0 / temperature (ideal gas at ambient pressure)
     std::vector<float> temperature; // K, sampled from the fluid
     std::vector<float> fuel;        // mass fraction, sampled
     std::vector<float> flame;       // mass fraction, sampled
