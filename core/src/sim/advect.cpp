@@ -186,8 +186,9 @@ void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3*
         x[i] = x[i] + u[i] * m.dt;
         uPrev[i] = in[i];
     }
-    for (std::size_t l = 0; l < K; ++l) age[l] += m.dt;
-    const lanes8::F8 zero{}, huge = zero + 3.0e38f;
+    const lanes8::F8 zero{}, huge = zero + 3.0e38f, dt8 = zero + m.dt;
+    static_assert(K % 8 == 0);
+    for (std::size_t l = 0; l < K; l += 8) lanes8::at(age + l) = lanes8::at(age + l) + dt8;  // (GCC left it scalar)
     for (std::size_t l = 0; l < K; l += 8) {  // speed2()
         lanes8::F8 q;
         lanes8::lengthSquaredXyz(u + 3 * l, q);

@@ -23,13 +23,22 @@ inline const detail::I8u& at(const int* p) { return *reinterpret_cast<const deta
 inline detail::I8u& at(int* p) { return *reinterpret_cast<detail::I8u*>(p); }
 
 // The x, y and z of 8 consecutive 3-float records at p (24 floats, e.g. Vec3 p[0 .. 8)), one
-// vector each: three loads and six two-vector shuffles.
+// vector each: six 4-float loads paired into three vectors, then five shuffles within their
+// 4-float halves (vshufps). A general two-vector shuffle per output took 22 instructions
+// (GCC lowers each to two permutes and a blend, with their index vectors).
 inline void splitXyz(const float* p, F8& x, F8& y, F8& z) {
-    // a = x0 y0 z0 x1 y1 z1 x2 y2 | b = z2 x3 y3 z3 x4 y4 z4 x5 | c = y5 z5 x6 y6 z6 x7 y7 z7
-    const F8 a = at(p), b = at(p + 8), c = at(p + 16);
-    x = __builtin_shuffle(__builtin_shuffle(a, b, I8{0, 3, 6, 9, 12, 15, 0, 0}), c, I8{0, 1, 2, 3, 4, 5, 10, 13});
-    y = __builtin_shuffle(__builtin_shuffle(a, b, I8{1, 4, 7, 10, 13, 0, 0, 0}), c, I8{0, 1, 2, 3, 4, 8, 11, 14});
-    z = __builtin_shuffle(__builtin_shuffle(a, b, I8{2, 5, 8, 11, 14, 0, 0, 0}), c, I8{0, 1, 2, 3, 4, 9, 12, 15});
+    typedef float F4 __attribute__((vector_size(16), aligned(alignof(float)), may_alias));
+    const F4* q = reinterpret_cast<const F4*>(p);
+    // Records 0-3 in the low halves, 4-7 in the high ones:
+    // m03 = x0 y0 z0 x1 | x4 y4 z4 x5, m14 = y1 z1 x2 y2 | y5 z5 x6 y6, m25 = z2 x3 y3 z3 | z6 x7 y7 z7
+    const F8 m03 = __builtin_shufflevector(q[0], q[3], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 m14 = __builtin_shufflevector(q[1], q[4], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 m25 = __builtin_shufflevector(q[2], q[5], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 xy = __builtin_shufflevector(m14, m25, 2, 3, 9, 10, 6, 7, 13, 14);  // x2 y2 x3 y3 | x6 y6 x7 y7
+    const F8 yz = __builtin_shufflevector(m03, m14, 1, 2, 8, 9, 5, 6, 12, 13);   // y0 z0 y1 z1 | y4 z4 y5 z5
+    x = __builtin_shufflevector(m03, xy, 0, 3, 8, 10, 4, 7, 12, 14);
+    y = __builtin_shufflevector(yz, xy, 0, 2, 9, 11, 4, 6, 13, 15);
+    z = __builtin_shufflevector(yz, m25, 1, 3, 8, 11, 5, 7, 12, 15);
 }
 
 // The squared lengths of those 8 records, x^2 + y^2 + z^2 in that order (as lengthSquared of
