@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
 
@@ -141,30 +142,47 @@ void tracerTransferStage(State& s, float /*dt*/) {
     const float rhoT = s.desc.fluid.ambientDensity * s.desc.fluid.ambientTemperature;  // kg K / m^3
     Tracers& tr = s.tracers;
     parallelFor(tr.size(), [&](std::size_t b, std::size_t e) {
+        using lanes8::F8, lanes8::at;
+        typedef PaddedSampler<TracerScalars, 4>::Lane Lane;
         const PaddedSampler<TracerScalars, 4>::View f4 = sampler;
         const Vec3* const x = tr.position.data();
-        float* const __restrict T = tr.temperature.data();
-        float* const __restrict fuel = tr.fuel.data();
-        float* const __restrict flame = tr.flame.data();
-        float* const __restrict smoke = tr.smoke.data();
-        float* const __restrict density = tr.density.data();
-        auto store = [=](std::size_t p, const TracerScalars& f) {
+        float* const T = tr.temperature.data();
+        float* const fuel = tr.fuel.data();
+        float* const flame = tr.flame.data();
+        float* const smoke = tr.smoke.data();
+        float* const density = tr.density.data();
+        const F8 rhoT8 = F8{} + rhoT;
+        // Whole runs of 8 find their cells together (GridCells::locateRun), and their 8 samples of
+        // (T, fuel, flame, smoke) are transposed into 8 of each, stored as 4 vectors with the 8
+        // densities (one vector division): the densities cost no second pass, and the stores
+        // are 5 per run instead of 4 scalar ones per tracer.
+        const std::size_t runs = (e - b) / GridCells::kRun * GridCells::kRun;
+        f4.sampleRunsPaddedByRun(x + b, runs, [&](std::size_t r, const Lane (&q)[GridCells::kRun]) {
+            const std::size_t p = b + r;
+            // Records 0-3 in the low halves, 4-7 in the high ones; then per half a 4 x 4
+            // transpose (unpcklps/unpckhps, then unpcklpd/unpckhpd).
+            const F8 a0 = __builtin_shufflevector(q[0], q[4], 0, 1, 2, 3, 4, 5, 6, 7);
+            const F8 a1 = __builtin_shufflevector(q[1], q[5], 0, 1, 2, 3, 4, 5, 6, 7);
+            const F8 a2 = __builtin_shufflevector(q[2], q[6], 0, 1, 2, 3, 4, 5, 6, 7);
+            const F8 a3 = __builtin_shufflevector(q[3], q[7], 0, 1, 2, 3, 4, 5, 6, 7);
+            const F8 u0 = __builtin_shufflevector(a0, a1, 0, 8, 1, 9, 4, 12, 5, 13);   // T0 T1 f0 f1 | T4 T5 f4 f5
+            const F8 u1 = __builtin_shufflevector(a0, a1, 2, 10, 3, 11, 6, 14, 7, 15); // l0 l1 s0 s1 | l4 l5 s4 s5
+            const F8 u2 = __builtin_shufflevector(a2, a3, 0, 8, 1, 9, 4, 12, 5, 13);   // T2 T3 f2 f3 | T6 T7 f6 f7
+            const F8 u3 = __builtin_shufflevector(a2, a3, 2, 10, 3, 11, 6, 14, 7, 15); // l2 l3 s2 s3 | l6 l7 s6 s7
+            const F8 t8 = __builtin_shufflevector(u0, u2, 0, 1, 8, 9, 4, 5, 12, 13);
+            at(T + p) = t8;
+            at(fuel + p) = __builtin_shufflevector(u0, u2, 2, 3, 10, 11, 6, 7, 14, 15);
+            at(flame + p) = __builtin_shufflevector(u1, u3, 0, 1, 8, 9, 4, 5, 12, 13);
+            at(smoke + p) = __builtin_shufflevector(u1, u3, 2, 3, 10, 11, 6, 7, 14, 15);
+            at(density + p) = rhoT8 / t8;
+        });
+        for (std::size_t p = b + runs; p < e; ++p) {  // the rest one by one
+            const TracerScalars f = f4(x[p]);
             T[p] = f.temperature;
             fuel[p] = f.fuel;
             flame[p] = f.flame;
             smoke[p] = f.smoke;
-        };
-        // Blocks of tracers: the samples, then the block's densities as one vector loop (a
-        // division per tracer inside the sampling loop would wait on the divider).
-        constexpr std::size_t kBlock = 512;
-        static_assert(kBlock % GridCells::kRun == 0);
-        for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
-            const std::size_t e0 = std::min(e, b0 + kBlock);
-            // Whole runs find their cells together (GridCells::locateRun); the rest one by one.
-            const std::size_t runs = (e0 - b0) / GridCells::kRun * GridCells::kRun;
-            f4.sampleRuns(x + b0, runs, [&](std::size_t l, const TracerScalars& f) { store(b0 + l, f); });
-            for (std::size_t p = b0 + runs; p < e0; ++p) store(p, f4(x[p]));
-            for (std::size_t p = b0; p < e0; ++p) density[p] = rhoT / T[p];
+            density[p] = rhoT / f.temperature;
         }
     });
 }

@@ -323,6 +323,19 @@ public:
             }
         }
 
+        // The same a run at a time: use(r, s) with s[l] the padded sample of p[r + l].
+        template <class UseRun>
+        void sampleRunsPaddedByRun(const Vec3* p, std::size_t count, UseRun&& use) const {
+            for (std::size_t r = 0; r < count; r += GridCells::kRun) {
+                std::uint32_t first[GridCells::kRun];
+                float t[3 * GridCells::kRun];
+                cells.locateRun(p + r, first, t);
+                Lane s[GridCells::kRun];
+                for (int l = 0; l < GridCells::kRun; ++l) s[l] = interpolated(first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2]);
+                use(r, s);
+            }
+        }
+
     private:
         // The trilinear interpolation in the cell whose first corner is point `first`.
         // Points of 4 floats (a padded Vec3): a cell's two corners along x are adjacent, 32
