@@ -260,7 +260,7 @@ void advectStage(State& s, float dt) {
             const Vec3* const x0 = position;
             const Vec3* const uPrev = velocity;
             const float* const a0 = age;
-            constexpr std::size_t kBatch = 16;
+            constexpr std::size_t kBatch = 32;
             static_assert(kBatch % GridCells::kRun == 0);
             // The batch's start velocities, and one float beyond them: each is stored as its padded
             // sample (16 bytes, one store), whose fourth float the next tracer's overwrites.

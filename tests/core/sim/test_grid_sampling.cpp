@@ -8,7 +8,8 @@
 // the samplers then return A clamp(p) + b. The cell search runs on three axes at once
 // (GridCells::locate); a lane mixed up, or a clamp dropped, breaks one of these checks.
 // The tracer loops find cells a run of 8 points at a time (GridCells::locateRun), each
-// coordinate by the same operations as locate(): there the law is equality, bit for bit.
+// coordinate by the same operations as locate(): there the law is equality, bit for bit, and
+// the samples by runs are each point's own sample, bit for bit.
 #include <QtTest>
 
 #include <cmath>
@@ -130,31 +131,42 @@ private Q_SLOTS:
                 pts.insert(pts.begin() + 13, p);
             // Runs starting at every offset modulo 8, so no lane of the pattern is always the same point's.
             for (std::size_t r = 0; r + GridCells::kRun <= pts.size(); r += GridCells::kRun + 1) {
-                std::uint32_t first[GridCells::kRun];
+                int scaled[3 * GridCells::kRun];
                 float t[3 * GridCells::kRun];
-                cells.locateRun(&pts[r], first, t);
+                cells.locateRun(&pts[r], scaled, t);
                 for (int l = 0; l < GridCells::kRun; ++l) {
                     float tx, ty, tz;
                     const std::size_t want = cells.locate(pts[r + std::size_t(l)], tx, ty, tz);
-                    QCOMPARE(std::size_t(first[l]), want);
+                    QCOMPARE(std::size_t(scaled[3 * l] + scaled[3 * l + 1] + scaled[3 * l + 2]), want);
                     QVERIFY(std::memcmp(&t[3 * l], &tx, 4) == 0 && std::memcmp(&t[3 * l + 1], &ty, 4) == 0 &&
                             std::memcmp(&t[3 * l + 2], &tz, 4) == 0);
                 }
             }
         }
-        // And the samplers' runs give each point's own sample.
+        // And the samplers' runs give each point's own sample, in order, point by point and run
+        // by run (72 points: whole groups of located runs and a part of one).
         const UniformGrid<Vec3> g = f.grid();
         const PaddedVec3Sampler padded(g);
         const PaddedVec3Sampler::View view = padded.view();
         std::vector<Vec3> pts;
-        for (int n = 0; n < 64; ++n) pts.push_back(f.shape.origin + Vec3{u(rng) + 1.0f, u(rng) + 1.0f, u(rng) + 1.0f} * 0.4f);
+        for (int n = 0; n < 72; ++n) pts.push_back(f.shape.origin + Vec3{u(rng) + 1.0f, u(rng) + 1.0f, u(rng) + 1.0f} * 0.4f);
         int calls = 0;
         view.sampleRuns(pts.data(), pts.size(), [&](std::size_t l, Vec3 got) {
             QCOMPARE(l, std::size_t(calls++));
             const Vec3 want = view(pts[l]);
             QVERIFY(std::memcmp(&got, &want, sizeof(Vec3)) == 0);
         });
-        QCOMPARE(calls, 64);
+        QCOMPARE(calls, 72);
+        std::size_t next = 0;
+        view.sampleRunsPaddedByRun(pts.data(), pts.size(), [&](std::size_t r, const PaddedVec3Sampler::Lane (&s)[GridCells::kRun]) {
+            QCOMPARE(r, next);
+            next += GridCells::kRun;
+            for (int l = 0; l < GridCells::kRun; ++l) {
+                const Vec3 want = view(pts[r + std::size_t(l)]);
+                QVERIFY(s[l][0] == want.x && s[l][1] == want.y && s[l][2] == want.z && s[l][3] == 0.0f);
+            }
+        });
+        QCOMPARE(next, pts.size());
     }
 };
 

@@ -192,20 +192,20 @@ struct GridCells {
         return c0 + (c1 - c0) * tz;
     }
 
-    // locate() for a run of kRun consecutive points p[0 .. kRun): first[l] is point l's first
-    // corner and t[3l .. 3l + 2] its fractions, the same as locate() gives.
+    // locate() for a run of kRun consecutive points p[0 .. kRun): t[3l .. 3l + 2] are point l's
+    // fractions and scaled[3l + a] its cell index along axis a times that axis' stride, so
+    // that its first corner is scaled[3l] + scaled[3l + 1] + scaled[3l + 2], the same cell and
+    // fractions as locate() gives.
     // The run's 24 coordinates are read as they lie in memory, x0 y0 z0 x1 ... z7, as three
     // 8-lane vectors, so lane l of vector c always holds axis (8c + l) mod 3 and the constants
     // are laid out in that pattern (finiteBounds reads points the same way). Each coordinate
-    // takes exactly cell()'s operations, 8 at a time instead of 3 (of 4 lanes) per point, and
-    // the cell offsets are the indices times the axes' strides summed per point, in 32-bit
-    // integers (the simulation's grids hold at most 128^3 points).
+    // takes exactly cell()'s operations, 8 at a time instead of 3 (of 4 lanes) per point, in
+    // 32-bit integers (the simulation's grids hold at most 128^3 points).
     static constexpr int kRun = 8;
-    void locateRun(const Vec3* p, std::uint32_t* first, float* t) const {
+    void locateRun(const Vec3* p, int* scaled, float* t) const {
         using lanes8::F8, lanes8::I8, lanes8::at;
         static_assert(sizeof(Vec3) == 3 * sizeof(float));
         const float* f = &p->x;
-        int scaled[3 * kRun];  // cell index times stride, per coordinate
         for (int c = 0; c < 3; ++c) {
             F8 u = (at(f + 8 * c) - at(run_.o[c])) * at(run_.inv[c]);
             u = u >= 0.0f ? u : F8{};  // also catches NaN
@@ -217,8 +217,6 @@ struct GridCells {
             at(t + 8 * c) = u - __builtin_convertvector(k, F8);
             at(scaled + 8 * c) = k * at(run_.stride[c]);
         }
-        for (int l = 0; l < kRun; ++l)
-            first[l] = std::uint32_t(scaled[3 * l] + scaled[3 * l + 1] + scaled[3 * l + 2]);
     }
 
     // The cell interpolate() reads for p (its corners are (i..i+1, j..j+1, k..k+1)).
@@ -296,8 +294,8 @@ public:
         }
 
         // use(l, (*this)(p[l])) for l in [0, count), in order, count a multiple of
-        // GridCells::kRun: the cells are found a run at a time (GridCells::locateRun), the same
-        // values with fewer instructions.
+        // GridCells::kRun: the cells are found a run at a time (GridCells::locateRun), the
+        // same values with fewer instructions.
         template <class Use>
         void sampleRuns(const Vec3* p, std::size_t count, Use&& use) const {
             sampleRunsPadded(p, count, [&](std::size_t l, const Lane& v) { use(l, unpad(v)); });
@@ -305,35 +303,48 @@ public:
         // The same, giving each sample padded (its Lanes floats, the padding zero).
         template <class Use>
         void sampleRunsPadded(const Vec3* p, std::size_t count, Use&& use) const {
-            for (std::size_t r = 0; r < count; r += GridCells::kRun) {
-                std::uint32_t first[GridCells::kRun];
-                float t[3 * GridCells::kRun];
-                cells.locateRun(p + r, first, t);
-                auto one = [&](int l) { use(r + std::size_t(l), interpolated(first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2])); };
-                if constexpr (Lanes == 4) {
-                    for (int l = 0; l < GridCells::kRun; ++l) one(l);  // GCC unrolls this one itself
-                } else {
-                    // Unrolled, the 8-float samples read their fractions from registers: the fluid
-                    // transfer 1.04x faster (one pinned thread, 1,000 / 50,000, three alternating
-                    // runs: 210-213 -> 201 us). The same pragma on the Vec3 loop above made the
-                    // advection 1.02x slower.
-#pragma GCC unroll 8
-                    for (int l = 0; l < GridCells::kRun; ++l) one(l);
-                }
-            }
+            forEachLocatedGroup(p, count, [&](std::size_t r0, std::size_t n, const int* scaled, const float* t) {
+                for (std::size_t l = 0; l < n; ++l) use(r0 + l, interpolatedAt(scaled + 3 * l, t + 3 * l));
+            });
         }
-
         // The same a run at a time: use(r, s) with s[l] the padded sample of p[r + l].
         template <class UseRun>
         void sampleRunsPaddedByRun(const Vec3* p, std::size_t count, UseRun&& use) const {
-            for (std::size_t r = 0; r < count; r += GridCells::kRun) {
-                std::uint32_t first[GridCells::kRun];
-                float t[3 * GridCells::kRun];
-                cells.locateRun(p + r, first, t);
-                Lane s[GridCells::kRun];
-                for (int l = 0; l < GridCells::kRun; ++l) s[l] = interpolated(first[l], t[3 * l], t[3 * l + 1], t[3 * l + 2]);
-                use(r, s);
+            forEachLocatedGroup(p, count, [&](std::size_t r0, std::size_t n, const int* scaled, const float* t) {
+                for (std::size_t r = 0; r < n; r += GridCells::kRun) {
+                    Lane s[GridCells::kRun];
+                    for (std::size_t l = 0; l < GridCells::kRun; ++l) s[l] = interpolatedAt(scaled + 3 * (r + l), t + 3 * (r + l));
+                    use(r0 + r, s);
+                }
+            });
+        }
+
+    private:
+        // Groups of up to kGroupRuns runs: each group's cells are all found first, into arrays in
+        // memory, then f(r0, n, scaled, t) interpolates its n points from there. The sampler
+        // then reads each point's three offsets with a load and two adds where it extracted them
+        // from vectors (three extracts, two adds), and its fractions with one broadcast load each
+        // where it shuffled each out of a vector twice; and no point's sample waits on its cell
+        // search, done a group earlier. (A cell search and samples run by run, or from memory run
+        // by run, were slower: the loads then waited on stores just made.) Tracers, one pinned
+        // thread, 1,000 / 50,000: advection 202-204 -> 179-181 us, transfer 138 -> 124-126;
+        // groups of 2 runs gave 191-195 and 137-138.
+        static constexpr std::size_t kGroupRuns = 4;
+        template <class F>
+        void forEachLocatedGroup(const Vec3* p, std::size_t count, F&& f) const {
+            constexpr std::size_t kMax = kGroupRuns * GridCells::kRun;
+            for (std::size_t r0 = 0; r0 < count; r0 += kMax) {
+                const std::size_t n = std::min(kMax, count - r0);
+                int scaled[3 * kMax];
+                float t[3 * kMax];
+                for (std::size_t r = 0; r < n; r += GridCells::kRun) cells.locateRun(p + r0 + r, scaled + 3 * r, t + 3 * r);
+                asm("" : "+m"(scaled), "+m"(t));  // keep both in memory: the loops below load from them
+                f(r0, n, scaled, t);
             }
+        }
+        // The sample of the point whose three offsets and fractions these are.
+        Lane interpolatedAt(const int* scaled, const float* t) const {
+            return interpolated(std::uint32_t(scaled[0] + scaled[1] + scaled[2]), t[0], t[1], t[2]);
         }
 
     private:
