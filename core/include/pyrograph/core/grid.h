@@ -304,6 +304,9 @@ public:
         template <class Use>
         void sampleRunsPadded(const Vec3* p, std::size_t count, Use&& use) const {
             forEachLocatedGroup(p, count, [&](std::size_t r0, std::size_t n, const int* scaled, const float* t) {
+                // Unrolled by 4, the loop's pointers step once per 4 points: the advection 1.03x
+                // faster (one pinned thread, 178-183 -> 172-177 us; by 8 the same).
+#pragma GCC unroll 4
                 for (std::size_t l = 0; l < n; ++l) use(r0 + l, interpolatedAt(scaled + 3 * l, t + 3 * l));
             });
         }
