@@ -330,8 +330,8 @@ public:
         // where it shuffled each out of a vector twice; and no point's sample waits on its cell
         // search, done a group earlier. (A cell search and samples run by run, or from memory run
         // by run, were slower: the loads then waited on stores just made.) Tracers, one pinned
-        // thread, 1,000 / 50,000: advection 202-204 -> 179-181 us, transfer 138 -> 124-126;
-        // groups of 2 runs gave 191-195 and 137-138.
+        // thread, 1,000 / 50,000: advection 202-204 -> 179-181 us, transfer 138 -> 102-104
+        // (docs/performance.md, twentieth pass); groups of 2 runs gave 191-195 and 137-138.
         static constexpr std::size_t kGroupRuns = 4;
         template <class F>
         void forEachLocatedGroup(const Vec3* p, std::size_t count, F&& f) const {
@@ -350,7 +350,6 @@ public:
             return interpolated(std::uint32_t(scaled[0] + scaled[1] + scaled[2]), t[0], t[1], t[2]);
         }
 
-    private:
         // The trilinear interpolation in the cell whose first corner is point `first`.
         // Points of 4 floats (a padded Vec3): a cell's two corners along x are adjacent, 32
         // bytes, so each x-pair is one 8-float vector and the four pairs are four loads (eight
