@@ -260,9 +260,9 @@ void advectStage(State& s, float dt) {
             const Vec3* const x0 = position;
             const Vec3* const uPrev = velocity;
             const float* const a0 = age;
-            // 32 tracers: one group of located runs of the sampler (PaddedSampler::View), whose
-            // cells are all found before the first is sampled (16 took 1.07x as long).
-            constexpr std::size_t kBatch = 32;
+            // One group of the sampler's (PaddedSampler::View::kGroup, 32 tracers), whose cells
+            // are all found before the first is sampled (batches of 16 took 1.07x as long).
+            constexpr std::size_t kBatch = PaddedVec3Sampler::View::kGroup;
             static_assert(kBatch % GridCells::kRun == 0 && kBatch <= 32, "a batch's deferred tracers are bits of a 32-bit mask");
             // The batch's start velocities, and one float beyond them: each is stored as its padded
             // sample (16 bytes, one store), whose fourth float the next tracer's overwrites.

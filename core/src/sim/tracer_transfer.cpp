@@ -152,28 +152,19 @@ void tracerTransferStage(State& s, float /*dt*/) {
         float* const smoke = tr.smoke.data();
         float* const density = tr.density.data();
         const F8 rhoT8 = F8{} + rhoT;
-        // Whole runs of 8 find their cells together (GridCells::locateRun), and their 8 samples of
-        // (T, fuel, flame, smoke) are transposed into 8 of each, stored as 4 vectors with the 8
-        // densities (one vector division): the densities cost no second pass, and the stores
-        // are 5 per run instead of 4 scalar ones per tracer.
+        // Whole runs of 8 find their cells together (GridCells::locateRun), and their 8 samples
+        // of (T, fuel, flame, smoke) are split into 8 of each (lanes8::splitXyzw), stored as 4
+        // vectors with the 8 densities (one vector division): the densities cost no second
+        // pass, and the stores are 5 per run instead of 4 scalar ones per tracer.
         const std::size_t runs = (e - b) / GridCells::kRun * GridCells::kRun;
         f4.sampleRunsPaddedByRun(x + b, runs, [&](std::size_t r, const Lane (&q)[GridCells::kRun]) {
             const std::size_t p = b + r;
-            // Records 0-3 in the low halves, 4-7 in the high ones; then per half a 4 x 4
-            // transpose (unpcklps/unpckhps, then unpcklpd/unpckhpd).
-            const F8 a0 = __builtin_shufflevector(q[0], q[4], 0, 1, 2, 3, 4, 5, 6, 7);
-            const F8 a1 = __builtin_shufflevector(q[1], q[5], 0, 1, 2, 3, 4, 5, 6, 7);
-            const F8 a2 = __builtin_shufflevector(q[2], q[6], 0, 1, 2, 3, 4, 5, 6, 7);
-            const F8 a3 = __builtin_shufflevector(q[3], q[7], 0, 1, 2, 3, 4, 5, 6, 7);
-            const F8 u0 = __builtin_shufflevector(a0, a1, 0, 8, 1, 9, 4, 12, 5, 13);   // T0 T1 f0 f1 | T4 T5 f4 f5
-            const F8 u1 = __builtin_shufflevector(a0, a1, 2, 10, 3, 11, 6, 14, 7, 15); // l0 l1 s0 s1 | l4 l5 s4 s5
-            const F8 u2 = __builtin_shufflevector(a2, a3, 0, 8, 1, 9, 4, 12, 5, 13);   // T2 T3 f2 f3 | T6 T7 f6 f7
-            const F8 u3 = __builtin_shufflevector(a2, a3, 2, 10, 3, 11, 6, 14, 7, 15); // l2 l3 s2 s3 | l6 l7 s6 s7
-            const F8 t8 = __builtin_shufflevector(u0, u2, 0, 1, 8, 9, 4, 5, 12, 13);
+            F8 t8, fuel8, flame8, smoke8;
+            lanes8::splitXyzw(q, t8, fuel8, flame8, smoke8);
             at(T + p) = t8;
-            at(fuel + p) = __builtin_shufflevector(u0, u2, 2, 3, 10, 11, 6, 7, 14, 15);
-            at(flame + p) = __builtin_shufflevector(u1, u3, 0, 1, 8, 9, 4, 5, 12, 13);
-            at(smoke + p) = __builtin_shufflevector(u1, u3, 2, 3, 10, 11, 6, 7, 14, 15);
+            at(fuel + p) = fuel8;
+            at(flame + p) = flame8;
+            at(smoke + p) = smoke8;
             at(density + p) = rhoT8 / t8;
         });
         for (std::size_t p = b + runs; p < e; ++p) {  // the rest one by one

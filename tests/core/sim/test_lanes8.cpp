@@ -4,7 +4,8 @@
 // Law: allOf(m) holds exactly when each of the 8 lanes of the comparison mask m is set, for
 // every one of the 256 masks; splitXyz returns the x, y and z of 8 consecutive 3-float records
 // and lengthSquaredXyz their squared lengths, bit for bit as lengthSquared computes them for
-// one Vec3 (x^2 + y^2 + z^2, in that order).
+// one Vec3 (x^2 + y^2 + z^2, in that order); splitXyzw returns the four fields of 8 4-float
+// records, each record's own, bit for bit.
 #include <QtTest>
 
 #include <cstring>
@@ -45,6 +46,19 @@ private Q_SLOTS:
             const float want = lengthSquared(p[l]);
             const float got = q[l];
             QVERIFY(std::memcmp(&got, &want, sizeof got) == 0);
+        }
+    }
+
+    void splitXyzwReturnsEachRecordsFourFields() {
+        lanes8::F4 r[8];
+        for (int l = 0; l < 8; ++l) r[l] = lanes8::F4{1.0f + float(l), 10.0f + float(l), 100.0f + float(l), 1000.0f + float(l)};
+        lanes8::F8 a, b, c, d;
+        lanes8::splitXyzw(r, a, b, c, d);
+        for (int l = 0; l < 8; ++l) {
+            QCOMPARE(a[l], r[l][0]);
+            QCOMPARE(b[l], r[l][1]);
+            QCOMPARE(c[l], r[l][2]);
+            QCOMPARE(d[l], r[l][3]);
         }
     }
 };

@@ -310,6 +310,10 @@ public:
                 for (std::size_t l = 0; l < n; ++l) use(r0 + l, interpolatedAt(scaled + 3 * l, t + 3 * l));
             });
         }
+        // Points whose cells are found together before any of them is sampled (a group of runs,
+        // below): loops that sample in batches take batches of this size.
+        static constexpr std::size_t kGroup = 4 * GridCells::kRun;
+
         // The same a run at a time: use(r, s) with s[l] the padded sample of p[r + l].
         template <class UseRun>
         void sampleRunsPaddedByRun(const Vec3* p, std::size_t count, UseRun&& use) const {
@@ -323,7 +327,7 @@ public:
         }
 
     private:
-        // Groups of up to kGroupRuns runs: each group's cells are all found first, into arrays in
+        // Groups of up to kGroup points: each group's cells are all found first, into arrays in
         // memory, then f(r0, n, scaled, t) interpolates its n points from there. The sampler
         // then reads each point's three offsets with a load and two adds where it extracted them
         // from vectors (three extracts, two adds), and its fractions with one broadcast load each
@@ -332,14 +336,12 @@ public:
         // by run, were slower: the loads then waited on stores just made.) Tracers, one pinned
         // thread, 1,000 / 50,000: advection 202-204 -> 179-181 us, transfer 138 -> 102-104
         // (docs/performance.md, twentieth pass); groups of 2 runs gave 191-195 and 137-138.
-        static constexpr std::size_t kGroupRuns = 4;
         template <class F>
         void forEachLocatedGroup(const Vec3* p, std::size_t count, F&& f) const {
-            constexpr std::size_t kMax = kGroupRuns * GridCells::kRun;
-            for (std::size_t r0 = 0; r0 < count; r0 += kMax) {
-                const std::size_t n = std::min(kMax, count - r0);
-                int scaled[3 * kMax];
-                float t[3 * kMax];
+            for (std::size_t r0 = 0; r0 < count; r0 += kGroup) {
+                const std::size_t n = std::min(kGroup, count - r0);
+                int scaled[3 * kGroup];
+                float t[3 * kGroup];
                 for (std::size_t r = 0; r < n; r += GridCells::kRun) cells.locateRun(p + r0 + r, scaled + 3 * r, t + 3 * r);
                 asm("" : "+m"(scaled), "+m"(t));  // keep both in memory: the loops below load from them
                 f(r0, n, scaled, t);

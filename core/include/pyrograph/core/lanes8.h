@@ -41,6 +41,26 @@ inline void splitXyz(const float* p, F8& x, F8& y, F8& z) {
     z = __builtin_shufflevector(yz, m25, 1, 3, 8, 11, 5, 7, 12, 15);
 }
 
+// Eight 4-float records r[0 .. 8) as their four fields, one vector each (a = the records'
+// first floats, ..., d = their fourth): the records paired into four vectors (0 with 4, 1
+// with 5, ...), then a 4 x 4 transpose within each half (unpcklps / unpckhps, then unpcklpd /
+// unpckhpd): twelve shuffles.
+typedef float F4 __attribute__((vector_size(16)));
+inline void splitXyzw(const F4 (&r)[8], F8& a, F8& b, F8& c, F8& d) {
+    const F8 p0 = __builtin_shufflevector(r[0], r[4], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 p1 = __builtin_shufflevector(r[1], r[5], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 p2 = __builtin_shufflevector(r[2], r[6], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 p3 = __builtin_shufflevector(r[3], r[7], 0, 1, 2, 3, 4, 5, 6, 7);
+    const F8 u0 = __builtin_shufflevector(p0, p1, 0, 8, 1, 9, 4, 12, 5, 13);   // a0 a1 b0 b1 | a4 a5 b4 b5
+    const F8 u1 = __builtin_shufflevector(p0, p1, 2, 10, 3, 11, 6, 14, 7, 15); // c0 c1 d0 d1 | c4 c5 d4 d5
+    const F8 u2 = __builtin_shufflevector(p2, p3, 0, 8, 1, 9, 4, 12, 5, 13);   // a2 a3 b2 b3 | a6 a7 b6 b7
+    const F8 u3 = __builtin_shufflevector(p2, p3, 2, 10, 3, 11, 6, 14, 7, 15); // c2 c3 d2 d3 | c6 c7 d6 d7
+    a = __builtin_shufflevector(u0, u2, 0, 1, 8, 9, 4, 5, 12, 13);
+    b = __builtin_shufflevector(u0, u2, 2, 3, 10, 11, 6, 7, 14, 15);
+    c = __builtin_shufflevector(u1, u3, 0, 1, 8, 9, 4, 5, 12, 13);
+    d = __builtin_shufflevector(u1, u3, 2, 3, 10, 11, 6, 7, 14, 15);
+}
+
 // The squared lengths of those 8 records, x^2 + y^2 + z^2 in that order (as lengthSquared of
 // a Vec3 computes them), into q.
 inline void lengthSquaredXyz(const float* p, F8& q) {
