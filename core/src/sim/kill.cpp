@@ -118,7 +118,7 @@ void compact(P& particles, P& spare, const Survivors& keep, Moved&& moved) {
         // The shift runs by ranges of positions, every field of a range in one task, so that a
         // thread moves the tracers it has just advected (the loops split the same ranges the same
         // way) instead of whole fields, half of whose lines the other core holds: one field per
-        // task ran 1.5x slower on two threads than on one (docs/performance.md, fourteenth pass).
+        // task ran 1.5x slower on two threads than on one (docs/performance-history.md, fourteenth pass).
         // Range k writes [b_k, e_k) from [b_k + first, e_k + first), and range k + 1 overwrites
         // the first `first` of those; so each range first saves that tail, and once every range
         // has, shifts the rest of its own and writes the tail behind it. Ranges hold 8,192

@@ -31,8 +31,8 @@ namespace {
 
 // Bytes of the wanted-point table counted per chunk for the diagnostics: a summed byte is a
 // fraction of a nanosecond, so a table of the campfire's size (14,000 points) is one chunk of
-// about a microsecond, less than a fork and join costs here (3.8-4.1 us, docs/performance.md,
-// seventeenth pass), while a 128^3 grid still splits.
+// about a microsecond, less than a fork and join costs here (3.8-4.1 us,
+// docs/performance-history.md, seventeenth pass), while a 128^3 grid still splits.
 constexpr std::size_t kCountGrain = std::size_t{1} << 16;
 
 // Marks in s.velocityComputed the points to compute, as described above.
@@ -163,7 +163,7 @@ void velocityStage(State& s, float /*dt*/) {
         const bool whole = s.desc.solver.gridFill == VelocityGridFill::Whole;
         // The marking reads every tracer, in the chunks the advection moves them in; run beside
         // the rows below, one thread read them all, and the advection, writing them from both,
-        // took 1.4x longer on two threads (docs/performance.md, fifteenth pass).
+        // took 1.4x longer on two threads (docs/performance-history.md, fifteenth pass).
         if (!whole) markWantedPoints(s, shape);
         auto solve = [&] {
             s.solver->update({v.position, v.vorticity, radii, v.volume});
@@ -190,8 +190,8 @@ void velocityStage(State& s, float /*dt*/) {
         // thread spends itself on the solve, whose grid points take no data from the rows.
         // Spread over both threads, the rows' loops took time from the solve: at 4,096 /
         // 262,144 on two threads the velocity stage 7.22-7.50 -> 7.05-7.25 ms and the step
-        // 11.49-11.82 -> 11.24-11.46, five alternating runs (docs/performance.md, eighteenth
-        // pass); at 1,000 / 50,000 no change.
+        // 11.49-11.82 -> 11.24-11.46, five alternating runs (docs/performance-history.md,
+        // eighteenth pass); at 1,000 / 50,000 no change.
         if (s.pseRowsWanted()) parallelInvoke(solve, [&] { runOnThisThread([&] { s.ensurePseWeights(); }); });
         else solve();
         const std::vector<std::uint8_t>& c = s.velocityComputed;

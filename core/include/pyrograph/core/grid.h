@@ -335,7 +335,7 @@ public:
         // search, done a group earlier. (A cell search and samples run by run, or from memory run
         // by run, were slower: the loads then waited on stores just made.) Tracers, one pinned
         // thread, 1,000 / 50,000: advection 202-204 -> 179-181 us, transfer 138 -> 102-104
-        // (docs/performance.md, twentieth pass); groups of 2 runs gave 191-195 and 137-138.
+        // (docs/performance-history.md, twentieth pass); groups of 2 runs gave 191-195 and 137-138.
         template <class F>
         void forEachLocatedGroup(const Vec3* p, std::size_t count, F&& f) const {
             for (std::size_t r0 = 0; r0 < count; r0 += kGroup) {

@@ -29,7 +29,7 @@ inline constexpr std::size_t kVortonGrain = 128;
 // Elements per chunk for cheap per-vorton loops (a grid sample and a move: 10-20 ns a vorton),
 // about 10 us a chunk. With chunks of 128 such a loop over 1,000 vortons ran slower on two
 // threads than on one (fork-join, and reading lines the other core had just written), measured
-// frame by frame in one run (docs/performance.md, fourteenth pass).
+// frame by frame in one run (docs/performance-history.md, fourteenth pass).
 inline constexpr std::size_t kCheapVortonGrain = 1024;
 
 namespace detail {
