@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
                 return 1;
             }
         }
+        // Screenshots show the preview at full resolution, whatever the user's setting.
+        w.setPreviewResolution(QStringLiteral("1"));
         w.resize(width, height);
         w.show();
         // Wait until the window is laid out and the GL viewport has a context.

@@ -299,6 +299,33 @@ void MainWindow::buildMenus() {
         const app::DebugView dv = v;
         connect(a, &QAction::triggered, this, [this, dv] { viewport_->setDebugView(dv); });
     }
+    // Preview resolution: a viewer preference, kept in the settings (not in the preset).
+    QMenu* resolution = view->addMenu(tr("Preview Resolution"));
+    resolution->setObjectName("previewResolutionMenu");
+    auto* resolutionGroup = new QActionGroup(this);
+    const std::pair<QString, QString> choices[] = {{QStringLiteral("auto"), tr("Automatic")},
+                                                   {QStringLiteral("1"), tr("Full")},
+                                                   {QStringLiteral("0.5"), tr("Half")},
+                                                   {QStringLiteral("0.25"), tr("Quarter")}};
+    for (const auto& [key, name] : choices) {
+        QAction* a = resolution->addAction(name);
+        a->setObjectName(QStringLiteral("previewResolution_") + key);
+        a->setData(key);
+        a->setCheckable(true);
+        resolutionGroup->addAction(a);
+        const QString k = key;
+        connect(a, &QAction::triggered, this, [this, k] {
+            setPreviewResolution(k);
+            QSettings().setValue("previewResolution", k);
+        });
+    }
+    resolution->setToolTip(tr("Draw the viewport at a fraction of its pixels and scale it up. Automatic lowers "
+                              "the resolution while a frame takes longer than %1 ms to draw.")
+                               .arg(app::ViewportWidget::kFrameBudgetMs));
+    resolution->setToolTipsVisible(true);
+    previewResolutionGroup_ = resolutionGroup;
+    setPreviewResolution(QSettings().value("previewResolution", QStringLiteral("auto")).toString());
+
     QAction* overlay = view->addAction(tr("Statistics Overlay"));
     overlay->setCheckable(true);
     overlay->setChecked(true);
@@ -714,6 +741,21 @@ QImage MainWindow::renderScreenshot(int frames) {
         }
     }
     return shot;
+}
+
+void MainWindow::setPreviewResolution(const QString& choice) {
+    // A scale of the menu's, or else automatic ("auto", or a setting edited by hand).
+    const bool automatic = choice != QLatin1String("1") && choice != QLatin1String("0.5") &&
+                           choice != QLatin1String("0.25");
+    const double scale = automatic ? 1.0 : choice.toDouble();
+    if (automatic) {
+        viewport_->setRenderScale(1.0);
+        viewport_->setAutoRenderScale(true);
+    } else {
+        viewport_->setRenderScale(scale);
+    }
+    const QString key = automatic ? QStringLiteral("auto") : choice;
+    for (QAction* a : previewResolutionGroup_->actions()) a->setChecked(a->data().toString() == key);
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

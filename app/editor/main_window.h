@@ -12,6 +12,7 @@
 class QLabel;
 class QAction;
 class QMenu;
+class QActionGroup;
 class QSplitter;
 
 namespace pyro::app {
@@ -55,6 +56,10 @@ public:
     QImage renderScreenshot(int frames);
     // Compiles the graph now and sends it to the simulation.
     void pushSceneNow(bool reset);
+    // The viewport's preview resolution: "auto" (ViewportWidget::setAutoRenderScale) or a scale
+    // ("1", "0.5", "0.25"); checks the matching View > Preview Resolution item. The menu's items
+    // also remember the choice in the settings.
+    void setPreviewResolution(const QString& choice);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -90,6 +95,7 @@ private:
     QLabel* frameLabel_;
     QLabel* issuesLabel_;
     QMenu* recentMenu_ = nullptr;
+    QActionGroup* previewResolutionGroup_ = nullptr;
     bool pushPending_ = false, pushReset_ = false;
     bool thumbnailTaken_ = false;
 

@@ -1,6 +1,7 @@
 #include "frame_prep.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -52,11 +53,6 @@ pyro::Vec3 heatMap(float t) {
 }
 
 // Largest brightness (additive) or opacity (blended) a layer can give a tracer of fraction 1.
-float layerPeak(const pyro::nodes::RenderLayer& L) {
-    if (L.blend == BlendMode::Alpha) return std::clamp(L.gain, 0.0f, 1.0f);
-    const float c = L.colorMode == pyro::nodes::ColorMode::Constant ? std::max({L.color.r, L.color.g, L.color.b}) : 1.0f;
-    return std::max(0.0f, L.gain) * c;
-}
 
 void buildVelocitySlice(const FrameSnapshot& s, PreparedFrame& out) {
     const auto& g = s.velocity;
@@ -105,6 +101,15 @@ void buildVelocitySlice(const FrameSnapshot& s, PreparedFrame& out) {
 
 }  // namespace
 
+float layerStrength(const pyro::nodes::RenderLayer& L, float f) {
+    f = std::clamp(f, 0.0f, 1.0f);
+    const float gain = std::isfinite(L.gain) ? L.gain : 0.0f;
+    if (L.blend == BlendMode::Alpha) return std::clamp(f * gain, 0.0f, 1.0f);
+    // The temperature ramp's brightest channel is 1.
+    const float c = L.colorMode == pyro::nodes::ColorMode::Constant ? std::max({L.color.r, L.color.g, L.color.b}) : 1.0f;
+    return std::max(0.0f, f * gain) * c;
+}
+
 std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot> snapshot, const ViewKey& view,
                                             const PrepOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -116,24 +121,27 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     out->layers.assign(s.layers.begin(), s.layers.begin() + std::min<std::size_t>(s.layers.size(), kMaxRenderLayers));
 
     const std::size_t n = s.tracerPosition.size();
-    const float visibleThreshold = 1.0f / 512.0f;
+    static_assert(kMaxRenderLayers <= 8, "a tracer's visible layers are the bits of a byte");
 
     // Visibility, bounds and the emission-weighted light, in one pass.
     std::vector<std::uint64_t> keys;
     keys.reserve(n);
+    std::vector<std::uint8_t> visibleIn(n, 0);  // bit l: the tracer is visible in layer l
     double sumE = 0.0, sx = 0.0, sy = 0.0, sz = 0.0, sxx = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
         const pyro::Vec3 p = s.tracerPosition[i];
         if (!pyro::isFinite(p)) continue;
-        float visible = 0.0f, emission = 0.0f;
-        for (const auto& L : out->layers) {
-            const float f = std::max(0.0f, speciesFraction(s, L.species, i));
-            const float v = f * layerPeak(L);
-            visible = std::max(visible, v);
+        float emission = 0.0f;
+        std::uint8_t mask = 0;
+        for (std::size_t l = 0; l < out->layers.size(); ++l) {
+            const auto& L = out->layers[l];
+            const float v = layerStrength(L, speciesFraction(s, L.species, i));
+            if (v >= kVisibleStrength) mask |= std::uint8_t(1u << l);
             if (L.blend == BlendMode::Additive) emission += v;
         }
         out->bounds.include(p);
-        if (!(visible >= visibleThreshold)) continue;
+        if (mask == 0) continue;
+        visibleIn[i] = mask;
         if (emission > 0.0f) {
             sumE += emission;
             sx += double(emission) * p.x;
@@ -149,11 +157,17 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     tbb::parallel_sort(keys.begin(), keys.end());
 
     out->tracers.resize(keys.size());
+    std::size_t sprites = 0;
+    for (const std::uint64_t k : keys) sprites += std::size_t(std::popcount(visibleIn[std::size_t(k & 0xffffffffu)]));
+    out->sprites.reserve(sprites);
     for (std::size_t r = 0; r < keys.size(); ++r) {
         const std::size_t i = std::size_t(keys[r] & 0xffffffffu);
         const pyro::Vec3 p = s.tracerPosition[i];
-        out->tracers[r] = {p.x, p.y, p.z, at(s.tracerFuel, i), at(s.tracerFlame, i), at(s.tracerSmoke, i),
-                           at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
+        const TracerInstance t{p.x, p.y, p.z, at(s.tracerFuel, i), at(s.tracerFlame, i), at(s.tracerSmoke, i),
+                               at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
+        out->tracers[r] = t;
+        for (std::uint32_t l = 0; l < out->layers.size(); ++l)
+            if (visibleIn[i] >> l & 1u) out->sprites.push_back({t, l});
     }
 
     if (sumE > 0.0) {

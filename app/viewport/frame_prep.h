@@ -27,6 +27,22 @@ struct TracerInstance {
 };
 static_assert(sizeof(TracerInstance) == 32);
 
+// One billboard as the instance attribute buffer holds it: a tracer in one of the layers it is
+// visible in. A tracer's invisible layers get no sprite, so the GL pipeline never sees them.
+struct SpriteInstance {
+    TracerInstance tracer;
+    std::uint32_t layer;  // index into PreparedFrame::layers
+};
+static_assert(sizeof(SpriteInstance) == 36);
+
+// How visible a tracer with mass fraction f of the layer's species is in that layer, as the
+// vertex stage reckons it before drawing (shaders.cpp; the ramp's colour is taken at its
+// brightest, so a layer this calls invisible the shader would collapse too): the opacity of a
+// blended layer, the brightest channel of an additive layer's light.
+float layerStrength(const pyro::nodes::RenderLayer& layer, float f);
+// Below this a layer's sprite is not drawn (the vertex stage's threshold).
+inline constexpr float kVisibleStrength = 1.0f / 512.0f;
+
 // Where the camera is when the tracers are sorted.
 struct ViewKey {
     pyro::Vec3 eye;               // m
@@ -43,6 +59,8 @@ struct PreparedFrame {
     ViewKey view;                          // the view the tracers were sorted for
     std::vector<pyro::nodes::RenderLayer> layers;  // at most kMaxRenderLayers, in draw order
     std::vector<TracerInstance> tracers;   // visible in some layer, farthest first
+    std::vector<SpriteInstance> sprites;   // the tracers' visible layers, in that order, each
+                                           // tracer's layers in draw order (what is drawn)
     std::size_t culled = 0;                // tracers dropped: invisible in every layer or not finite
 
     // The fire light: flame-weighted centroid of the additive layers' emission.

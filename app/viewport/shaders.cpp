@@ -23,15 +23,15 @@
 namespace pyro::app::shaders {
 
 const char* const kParticleVertex = R"(#version 330 core
-layout(location = 0) in vec2 aCorner;     // quad corner, [-1,1]^2
+layout(location = 0) in vec2 aCorner;     // corner of the triangle around the unit circle
 layout(location = 1) in vec3 iPosition;   // m
 layout(location = 2) in vec3 iFraction;   // fuel, flame, smoke mass fractions
 layout(location = 3) in vec2 iTempSeed;   // temperature K, per-tracer seed [0,1)
+layout(location = 4) in uint iLayer;      // which of the layers this sprite draws
 
 uniform mat4 uViewProj;
 uniform vec3 uCamRight;
 uniform vec3 uCamUp;
-uniform int uLayerCount;
 uniform int uSpecies[8];     // 0 fuel, 1 flame, 2 smoke
 uniform int uAdditive[8];    // 1 additive, 0 opacity-blended
 uniform int uRampMode[8];    // 1 temperature ramp, 0 constant colour
@@ -48,7 +48,7 @@ out vec2 vUV;
 out vec4 vColor;     // additive: light per unit weight * weight; blended: lit colour, opacity
 out float vWeight;   // additive: optical weight (fraction * gain)
 flat out int vAdditive;
-flat out float vSeed;
+flat out vec4 vRim;  // the rim's two phases per tracer: cos, sin of 2 pi seed and of 19 seed
 
 // Blackbody-like glow: dark red, orange, yellow, white with rising temperature; an optional
 // blue band at the ramp's low end, where fuel has just reached its activation temperature.
@@ -69,7 +69,7 @@ vec3 temperatureRamp(float T, vec3 r) {
 }
 
 void main() {
-    int layer = gl_InstanceID % uLayerCount;
+    int layer = int(iLayer);
     int sp = uSpecies[layer];
     float f = clamp(sp == 0 ? iFraction.x : (sp == 1 ? iFraction.y : iFraction.z), 0.0, 1.0);
     vec3 base = uRampMode[layer] == 1 ? temperatureRamp(iTempSeed.x, uRamp[layer]) : uColor[layer];
@@ -87,13 +87,14 @@ void main() {
         strength = a;
     }
     vAdditive = uAdditive[layer];
-    vSeed = iTempSeed.y;
+    float seed = iTempSeed.y;
+    vRim = vec4(cos(6.2831853 * seed), sin(6.2831853 * seed), cos(19.0 * seed), sin(19.0 * seed));
     vUV = aCorner;
     if (strength < 1.0 / 512.0) {  // invisible in this layer: collapse outside the clip volume
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         return;
     }
-    float size = uSize[layer] * (0.85 + 0.3 * fract(vSeed * 7.31));
+    float size = uSize[layer] * (0.85 + 0.3 * fract(seed * 7.31));
     vec3 world = iPosition + (uCamRight * aCorner.x + uCamUp * aCorner.y) * (0.5 * size);
     gl_Position = uViewProj * vec4(world, 1.0);
 }
@@ -104,7 +105,7 @@ in vec2 vUV;
 in vec4 vColor;
 in float vWeight;
 flat in int vAdditive;
-flat in float vSeed;
+flat in vec4 vRim;
 layout(location = 0) out vec4 oScene;
 layout(location = 1) out vec4 oFlame;
 layout(location = 2) out vec4 oWeight;
@@ -112,11 +113,17 @@ layout(location = 2) out vec4 oWeight;
 void main() {
     float r2 = dot(vUV, vUV);
     if (r2 >= 1.0) discard;
-    // Soft round sprite, (1 - r^2)^2, with a ragged rim that varies per tracer; flat at the centre.
+    // Soft round sprite, (1 - r^2)^2, with a ragged rim that varies per tracer; flat at the centre:
+    // n = (sin(3 t + p) + sin(5 t + q)) / 2 at the angle t of the point, with the tracer's phases
+    // p = 2 pi seed and q = 19 seed. sin 3t, cos 3t, sin 5t and cos 5t come from the point's
+    // direction (cos t, sin t) by the multiple-angle polynomials, with no atan or sin here.
     float n = 0.0;
     if (r2 > 1e-6) {
-        float ang = atan(vUV.y, vUV.x);
-        n = 0.5 * sin(3.0 * ang + 6.2831853 * vSeed) + 0.5 * sin(5.0 * ang + 19.0 * vSeed);
+        vec2 u = vUV * inversesqrt(r2);  // (cos t, sin t)
+        float c2 = u.x * u.x, s2 = u.y * u.y;
+        float c3 = u.x * (4.0 * c2 - 3.0), s3 = u.y * (3.0 - 4.0 * s2);
+        float c5 = u.x * (16.0 * c2 * c2 - 20.0 * c2 + 5.0), s5 = u.y * (16.0 * s2 * s2 - 20.0 * s2 + 5.0);
+        n = 0.5 * (s3 * vRim.x + c3 * vRim.y) + 0.5 * (s5 * vRim.z + c5 * vRim.w);
     }
     float m = (1.0 - r2) * (1.0 - r2) * max(0.0, 1.0 + 0.35 * n * r2);
     if (vAdditive == 1) {
@@ -147,6 +154,7 @@ uniform sampler2D uWeight;
 uniform int uTransparent;   // 1: write coverage (sprite sheets); 0: opaque
 uniform float uKnee;        // optical weight up to which flame light adds linearly
 uniform float uCeiling;     // what the toned weight tends to for an infinitely thick flame
+uniform vec2 uOutSize;      // pixels of the destination; the targets may be smaller (preview scale)
 out vec4 fragColor;
 
 // Linear up to the knee, then a rational shoulder with slope 1 at the knee that approaches the
@@ -158,10 +166,12 @@ float shoulder(float w) {
 }
 
 void main() {
-    ivec2 p = ivec2(gl_FragCoord.xy);
-    vec4 scene = texelFetch(uScene, p, 0);
-    vec3 a = max(texelFetch(uFlame, p, 0).rgb, vec3(0.0));
-    float w = max(texelFetch(uWeight, p, 0).r, 0.0);
+    // Output pixel centres: texel centres of a target of the same size (exact texels), and
+    // bilinear between the texels of a smaller one.
+    vec2 uv = gl_FragCoord.xy / uOutSize;
+    vec4 scene = texture(uScene, uv);
+    vec3 a = max(texture(uFlame, uv).rgb, vec3(0.0));
+    float w = max(texture(uWeight, uv).r, 0.0);
     vec3 light = w > uKnee ? a * (shoulder(w) / w) : a;
     light = min(light, vec3(1.0));
     if (uTransparent == 1) {

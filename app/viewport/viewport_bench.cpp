@@ -2,7 +2,12 @@
 // three layers (a synthetic campfire snapshot, so the figure does not depend on the solver).
 //
 //   xvfb-run -a -s "-screen 0 1600x1000x24" pyrograph-viewport-bench [--tracers 262144]
-//        [--size 1280x720] [--frames 60] [--png out.png]
+//        [--size 1280x720] [--frames 60] [--scale 0.5 | --auto] [--png out.png] [--grab frame.png]
+//
+// --scale draws at that preview resolution (ViewportWidget::setRenderScale), scaled up to the
+// window; --auto lets the widget choose it (setAutoRenderScale), and the scale it settled on is
+// printed after the draw measurement. --png writes renderImage() (always full resolution); --grab writes the widget's own
+// frame, as drawn at the preview resolution.
 //
 // Three measurements, each over --frames frames:
 //   draw     the same prepared frame redrawn (GL fill/vertex cost only);
@@ -61,12 +66,17 @@ int main(int argc, char** argv) {
     std::size_t tracers = 262144;
     QSize size(1280, 720);
     int frames = 60;
-    QString png;
+    double scale = 1.0;
+    bool automatic = false;
+    QString png, grab;
     const QStringList args = app.arguments();
+    automatic = args.contains(QStringLiteral("--auto"));
     for (int i = 1; i + 1 < args.size(); ++i) {
         if (args[i] == "--tracers") tracers = args[++i].toULongLong();
         else if (args[i] == "--frames") frames = std::max(1, args[++i].toInt());
         else if (args[i] == "--png") png = args[++i];
+        else if (args[i] == "--grab") grab = args[++i];
+        else if (args[i] == "--scale") scale = args[++i].toDouble();
         else if (args[i] == "--size") {
             const QStringList wh = args[++i].split('x');
             if (wh.size() == 2) size = QSize(wh[0].toInt(), wh[1].toInt());
@@ -75,6 +85,8 @@ int main(int argc, char** argv) {
 
     ViewportWidget w;
     w.setShowOverlay(false);
+    w.setRenderScale(scale);
+    w.setAutoRenderScale(automatic);
     w.resize(size);
     w.show();
     if (!QTest::qWaitForWindowExposed(&w) || !w.stats().glOk) {
@@ -90,8 +102,9 @@ int main(int argc, char** argv) {
     finish(w);
 
     std::printf("renderer: %s\n", qPrintable(w.stats().glRenderer));
-    std::printf("tracers: %zu, layers: %d, drawn tracers: %zu, window %dx%d\n", tracers, w.stats().layers,
-                w.stats().drawnTracers, size.width(), size.height());
+    std::printf("tracers: %zu, layers: %d, drawn tracers: %zu, window %dx%d, drawn at %dx%d (scale %.2f)\n", tracers,
+                w.stats().layers, w.stats().drawnTracers, size.width(), size.height(), w.stats().renderSize.width(),
+                w.stats().renderSize.height(), w.renderScale());
 
     // draw: redraw the uploaded frame.
     double gpuSum = 0.0;
@@ -113,6 +126,9 @@ int main(int argc, char** argv) {
     double cpu = (processCpuMs() - c0) / frames;
     std::printf("draw   : %7.2f ms/frame wall  %6.2f fps wall | %7.2f ms CPU/frame (all threads)\n", drawMs,
                 1000.0 / drawMs, cpu);
+    if (automatic)
+        std::printf("         automatic preview resolution: scale %.2f, drawn at %dx%d\n", w.renderScale(),
+                    w.stats().renderSize.width(), w.stats().renderSize.height());
 
     // stream: a new snapshot each frame, the sort waited for (serial upper bound on cost).
     double prepSum = 0.0, uploadSum = 0.0;
@@ -148,6 +164,12 @@ int main(int argc, char** argv) {
     std::printf("orbit  : %7.2f ms/frame wall  %6.2f fps wall | %7.2f ms CPU/frame (re-sort on the worker)\n", orbitMs,
                 1000.0 / orbitMs, cpu);
 
+    if (!grab.isEmpty()) {
+        w.setCamera(target, dist, 25.0f, 12.0f);
+        QCoreApplication::processEvents();
+        w.grabFramebuffer().save(grab);
+        std::printf("wrote %s\n", qPrintable(grab));
+    }
     if (!png.isEmpty()) {
         w.setCamera(target, dist, 25.0f, 12.0f);
         const QImage img = w.renderImage(size, false);

@@ -15,11 +15,13 @@
 #include <QOpenGLShaderProgram>
 #include <QPainter>
 #include <QPointer>
+#include <QVector2D>
 #include <QWheelEvent>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <vector>
 
 #include "frame_prep.h"
@@ -84,6 +86,9 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     DebugView debug = DebugView::None;
     bool overlay = true, ground = true, bodies = true;
     QColor background{15, 16, 21};
+    double renderScale = 1.0;  // the widget's preview resolution (setRenderScale)
+    bool autoScale = false;
+    float drawScale = 1.0f;    // drawn pixels per output pixel of the frame being drawn
 
     // GL
     bool glReady = false, glFailed = false;
@@ -91,7 +96,7 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     std::unique_ptr<QOpenGLShaderProgram> particleProg, sphereProg, groundProg, lineProg, pointProg, resolveProg;
     GLuint resolveVao = 0;
     HdrTarget widgetTarget, imageTarget;  // paintGL's and renderImage's
-    GLuint quadVbo = 0, particleVao = 0, instanceVbo = 0;
+    GLuint quadVbo = 0, spriteVbo = 0, particleVao = 0, instanceVbo = 0;
     std::size_t instanceCapacity = 0;  // bytes
     GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, sphereInstVbo = 0;
     GLsizei sphereIndexCount = 0;
@@ -115,8 +120,9 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     LightParams light() const;
     bool ensureTarget(HdrTarget& t, const QSize& px);
     void releaseTarget(HdrTarget& t);
-    // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry.
-    bool drawScene(const QSize& px, bool transparent, HdrTarget& target);
+    // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry,
+    // whose size is `out` (px scaled up bilinearly when smaller).
+    bool drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target);
     void drawParticles(const QMatrix4x4& vp, const LightParams& L);
     void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
     void drawGround(const QMatrix4x4& vp, const LightParams& L);
@@ -187,22 +193,35 @@ bool ViewportWidget::Impl::initGL() {
     glBindBuffer(GL_ARRAY_BUFFER, quadVbo);
     glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
 
+    // A billboard is one triangle around its round sprite: the equilateral triangle whose inscribed
+    // circle is the unit circle (corners at distance 2 from the centre). It covers 1.3x the
+    // quad's area, whose fragments outside the circle the fragment stage discards, with one
+    // triangle instead of two: under llvmpipe the per-triangle setup was most of a sprite's cost
+    // when its fragments are few (docs/performance.md, "Viewport").
+    const float sprite[6] = {0.0f, 2.0f, -1.7320508f, -1.0f, 1.7320508f, -1.0f};
+    glGenBuffers(1, &spriteVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, spriteVbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof sprite, sprite, GL_STATIC_DRAW);
+
     // Billboards: corner per vertex, tracer attributes per instance (divisor set per draw).
     glGenVertexArrays(1, &particleVao);
     glBindVertexArray(particleVao);
-    glBindBuffer(GL_ARRAY_BUFFER, quadVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, spriteVbo);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glGenBuffers(1, &instanceVbo);
     glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    const GLsizei stride = sizeof(TracerInstance);
+    const GLsizei stride = sizeof(SpriteInstance);
+    auto field = [](std::size_t offset) { return reinterpret_cast<void*>(offsetof(SpriteInstance, tracer) + offset); };
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(TracerInstance, x)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, x)));
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(TracerInstance, fuel)));
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, fuel)));
     glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<void*>(offsetof(TracerInstance, temperature)));
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, temperature)));
+    glEnableVertexAttribArray(4);
+    glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, reinterpret_cast<void*>(offsetof(SpriteInstance, layer)));
+    for (GLuint a = 1; a <= 4; ++a) glVertexAttribDivisor(a, 1);  // one sprite per instance
 
     // Ground: the same quad.
     glGenVertexArrays(1, &groundVao);
@@ -278,7 +297,7 @@ bool ViewportWidget::Impl::initGL() {
 void ViewportWidget::Impl::destroyGL() {
     if (!glReady) return;
     glDeleteQueries(2, timerQuery);
-    const GLuint buffers[] = {quadVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, pointVbo};
+    const GLuint buffers[] = {quadVbo, spriteVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, pointVbo};
     glDeleteBuffers(GLsizei(std::size(buffers)), buffers);
     const GLuint arrays[] = {particleVao, sphereVao, groundVao, lineVao, pointVao, resolveVao};
     glDeleteVertexArrays(GLsizei(std::size(arrays)), arrays);
@@ -318,8 +337,10 @@ bool ViewportWidget::Impl::ensureTarget(HdrTarget& t, const QSize& px) {
         glBindTexture(GL_TEXTURE_2D, t.color[i]);
         glTexImage2D(GL_TEXTURE_2D, 0, GLint(formats[i]), px.width(), px.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE,
                      nullptr);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        // Linear: the resolve samples at output pixel centres, which are texel centres (exact
+        // texels) at full resolution and bilinear between texels below it.
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
         glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, t.color[i], 0);
@@ -342,7 +363,7 @@ bool ViewportWidget::Impl::ensureTarget(HdrTarget& t, const QSize& px) {
 
 void ViewportWidget::Impl::upload(const PreparedFrame& p) {
     const auto t0 = Clock::now();
-    const std::size_t bytes = p.tracers.size() * sizeof(TracerInstance);
+    const std::size_t bytes = p.sprites.size() * sizeof(SpriteInstance);
     glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
     if (bytes > instanceCapacity) {
         instanceCapacity = std::max<std::size_t>(bytes + bytes / 4, 64 * 1024);
@@ -351,7 +372,7 @@ void ViewportWidget::Impl::upload(const PreparedFrame& p) {
         // Orphan the old storage so the driver need not wait for draws still reading it.
         glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instanceCapacity), nullptr, GL_STREAM_DRAW);
     }
-    if (bytes) glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), p.tracers.data());
+    if (bytes) glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), p.sprites.data());
 
     if (p.snapshot) {
         std::vector<float> b;
@@ -373,6 +394,7 @@ void ViewportWidget::Impl::upload(const PreparedFrame& p) {
     stats.uploadMs = msSince(t0);
     stats.prepMs = p.prepMs;
     stats.drawnTracers = p.tracers.size();
+    stats.drawnSprites = p.sprites.size();
     stats.layers = int(p.layers.size());
 }
 
@@ -422,7 +444,7 @@ void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& 
 }
 
 void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams& L) {
-    if (!uploaded || uploaded->tracers.empty() || uploaded->layers.empty()) return;
+    if (!uploaded || uploaded->sprites.empty() || uploaded->layers.empty()) return;
     const int n = int(uploaded->layers.size());
     GLint species[kMaxRenderLayers] = {}, additive[kMaxRenderLayers] = {}, ramp[kMaxRenderLayers] = {};
     QVector3D color[kMaxRenderLayers], rampParams[kMaxRenderLayers];
@@ -437,27 +459,23 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
         size[i] = std::isfinite(layer.particleSize) ? std::max(0.0f, layer.particleSize) : 0.0f;
         rampParams[i] = QVector3D(layer.rampLow, layer.rampHigh, layer.blueCore ? 1.0f : 0.0f);
     }
-    particleProg->bind();
-    particleProg->setUniformValue("uViewProj", vp);
-    particleProg->setUniformValue("uCamRight", camera.right());
-    particleProg->setUniformValue("uCamUp", camera.up());
-    particleProg->setUniformValue("uLayerCount", n);
-    particleProg->setUniformValueArray("uSpecies", species, n);
-    particleProg->setUniformValueArray("uAdditive", additive, n);
-    particleProg->setUniformValueArray("uRampMode", ramp, n);
-    particleProg->setUniformValueArray("uColor", color, n);
-    particleProg->setUniformValueArray("uGain", gain, n, 1);
-    particleProg->setUniformValueArray("uSize", size, n, 1);
-    particleProg->setUniformValueArray("uRamp", rampParams, n);
-    particleProg->setUniformValue("uLightPos", L.position);
-    particleProg->setUniformValue("uLightColor", L.color);
-    particleProg->setUniformValue("uLightIntensity", L.intensity);
-    particleProg->setUniformValue("uLightRange", L.range);
+    QOpenGLShaderProgram& prog = *particleProg;
+    prog.bind();
+    prog.setUniformValue("uViewProj", vp);
+    prog.setUniformValue("uCamRight", camera.right());
+    prog.setUniformValue("uCamUp", camera.up());
+    prog.setUniformValueArray("uSpecies", species, n);
+    prog.setUniformValueArray("uAdditive", additive, n);
+    prog.setUniformValueArray("uRampMode", ramp, n);
+    prog.setUniformValueArray("uColor", color, n);
+    prog.setUniformValueArray("uGain", gain, n, 1);
+    prog.setUniformValueArray("uSize", size, n, 1);
+    prog.setUniformValueArray("uRamp", rampParams, n);
+    prog.setUniformValue("uLightPos", L.position);
+    prog.setUniformValue("uLightColor", L.color);
+    prog.setUniformValue("uLightIntensity", L.intensity);
+    prog.setUniformValue("uLightRange", L.range);
 
-    glBindVertexArray(particleVao);
-    // Tracer attributes advance once per n instances: instance k draws layer k % n of tracer k / n,
-    // so the layers of one tracer are drawn together, in back-to-front tracer order.
-    for (GLuint a = 1; a <= 3; ++a) glVertexAttribDivisor(a, GLuint(n));
     // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
     glDrawBuffers(3, all);
@@ -465,7 +483,9 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
     glBlendEquation(GL_FUNC_ADD);
     glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(uploaded->tracers.size() * std::size_t(n)));
+    glBindVertexArray(particleVao);
+    // One instance per sprite: the tracers back to front, each tracer's visible layers together.
+    glDrawArraysInstanced(GL_TRIANGLES, 0, 3, GLsizei(uploaded->sprites.size()));
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     const GLenum sceneOnly = GL_COLOR_ATTACHMENT0;
@@ -477,7 +497,7 @@ void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp) {
         pointProg->bind();
         pointProg->setUniformValue("uViewProj", vp);
         pointProg->setUniformValue("uMaxOmega", uploaded ? uploaded->maxVorticity : 1.0f);
-        pointProg->setUniformValue("uPointSize", 5.0f * float(q->devicePixelRatioF()));
+        pointProg->setUniformValue("uPointSize", std::max(1.0f, 5.0f * float(q->devicePixelRatioF()) * drawScale));
         glEnable(GL_PROGRAM_POINT_SIZE);
         glBindVertexArray(pointVao);
         glDrawArrays(GL_POINTS, 0, pointCount);
@@ -491,10 +511,11 @@ void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp) {
     }
 }
 
-bool ViewportWidget::Impl::drawScene(const QSize& px, bool transparent, HdrTarget& target) {
+bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target) {
     GLint destination = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &destination);
     if (!ensureTarget(target, px)) return false;
+    drawScale = float(px.width()) / float(std::max(1, out.width()));
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, px.width(), px.height());
     glDisable(GL_CULL_FACE);
@@ -519,7 +540,8 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, bool transparent, HdrTarge
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
 
-    const QMatrix4x4 vp = camera.projection(float(px.width()) / float(std::max(1, px.height()))) * camera.view();
+    // The output's aspect (a scaled size rounds each axis on its own).
+    const QMatrix4x4 vp = camera.projection(float(out.width()) / float(std::max(1, out.height()))) * camera.view();
     const LightParams L = light();
     if (!transparent) {
         if (ground) drawGround(vp, L);
@@ -531,7 +553,7 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, bool transparent, HdrTarge
 
     // Resolve into the destination: scene + toned flame light.
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(destination));
-    glViewport(0, 0, px.width(), px.height());
+    glViewport(0, 0, out.width(), out.height());
     resolveProg->bind();
     for (int i = 0; i < 3; ++i) {
         glActiveTexture(GLenum(GL_TEXTURE0 + i));
@@ -540,6 +562,7 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, bool transparent, HdrTarge
     resolveProg->setUniformValue("uScene", 0);
     resolveProg->setUniformValue("uFlame", 1);
     resolveProg->setUniformValue("uWeight", 2);
+    resolveProg->setUniformValue("uOutSize", QVector2D(float(out.width()), float(out.height())));
     resolveProg->setUniformValue("uTransparent", transparent ? 1 : 0);
     resolveProg->setUniformValue("uKnee", kFlameKnee);
     resolveProg->setUniformValue("uCeiling", kFlameCeiling);
@@ -568,6 +591,12 @@ void ViewportWidget::Impl::drawOverlay(QPainter& p) {
                      .arg(s.diagnostics.substeps == 1 ? "" : "s");
         QString gpu = stats.gpuMs >= 0.0 ? QStringLiteral("%1").arg(stats.gpuMs, 0, 'f', 1) : QStringLiteral("?");
         lines << QStringLiteral("render %1 ms GL, %2 ms CPU, %3 fps").arg(gpu).arg(stats.cpuMs, 0, 'f', 1).arg(stats.fps, 0, 'f', 0);
+        if (renderScale < 1.0)
+            lines << QStringLiteral("preview %1x%2 (%3%%4)")
+                         .arg(stats.renderSize.width())
+                         .arg(stats.renderSize.height())
+                         .arg(int(std::lround(renderScale * 100.0)))
+                         .arg(autoScale ? QStringLiteral(", auto") : QString());
         lines << QStringLiteral("vortons %1   tracers %2 (%3 drawn)")
                      .arg(s.vortonPosition.size())
                      .arg(s.tracerPosition.size())
@@ -685,6 +714,39 @@ void ViewportWidget::setBackgroundColor(const QColor& color) {
     update();
 }
 
+void ViewportWidget::setRenderScale(double scale) {
+    d_->autoScale = false;
+    d_->renderScale = std::isnan(scale) ? 1.0 : std::clamp(scale, kMinRenderScale, 1.0);
+    update();
+}
+
+double ViewportWidget::renderScale() const { return d_->renderScale; }
+
+void ViewportWidget::setAutoRenderScale(bool on) {
+    d_->autoScale = on;
+    update();
+}
+
+bool ViewportWidget::autoRenderScale() const { return d_->autoScale; }
+
+double ViewportWidget::nextAutoRenderScale(double scale, double frameMs) {
+    constexpr std::size_t n = std::size(kRenderScaleLevels);
+    // The level at or just below the scale in use (a hand-set scale may lie between levels).
+    std::size_t level = n - 1;
+    for (std::size_t i = 0; i < n; ++i)
+        if (kRenderScaleLevels[i] <= scale + 1e-9) {
+            level = i;
+            break;
+        }
+    if (!(frameMs >= 0.0)) return kRenderScaleLevels[level];  // no measurement (NaN, or unknown)
+    if (frameMs > kFrameBudgetMs) return kRenderScaleLevels[std::min(level + 1, n - 1)];
+    if (level > 0) {
+        const double up = kRenderScaleLevels[level - 1], now = kRenderScaleLevels[level];
+        if (frameMs * (up * up) / (now * now) < 0.8 * kFrameBudgetMs) return up;
+    }
+    return kRenderScaleLevels[level];
+}
+
 void ViewportWidget::setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg) {
     d_->camera.target = target;
     d_->camera.distance = std::max(0.02f, distance);
@@ -774,7 +836,11 @@ void ViewportWidget::paintGL() {
         const bool timing = !d_->timerIssued[d_->timerIndex];
         if (timing) d_->glBeginQuery(GL_TIME_ELAPSED, d_->timerQuery[d_->timerIndex]);
         const qreal dpr = devicePixelRatioF();
-        d_->drawScene(QSize(int(width() * dpr), int(height() * dpr)), false, d_->widgetTarget);
+        const QSize out(std::max(1, int(width() * dpr)), std::max(1, int(height() * dpr)));
+        const QSize px(std::max(1, int(std::lround(out.width() * d_->renderScale))),
+                       std::max(1, int(std::lround(out.height() * d_->renderScale))));
+        d_->drawScene(px, out, false, d_->widgetTarget);
+        d_->stats.renderSize = px;
         if (timing) {
             d_->glEndQuery(GL_TIME_ELAPSED);
             d_->timerIssued[d_->timerIndex] = true;
@@ -782,6 +848,15 @@ void ViewportWidget::paintGL() {
         }
     }
     d_->stats.cpuMs = msSince(t0);
+    if (d_->autoScale && d_->glReady) {
+        // The GL time is the previous frame's (read without waiting); under a software
+        // rasteriser paintGL's own time holds the drawing.
+        const double next = nextAutoRenderScale(d_->renderScale, std::max(d_->stats.cpuMs, d_->stats.gpuMs));
+        if (next != d_->renderScale) {
+            d_->renderScale = next;
+            update();
+        }
+    }
     const auto now = Clock::now();
     if (d_->lastPaint != Clock::time_point{}) {
         const double dt = std::chrono::duration<double>(now - d_->lastPaint).count();
@@ -820,7 +895,7 @@ QImage ViewportWidget::renderImage(const QSize& size, bool transparentBackground
     {
         QOpenGLFramebufferObject fbo(size, fmt);
         if (fbo.isValid() && fbo.bind()) {
-            d_->drawScene(size, transparentBackground, d_->imageTarget);
+            d_->drawScene(size, size, transparentBackground, d_->imageTarget);
             image = fbo.toImage(true);
             fbo.release();
         }

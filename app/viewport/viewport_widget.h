@@ -58,13 +58,36 @@ public:
     // Pixel of a world point in an image of the given size rendered with the current camera.
     QPointF project(const pyro::Vec3& world, const QSize& imageSize) const;
 
+    // Preview resolution. The widget draws its scene at this fraction of its pixels along each
+    // axis and scales the result up to them (bilinear) as it resolves the flame light. Drawing
+    // the fire's soft sprites is bound by fill rate on a software rasteriser (docs/performance.md,
+    // "Viewport"), and half resolution draws a quarter of their fragments. renderImage() always
+    // renders at the size it is given. Setting a scale turns the automatic choice off.
+    static constexpr double kMinRenderScale = 0.25;
+    void setRenderScale(double scale);  // clamped to [kMinRenderScale, 1]; NaN counts as 1
+    double renderScale() const;         // the scale the next frame is drawn at
+    // Automatic preview resolution: after each painted frame the scale follows
+    // nextAutoRenderScale() from the time the frame took (the larger of its CPU and GL times).
+    void setAutoRenderScale(bool on);
+    bool autoRenderScale() const;
+    // The rule of the automatic scale, given the scale a frame was drawn at and the milliseconds
+    // it took. Frames above kFrameBudgetMs step down one level of kRenderScaleLevels. A frame
+    // steps up one level when, with its fragments grown by the area ratio, it would still take
+    // less than 0.8 of the budget. A frame's fixed costs do not grow with the area, so that
+    // estimate errs on the slow side and the scale does not swing between two levels.
+    static constexpr double kFrameBudgetMs = 40.0;  // 25 frames a second
+    static constexpr double kRenderScaleLevels[] = {1.0, 0.75, 0.5, 0.35, 0.25};
+    static double nextAutoRenderScale(double scale, double frameMs);
+
     struct RenderStats {
         double gpuMs = 0.0;       // GL time of the last frame's draw (timer query), -1 if unknown
         double cpuMs = 0.0;       // GUI-thread time of the last paintGL, upload included
         double uploadMs = 0.0;    // part of cpuMs spent on instance buffer uploads
         double prepMs = 0.0;      // worker time of the last sort / preparation
         double fps = 0.0;         // frames painted per second (smoothed)
+        QSize renderSize;         // pixels the last widget frame was drawn at (before scaling up)
         std::size_t drawnTracers = 0;
+        std::size_t drawnSprites = 0;  // billboards: the drawn tracers' visible layers
         int layers = 0;
         bool glOk = false;        // an OpenGL 3.3 core context was obtained
         QString glRenderer;

@@ -8,6 +8,11 @@ pyrograph_add_test(NAME editor_files
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/file_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
+# The View menu's viewer preferences (preview resolution), and that they are remembered.
+pyrograph_add_test(NAME editor_view
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/view_tests.cpp
+  LIBS pyrograph_editor
+  LABELS gui editor)
 # Crash recovery: the test re-runs itself as an editor that is killed after its autosave.
 pyrograph_add_test(NAME editor_recovery
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/recovery_tests.cpp

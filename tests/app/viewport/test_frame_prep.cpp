@@ -2,9 +2,10 @@
 // layer shows, and the fire light at the emission-weighted centroid.
 #include <QtTest/QtTest>
 
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstring>
+#include <iterator>
 
 #include "frame_prep.h"
 #include "synthetic_fire.h"
@@ -57,6 +58,43 @@ private Q_SLOTS:
         QCOMPARE(p->tracers.size(), std::size_t(1));
         QCOMPARE(p->tracers[0].x, 0.0f);
         QCOMPARE(p->culled, std::size_t(3));
+    }
+
+    // A tracer is drawn once per layer it is visible in, and in no other: its sprites follow
+    // the tracers' back-to-front order, each tracer's in layer order (so blending is unchanged).
+    void aTracerGetsASpriteInEachLayerItIsVisibleInAndNoOther() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {layer(Species::Fuel, BlendMode::Alpha, 1.0f), layer(Species::Flame, BlendMode::Additive, 1.0f),
+                     layer(Species::Smoke, BlendMode::Alpha, 1.0f)};
+        // Eye at z = +10 looking down -z: the tracer at z = -2 is the farthest.
+        // 0 (z 0): flame and smoke; 1 (z -2): fuel only; 2 (z 1): all three; 3: none visible.
+        s->tracerPosition = {{0, 0, 0}, {0, 0, -2}, {0, 0, 1}, {0, 0, 2}};
+        s->tracerFuel = {0.0f, 0.9f, 0.5f, 0.0f};
+        s->tracerFlame = {0.6f, 0.0f, 0.5f, 1e-4f};
+        s->tracerSmoke = {0.3f, 0.0f, 0.5f, 0.0f};
+        auto p = prepareFrame(s, {{0, 0, 10}, {0, 0, -1}}, {});
+        QCOMPARE(p->tracers.size(), std::size_t(3));
+        const std::pair<float, std::uint32_t> want[] = {{-2, 0}, {0, 1}, {0, 2}, {1, 0}, {1, 1}, {1, 2}};
+        QCOMPARE(p->sprites.size(), std::size(want));
+        for (std::size_t k = 0; k < std::size(want); ++k) {
+            QCOMPARE(p->sprites[k].tracer.z, want[k].first);
+            QCOMPARE(p->sprites[k].layer, want[k].second);
+        }
+    }
+
+    // The shader collapses a sprite whose strength is under 1/512 (shaders.cpp); the cull uses
+    // the same strength, so it never drops a sprite the shader would draw.
+    void theLayerStrengthIsTheShadersOpacityOrBrightestLight() {
+        RenderLayer smoke = layer(Species::Smoke, BlendMode::Alpha, 4.0f);
+        QCOMPARE(layerStrength(smoke, 0.1f), 0.4f);   // opacity f * gain
+        QCOMPARE(layerStrength(smoke, 0.5f), 1.0f);   // at most opaque
+        QCOMPARE(layerStrength(smoke, -1.0f), 0.0f);  // a fraction below 0 counts as 0
+        RenderLayer flame = layer(Species::Flame, BlendMode::Additive, 0.5f);  // colour (1, 0.5, 0.2)
+        QCOMPARE(layerStrength(flame, 0.5f), 0.25f);  // f * gain * brightest channel
+        flame.colorMode = pyro::nodes::ColorMode::TemperatureRamp;               // brightest channel 1
+        QCOMPARE(layerStrength(flame, 0.5f), 0.25f);
+        flame.gain = std::nanf("");
+        QCOMPARE(layerStrength(flame, 0.5f), 0.0f);   // a NaN gain draws nothing (as the widget does)
     }
 
     void missingArraysReadAsZeroAndNeverCrash() {

@@ -257,6 +257,80 @@ private Q_SLOTS:
         QVERIFY(unlit.r > 0);  // spheres are visible without a fire too
     }
 
+    // The widget's own frame, as drawn at its preview resolution.
+    // Empty when the frame never settles (the caller's checks then fail).
+    QImage grabFrame(std::shared_ptr<FrameSnapshot> s) {
+        w->setSnapshot(std::move(s));
+        if (!QTest::qWaitFor([&] { return !w->preparing(); }, 10000)) return {};
+        (void)w->grabFramebuffer();  // takes the prepared frame and uploads it
+        if (!QTest::qWaitFor([&] { return w->preparationIdle(); }, 10000)) return {};
+        return w->grabFramebuffer().convertToFormat(QImage::Format_RGBA8888);
+    }
+
+    // Bilinear resampling keeps a smooth sprite where it is and keeps its light: at half
+    // resolution the red light's centroid stays within a pixel of the full-resolution frame's and
+    // its sum within 6% (the coarser grid's sampling error on a sprite about 20 pixels across).
+    void aHalfResolutionPreviewShowsTheSameFireScaledUp() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Flame, BlendMode::Additive, {1.0f, 0.5f, 0.15f}, 0.5f)};
+        s->tracerPosition = {{0.45f, 0.25f, 0.0f}};  // off centre: a misplaced scale would move it
+        s->tracerFlame = {1.0f};
+        struct Light {
+            double sum = 0, x = 0, y = 0;
+        };
+        auto measure = [](const QImage& img) {
+            Light L;
+            for (int y = 0; y < img.height(); ++y)
+                for (int x = 0; x < img.width(); ++x) {
+                    const double r = img.pixelColor(x, y).red();
+                    L.sum += r;
+                    L.x += r * (x + 0.5);
+                    L.y += r * (y + 0.5);
+                }
+            if (L.sum > 0) {
+                L.x /= L.sum;
+                L.y /= L.sum;
+            }
+            return L;
+        };
+        w->setRenderScale(1.0);
+        const QImage full = grabFrame(s);
+        QCOMPARE(w->stats().renderSize, full.size());
+        w->setRenderScale(0.5);
+        const QImage half = grabFrame(s);
+        const QSize drawn = w->stats().renderSize;
+        w->setRenderScale(1.0);
+        save(full, "preview_full");
+        save(half, "preview_half");
+        QCOMPARE(half.size(), full.size());
+        QCOMPARE(drawn, QSize((full.width() + 1) / 2, (full.height() + 1) / 2));
+        const Light a = measure(full), b = measure(half);
+        QVERIFY2(a.sum > 0, "no light in the full-resolution frame");
+        const QPointF at = w->project({0.45f, 0.25f, 0.0f}, full.size());
+        QVERIFY2(std::hypot(a.x - at.x(), a.y - at.y()) < 1.0,
+                 qPrintable(QStringLiteral("full: centroid (%1, %2), sprite at (%3, %4)").arg(a.x).arg(a.y).arg(at.x()).arg(at.y())));
+        QVERIFY2(std::hypot(b.x - a.x, b.y - a.y) < 1.0,
+                 qPrintable(QStringLiteral("centroid (%1, %2) at half resolution, (%3, %4) at full")
+                                .arg(b.x).arg(b.y).arg(a.x).arg(a.y)));
+        QVERIFY2(std::abs(b.sum / a.sum - 1.0) < 0.06,
+                 qPrintable(QStringLiteral("light %1 against %2").arg(b.sum).arg(a.sum)));
+    }
+
+    // Screenshots, thumbnails and flipbooks render at the size they ask for, whatever the preview.
+    void renderImageIgnoresThePreviewResolution() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {0.6f, 0.6f, 0.6f}, 0.8f)};
+        s->tracerPosition = {{0.0f, 0.0f, 0.0f}, {0.3f, -0.2f, 0.1f}};
+        s->tracerSmoke = {1.0f, 0.7f};
+        w->setRenderScale(1.0);
+        const QImage a = render(s);
+        w->setRenderScale(0.25);
+        const QImage b = render(s);
+        w->setRenderScale(1.0);
+        QVERIFY(!a.isNull());
+        QCOMPARE(b, a);
+    }
+
     void aSnapshotWithoutLayersDrawsNothingAndDoesNotCrash() {
         auto s = std::make_shared<FrameSnapshot>();
         s->tracerPosition = {{0, 0, 0}};

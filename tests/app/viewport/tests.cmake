@@ -8,6 +8,9 @@ find_program(PYROGRAPH_XVFB_RUN xvfb-run)
 # CPU side only (sorting, culling, light): no GL, no X server.
 pyrograph_add_test(NAME viewport_frame_prep SOURCES ${_vpdir}/test_frame_prep.cpp LIBS pyrograph_viewport
                    LABELS viewport)
+# The automatic preview resolution's rule (no GL either).
+pyrograph_add_test(NAME viewport_preview_resolution SOURCES ${_vpdir}/test_preview_resolution.cpp
+                   LIBS pyrograph_viewport LABELS viewport)
 # The controller steps on its own thread (needs no GL either).
 pyrograph_add_test(NAME viewport_controller SOURCES ${_vpdir}/test_simulation_controller.cpp
                    LIBS pyrograph_viewport LABELS viewport)
