@@ -102,9 +102,9 @@ int main(int argc, char** argv) {
     finish(w);
 
     std::printf("renderer: %s\n", qPrintable(w.stats().glRenderer));
-    std::printf("tracers: %zu, layers: %d, drawn tracers: %zu, window %dx%d, drawn at %dx%d (scale %.2f)\n", tracers,
-                w.stats().layers, w.stats().drawnTracers, size.width(), size.height(), w.stats().renderSize.width(),
-                w.stats().renderSize.height(), w.renderScale());
+    std::printf("tracers: %zu, layers: %d, drawn tracers: %zu in %zu sprites, window %dx%d, drawn at %dx%d (scale %.2f)\n",
+                tracers, w.stats().layers, w.stats().drawnTracers, w.stats().drawnSprites, size.width(), size.height(),
+                w.stats().renderSize.width(), w.stats().renderSize.height(), w.renderScale());
 
     // draw: redraw the uploaded frame.
     double gpuSum = 0.0;
