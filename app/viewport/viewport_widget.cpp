@@ -203,7 +203,7 @@ bool ViewportWidget::Impl::initGL() {
     glBindBuffer(GL_ARRAY_BUFFER, spriteVbo);
     glBufferData(GL_ARRAY_BUFFER, sizeof sprite, sprite, GL_STATIC_DRAW);
 
-    // Billboards: corner per vertex, tracer attributes per instance (divisor set per draw).
+    // Billboards: corner per vertex, one sprite's tracer attributes and layer per instance.
     glGenVertexArrays(1, &particleVao);
     glBindVertexArray(particleVao);
     glBindBuffer(GL_ARRAY_BUFFER, spriteVbo);
@@ -459,22 +459,21 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
         size[i] = std::isfinite(layer.particleSize) ? std::max(0.0f, layer.particleSize) : 0.0f;
         rampParams[i] = QVector3D(layer.rampLow, layer.rampHigh, layer.blueCore ? 1.0f : 0.0f);
     }
-    QOpenGLShaderProgram& prog = *particleProg;
-    prog.bind();
-    prog.setUniformValue("uViewProj", vp);
-    prog.setUniformValue("uCamRight", camera.right());
-    prog.setUniformValue("uCamUp", camera.up());
-    prog.setUniformValueArray("uSpecies", species, n);
-    prog.setUniformValueArray("uAdditive", additive, n);
-    prog.setUniformValueArray("uRampMode", ramp, n);
-    prog.setUniformValueArray("uColor", color, n);
-    prog.setUniformValueArray("uGain", gain, n, 1);
-    prog.setUniformValueArray("uSize", size, n, 1);
-    prog.setUniformValueArray("uRamp", rampParams, n);
-    prog.setUniformValue("uLightPos", L.position);
-    prog.setUniformValue("uLightColor", L.color);
-    prog.setUniformValue("uLightIntensity", L.intensity);
-    prog.setUniformValue("uLightRange", L.range);
+    particleProg->bind();
+    particleProg->setUniformValue("uViewProj", vp);
+    particleProg->setUniformValue("uCamRight", camera.right());
+    particleProg->setUniformValue("uCamUp", camera.up());
+    particleProg->setUniformValueArray("uSpecies", species, n);
+    particleProg->setUniformValueArray("uAdditive", additive, n);
+    particleProg->setUniformValueArray("uRampMode", ramp, n);
+    particleProg->setUniformValueArray("uColor", color, n);
+    particleProg->setUniformValueArray("uGain", gain, n, 1);
+    particleProg->setUniformValueArray("uSize", size, n, 1);
+    particleProg->setUniformValueArray("uRamp", rampParams, n);
+    particleProg->setUniformValue("uLightPos", L.position);
+    particleProg->setUniformValue("uLightColor", L.color);
+    particleProg->setUniformValue("uLightIntensity", L.intensity);
+    particleProg->setUniformValue("uLightRange", L.range);
 
     // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
