@@ -7,6 +7,8 @@
 #include <cstring>
 #include <utility>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 namespace pyro::app {
@@ -156,19 +158,27 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     out->culled = n - keys.size();
     tbb::parallel_sort(keys.begin(), keys.end());
 
-    out->tracers.resize(keys.size());
-    std::size_t sprites = 0;
-    for (const std::uint64_t k : keys) sprites += std::size_t(std::popcount(visibleIn[std::size_t(k & 0xffffffffu)]));
-    out->sprites.reserve(sprites);
-    for (std::size_t r = 0; r < keys.size(); ++r) {
-        const std::size_t i = std::size_t(keys[r] & 0xffffffffu);
-        const pyro::Vec3 p = s.tracerPosition[i];
-        const TracerInstance t{p.x, p.y, p.z, at(s.tracerFuel, i), at(s.tracerFlame, i), at(s.tracerSmoke, i),
-                               at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
-        out->tracers[r] = t;
-        for (std::uint32_t l = 0; l < out->layers.size(); ++l)
-            if (visibleIn[i] >> l & 1u) out->sprites.push_back({t, l});
-    }
+    // The sorted tracers and their sprites: each tracer's first sprite from a prefix sum of the
+    // sprite counts, then both arrays filled in parallel (every element is written once).
+    const std::size_t kept = keys.size();
+    out->tracers.resize(kept);
+    std::vector<std::uint32_t> firstSprite(kept + 1, 0);
+    for (std::size_t r = 0; r < kept; ++r)
+        firstSprite[r + 1] = firstSprite[r] + std::uint32_t(std::popcount(visibleIn[std::size_t(keys[r] & 0xffffffffu)]));
+    out->sprites.resize(firstSprite[kept]);
+    const std::uint32_t layerCount = std::uint32_t(out->layers.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t r = range.begin(); r < range.end(); ++r) {
+            const std::size_t i = std::size_t(keys[r] & 0xffffffffu);
+            const pyro::Vec3 p = s.tracerPosition[i];
+            const TracerInstance t{p.x, p.y, p.z, at(s.tracerFuel, i), at(s.tracerFlame, i), at(s.tracerSmoke, i),
+                                   at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
+            out->tracers[r] = t;
+            SpriteInstance* sprite = out->sprites.data() + firstSprite[r];
+            for (std::uint32_t l = 0; l < layerCount; ++l)
+                if (visibleIn[i] >> l & 1u) *sprite++ = {t, l};
+        }
+    });
 
     if (sumE > 0.0) {
         const pyro::Vec3 c{float(sx / sumE), float(sy / sumE), float(sz / sumE)};
