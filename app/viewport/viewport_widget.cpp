@@ -108,6 +108,8 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     GLuint timerQuery[2] = {0, 0};
     int timerIndex = 0;
     bool timerIssued[2] = {false, false};
+    double timerScale[2] = {1.0, 1.0};  // the preview scale each query's frame was drawn at
+    double gpuMsScale = 1.0;            // the scale of the frame stats.gpuMs timed
 
     RenderStats stats;
     Clock::time_point lastPaint{};
@@ -830,10 +832,14 @@ void ViewportWidget::paintGL() {
                 d_->glGetQueryObjectui64v(d_->timerQuery[prev], GL_QUERY_RESULT, &ns);
                 d_->stats.gpuMs = double(ns) * 1e-6;
                 d_->timerIssued[prev] = false;
+                d_->gpuMsScale = d_->timerScale[prev];
             }
         }
         const bool timing = !d_->timerIssued[d_->timerIndex];
-        if (timing) d_->glBeginQuery(GL_TIME_ELAPSED, d_->timerQuery[d_->timerIndex]);
+        if (timing) {
+            d_->glBeginQuery(GL_TIME_ELAPSED, d_->timerQuery[d_->timerIndex]);
+            d_->timerScale[d_->timerIndex] = d_->renderScale;
+        }
         const qreal dpr = devicePixelRatioF();
         const QSize out(std::max(1, int(width() * dpr)), std::max(1, int(height() * dpr)));
         const QSize px(std::max(1, int(std::lround(out.width() * d_->renderScale))),
@@ -848,9 +854,11 @@ void ViewportWidget::paintGL() {
     }
     d_->stats.cpuMs = msSince(t0);
     if (d_->autoScale && d_->glReady) {
-        // The GL time is the previous frame's (read without waiting); under a software
-        // rasteriser paintGL's own time holds the drawing.
-        const double next = nextAutoRenderScale(d_->renderScale, std::max(d_->stats.cpuMs, d_->stats.gpuMs));
+        // The GL time is an earlier frame's (read without waiting), so it counts only when that
+        // frame was drawn at this scale; under a software rasteriser paintGL's own time holds the
+        // drawing.
+        const double gl = d_->gpuMsScale == d_->renderScale ? d_->stats.gpuMs : 0.0;
+        const double next = nextAutoRenderScale(d_->renderScale, std::max(d_->stats.cpuMs, gl));
         if (next != d_->renderScale) {
             d_->renderScale = next;
             update();
