@@ -6,8 +6,8 @@
 //
 // --scale draws at that preview resolution (ViewportWidget::setRenderScale), scaled up to the
 // window; --auto lets the widget choose it (setAutoRenderScale), and the scale it settled on is
-// printed after the draw measurement. --png writes renderImage() (always full resolution); --grab writes the widget's own
-// frame, as drawn at the preview resolution.
+// printed after the draw measurement. --png writes renderImage() (always full resolution);
+// --grab writes the widget's own frame, as drawn at the preview resolution.
 //
 // Three measurements, each over --frames frames:
 //   draw     the same prepared frame redrawn (GL fill/vertex cost only);
@@ -67,10 +67,9 @@ int main(int argc, char** argv) {
     QSize size(1280, 720);
     int frames = 60;
     double scale = 1.0;
-    bool automatic = false;
     QString png, grab;
     const QStringList args = app.arguments();
-    automatic = args.contains(QStringLiteral("--auto"));
+    const bool automatic = args.contains(QStringLiteral("--auto"));
     for (int i = 1; i + 1 < args.size(); ++i) {
         if (args[i] == "--tracers") tracers = args[++i].toULongLong();
         else if (args[i] == "--frames") frames = std::max(1, args[++i].toInt());
