@@ -40,7 +40,8 @@ static_assert(sizeof(SpriteInstance) == 36);
 // brightest, so a layer this calls invisible the shader would collapse too): the opacity of a
 // blended layer, the brightest channel of an additive layer's light.
 float layerStrength(const pyro::nodes::RenderLayer& layer, float f);
-// Below this a layer's sprite is not drawn (the vertex stage's threshold).
+// Below this a layer's sprite is not drawn: the preparer leaves it out, and the vertex stage
+// (its uVisibleStrength) collapses it.
 inline constexpr float kVisibleStrength = 1.0f / 512.0f;
 
 // Where the camera is when the tracers are sorted.

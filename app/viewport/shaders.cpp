@@ -43,6 +43,7 @@ uniform vec3 uLightPos;
 uniform vec3 uLightColor;
 uniform float uLightIntensity;
 uniform float uLightRange;   // m
+uniform float uVisibleStrength;  // below it a layer's sprite is not drawn (kVisibleStrength)
 
 out vec2 vUV;
 out vec4 vColor;     // additive: light per unit weight * weight; blended: lit colour, opacity
@@ -90,7 +91,7 @@ void main() {
     float seed = iTempSeed.y;
     vRim = vec4(cos(6.2831853 * seed), sin(6.2831853 * seed), cos(19.0 * seed), sin(19.0 * seed));
     vUV = aCorner;
-    if (strength < 1.0 / 512.0) {  // invisible in this layer: collapse outside the clip volume
+    if (strength < uVisibleStrength) {  // invisible in this layer: collapse outside the clip volume
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         return;
     }

@@ -88,7 +88,6 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     QColor background{15, 16, 21};
     double renderScale = 1.0;  // the widget's preview resolution (setRenderScale)
     bool autoScale = false;
-    float drawScale = 1.0f;    // drawn pixels per output pixel of the frame being drawn
 
     // GL
     bool glReady = false, glFailed = false;
@@ -128,7 +127,8 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void drawParticles(const QMatrix4x4& vp, const LightParams& L);
     void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
     void drawGround(const QMatrix4x4& vp, const LightParams& L);
-    void drawDebug(const QMatrix4x4& vp);
+    // scale: drawn pixels per output pixel (the preview resolution), for the points' size.
+    void drawDebug(const QMatrix4x4& vp, float scale);
     void drawOverlay(QPainter& p);
 
     ViewKey viewKey() const {
@@ -476,6 +476,7 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
     particleProg->setUniformValue("uLightColor", L.color);
     particleProg->setUniformValue("uLightIntensity", L.intensity);
     particleProg->setUniformValue("uLightRange", L.range);
+    particleProg->setUniformValue("uVisibleStrength", kVisibleStrength);
 
     // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
@@ -493,12 +494,12 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
     glDrawBuffers(1, &sceneOnly);
 }
 
-void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp) {
+void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp, float scale) {
     if (debug == DebugView::Vortons && pointCount > 0) {
         pointProg->bind();
         pointProg->setUniformValue("uViewProj", vp);
         pointProg->setUniformValue("uMaxOmega", uploaded ? uploaded->maxVorticity : 1.0f);
-        pointProg->setUniformValue("uPointSize", std::max(1.0f, 5.0f * float(q->devicePixelRatioF()) * drawScale));
+        pointProg->setUniformValue("uPointSize", std::max(1.0f, 5.0f * float(q->devicePixelRatioF()) * scale));
         glEnable(GL_PROGRAM_POINT_SIZE);
         glBindVertexArray(pointVao);
         glDrawArrays(GL_POINTS, 0, pointCount);
@@ -516,7 +517,6 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
     GLint destination = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &destination);
     if (!ensureTarget(target, px)) return false;
-    drawScale = float(px.width()) / float(std::max(1, out.width()));
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, px.width(), px.height());
     glDisable(GL_CULL_FACE);
@@ -549,7 +549,7 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
         if (bodies) drawSpheres(vp, L);
     }
     drawParticles(vp, L);
-    if (!transparent) drawDebug(vp);
+    if (!transparent) drawDebug(vp, float(px.width()) / float(std::max(1, out.width())));
     glDisable(GL_DEPTH_TEST);
 
     // Resolve into the destination: scene + toned flame light.
