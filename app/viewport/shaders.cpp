@@ -152,6 +152,8 @@ const char* const kResolveFragment = R"(#version 330 core
 uniform sampler2D uScene;
 uniform sampler2D uFlame;
 uniform sampler2D uWeight;
+uniform sampler2D uOpaque;  // the ground and bodies at the output's size, when uSplit is 1
+uniform int uSplit;         // 1: uScene holds only the particles (transmittance in alpha), over uOpaque
 uniform int uTransparent;   // 1: write coverage (sprite sheets); 0: opaque
 uniform float uKnee;        // optical weight up to which flame light adds linearly
 uniform float uCeiling;     // what the toned weight tends to for an infinitely thick flame
@@ -171,6 +173,9 @@ void main() {
     // bilinear between the texels of a smaller one.
     vec2 uv = gl_FragCoord.xy / uOutSize;
     vec4 scene = texture(uScene, uv);
+    // The particles' premultiplied layer "over" the opaque scene, as drawing them onto it would
+    // have composited them.
+    if (uSplit == 1) scene.rgb += texelFetch(uOpaque, ivec2(gl_FragCoord.xy), 0).rgb * clamp(scene.a, 0.0, 1.0);
     vec3 a = max(texture(uFlame, uv).rgb, vec3(0.0));
     float w = max(texture(uWeight, uv).r, 0.0);
     vec3 light = w > uKnee ? a * (shoulder(w) / w) : a;

@@ -2,6 +2,10 @@
 //
 // Every frame is drawn into an offscreen target (scene, floating-point flame light and flame
 // weight; see shaders.cpp) and resolved into the destination framebuffer with the flame's tone.
+// Below full preview resolution only the particles are drawn small: the ground and the bodies
+// go into a target of the output's size, and the resolve lays the particles' scaled-up layer
+// over them (as games draw particles off screen at low resolution), so lines and silhouettes
+// stay sharp.
 //
 // Threads: the simulation thread publishes snapshots; the FramePreparer thread culls and sorts
 // them for the current view; the GUI thread only uploads the prepared instance array (one
@@ -58,9 +62,11 @@ constexpr float kFlameKnee = 0.75f;
 constexpr float kFlameCeiling = 1.1f;
 
 // The offscreen target of one destination size: scene (RGBA8), flame light (RGBA16F) and flame
-// weight (R16F) textures and a depth-stencil buffer.
+// weight (R16F) textures and a depth-stencil buffer. The opaque target of a reduced preview has
+// the scene texture only (colors 1).
 struct HdrTarget {
     QSize size;
+    int colors = 0;
     GLuint fbo = 0, depth = 0;
     GLuint color[3] = {0, 0, 0};
 };
@@ -95,6 +101,7 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     std::unique_ptr<QOpenGLShaderProgram> particleProg, sphereProg, groundProg, lineProg, pointProg, resolveProg;
     GLuint resolveVao = 0;
     HdrTarget widgetTarget, imageTarget;  // paintGL's and renderImage's
+    HdrTarget opaqueTarget;               // the ground and bodies at the output's size, below full preview resolution
     GLuint quadVbo = 0, spriteVbo = 0, particleVao = 0, instanceVbo = 0;
     std::size_t instanceCapacity = 0;  // bytes
     GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, sphereInstVbo = 0;
@@ -119,10 +126,12 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void destroyGL();
     void upload(const PreparedFrame& p);
     LightParams light() const;
-    bool ensureTarget(HdrTarget& t, const QSize& px);
+    bool ensureTarget(HdrTarget& t, const QSize& px, int colors = 3);
     void releaseTarget(HdrTarget& t);
     // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry,
-    // whose size is `out` (px scaled up bilinearly when smaller).
+    // whose size is `out` (px scaled up bilinearly when smaller). When px is smaller and the
+    // frame is opaque, the ground and bodies are drawn at `out` into opaqueTarget instead, and
+    // only their depth goes into `target`, for the particles' depth test.
     bool drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target);
     void drawParticles(const QMatrix4x4& vp, const LightParams& L);
     void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
@@ -305,6 +314,7 @@ void ViewportWidget::Impl::destroyGL() {
     glDeleteVertexArrays(GLsizei(std::size(arrays)), arrays);
     releaseTarget(widgetTarget);
     releaseTarget(imageTarget);
+    releaseTarget(opaqueTarget);
     resolveProg.reset();
     particleProg.reset();
     sphereProg.reset();
@@ -323,19 +333,19 @@ void ViewportWidget::Impl::releaseTarget(HdrTarget& t) {
     t = HdrTarget{};
 }
 
-bool ViewportWidget::Impl::ensureTarget(HdrTarget& t, const QSize& px) {
-    if (t.fbo && t.size == px) return true;
+bool ViewportWidget::Impl::ensureTarget(HdrTarget& t, const QSize& px, int colors) {
+    if (t.fbo && t.size == px && t.colors == colors) return true;
     releaseTarget(t);
     GLint previous = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
     glGenFramebuffers(1, &t.fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
-    glGenTextures(3, t.color);
+    glGenTextures(colors, t.color);
     // The scene needs no more than the 8 bits it is shown with; the flame light and weight
     // must not clamp at 1, so they are half floats (measured under llvmpipe: the cheapest set
     // that keeps the flame unclamped).
     const GLenum formats[3] = {GL_RGBA8, GL_RGBA16F, GL_R16F};
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < colors; ++i) {
         glBindTexture(GL_TEXTURE_2D, t.color[i]);
         glTexImage2D(GL_TEXTURE_2D, 0, GLint(formats[i]), px.width(), px.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE,
                      nullptr);
@@ -360,6 +370,7 @@ bool ViewportWidget::Impl::ensureTarget(HdrTarget& t, const QSize& px) {
         return false;
     }
     t.size = px;
+    t.colors = colors;
     return true;
 }
 
@@ -516,53 +527,85 @@ void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp, float scale) {
 bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target) {
     GLint destination = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &destination);
+    // Below full resolution the opaque geometry is drawn at the output's size (see the file's
+    // head); a frame without any (transparent, or ground and bodies hidden) needs no second target.
+    const bool split = !transparent && px != out && (ground || bodies);
     if (!ensureTarget(target, px)) return false;
-    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
-    glViewport(0, 0, px.width(), px.height());
+    if (split && !ensureTarget(opaqueTarget, out, 1)) return false;
     glDisable(GL_CULL_FACE);
     glDisable(GL_SCISSOR_TEST);
     glDisable(GL_STENCIL_TEST);
     glDisable(GL_BLEND);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDepthMask(GL_TRUE);
-    // Scene: background colour (none when transparent), transmittance 1; flame light and weight 0.
-    const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glDrawBuffers(3, all);
-    const GLfloat sceneClear[4] = {transparent ? 0.0f : float(background.redF()),
-                                   transparent ? 0.0f : float(background.greenF()),
-                                   transparent ? 0.0f : float(background.blueF()), 1.0f};
-    const GLfloat zero[4] = {0, 0, 0, 0};
-    glClearBufferfv(GL_COLOR, 0, sceneClear);
-    glClearBufferfv(GL_COLOR, 1, zero);
-    glClearBufferfv(GL_COLOR, 2, zero);
-    glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
-    const GLenum sceneOnly = GL_COLOR_ATTACHMENT0;
-    glDrawBuffers(1, &sceneOnly);
-    glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
+    const GLenum sceneOnly = GL_COLOR_ATTACHMENT0;
+    const GLfloat backgroundColor[4] = {float(background.redF()), float(background.greenF()), float(background.blueF()), 1.0f};
+    const GLfloat zero[4] = {0, 0, 0, 0};
 
     // The output's aspect (a scaled size rounds each axis on its own).
     const QMatrix4x4 vp = camera.projection(float(out.width()) / float(std::max(1, out.height()))) * camera.view();
     const LightParams L = light();
-    if (!transparent) {
+    auto drawOpaque = [&] {
         if (ground) drawGround(vp, L);
         if (bodies) drawSpheres(vp, L);
+    };
+    if (split) {
+        glBindFramebuffer(GL_FRAMEBUFFER, opaqueTarget.fbo);
+        glViewport(0, 0, out.width(), out.height());
+        glDrawBuffers(1, &sceneOnly);
+        glClearBufferfv(GL_COLOR, 0, backgroundColor);
+        glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+        glEnable(GL_DEPTH_TEST);
+        drawOpaque();
+    }
+
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+    glViewport(0, 0, px.width(), px.height());
+    // Scene: the background colour (none when transparent or split: the resolve lays this
+    // layer over the opaque target), transmittance 1; flame light and weight 0.
+    const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(3, all);
+    const GLfloat clearScene[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    glClearBufferfv(GL_COLOR, 0, transparent || split ? clearScene : backgroundColor);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClearBufferfv(GL_COLOR, 2, zero);
+    glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+    glDrawBuffers(1, &sceneOnly);
+    glEnable(GL_DEPTH_TEST);
+    if (split) {
+        // Only the depth, so the particles behind the ground and bodies are hidden as at full size.
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        drawOpaque();
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    } else if (!transparent) {
+        drawOpaque();
     }
     drawParticles(vp, L);
-    if (!transparent) drawDebug(vp, float(px.width()) / float(std::max(1, out.width())));
+    if (!transparent) {
+        // Split, the debug overlay is opaque in the particles' layer: its colour, transmittance 0.
+        if (split) {
+            glEnable(GL_BLEND);
+            glBlendFuncSeparate(GL_ONE, GL_ZERO, GL_ZERO, GL_ZERO);
+        }
+        drawDebug(vp, float(px.width()) / float(std::max(1, out.width())));
+        glDisable(GL_BLEND);
+    }
     glDisable(GL_DEPTH_TEST);
 
     // Resolve into the destination: scene + toned flame light.
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(destination));
     glViewport(0, 0, out.width(), out.height());
     resolveProg->bind();
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < 4; ++i) {
         glActiveTexture(GLenum(GL_TEXTURE0 + i));
-        glBindTexture(GL_TEXTURE_2D, target.color[i]);
+        glBindTexture(GL_TEXTURE_2D, i < 3 ? target.color[i] : split ? opaqueTarget.color[0] : 0);
     }
     resolveProg->setUniformValue("uScene", 0);
     resolveProg->setUniformValue("uFlame", 1);
     resolveProg->setUniformValue("uWeight", 2);
+    resolveProg->setUniformValue("uOpaque", 3);
+    resolveProg->setUniformValue("uSplit", split ? 1 : 0);
     resolveProg->setUniformValue("uOutSize", QVector2D(float(out.width()), float(out.height())));
     resolveProg->setUniformValue("uTransparent", transparent ? 1 : 0);
     resolveProg->setUniformValue("uKnee", kFlameKnee);
@@ -570,7 +613,7 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
     glBindVertexArray(resolveVao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
-    for (int i = 2; i >= 0; --i) {
+    for (int i = 3; i >= 0; --i) {
         glActiveTexture(GLenum(GL_TEXTURE0 + i));
         glBindTexture(GL_TEXTURE_2D, 0);
     }

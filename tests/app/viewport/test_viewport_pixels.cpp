@@ -316,6 +316,77 @@ private Q_SLOTS:
                  qPrintable(QStringLiteral("light %1 against %2").arg(b.sum).arg(a.sum)));
     }
 
+    // Below full resolution only the particles are drawn small: the ground's grid lines and a
+    // body's outline are the full-resolution frame's, to 8-bit rounding (2 levels). Drawn at a
+    // quarter, each line would be a run of blocks four pixels wide.
+    void aQuarterResolutionPreviewKeepsTheGroundAndBodiesSharp() {
+        w->setShowGround(true);
+        w->setCamera(QVector3D(0, 0, 0), 2.0f, 30.0f, 25.0f);  // looking down on the ground
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {0.6f, 0.6f, 0.6f}, 0.8f)};  // no tracers
+        pyro::BodyState ball;
+        ball.position = {0.3f, 0.3f, 0.0f};
+        ball.radius = 0.3f;
+        s->bodies = {ball};
+        w->setRenderScale(1.0);
+        const QImage full = grabFrame(s);
+        w->setRenderScale(0.25);
+        const QImage quarter = grabFrame(s);
+        const QSize drawn = w->stats().renderSize;
+        w->setRenderScale(1.0);
+        w->setShowGround(false);
+        save(full, "opaque_full");
+        save(quarter, "opaque_quarter");
+        QVERIFY(!full.isNull());
+        QCOMPARE(quarter.size(), full.size());
+        QVERIFY2(drawn.width() < full.width() / 2, "the particles were not drawn at a quarter");
+        int worst = 0, lit = 0;
+        const QColor bg = Qt::black;
+        for (int y = 0; y < full.height(); ++y)
+            for (int x = 0; x < full.width(); ++x) {
+                const QColor a = full.pixelColor(x, y), b = quarter.pixelColor(x, y);
+                worst = std::max({worst, std::abs(a.red() - b.red()), std::abs(a.green() - b.green()),
+                                  std::abs(a.blue() - b.blue())});
+                lit += a != bg;
+            }
+        QVERIFY2(lit > full.width() * full.height() / 4, "the ground and the ball cover little of the frame");
+        QVERIFY2(worst <= 2, qPrintable(QStringLiteral("a pixel differs by %1 levels").arg(worst)));
+    }
+
+    // The particles' layer, drawn at a quarter, still composites "over" a body drawn at full
+    // size, C = c a + C_body (1 - a), and a puff behind the body stays hidden by it (the
+    // particles are depth-tested against the body drawn at their resolution). The tolerance adds
+    // 2 levels to kTol for the coarser sampling of the sprite's profile at its centre.
+    void aQuarterResolutionPreviewCompositesSmokeOverABody() {
+        const float gain = 0.6f, grey = 0.5f;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain)};
+        pyro::BodyState ball;
+        ball.position = {0, 0, 0};
+        ball.radius = 0.3f;
+        s->bodies = {ball};
+        const pyro::Vec3 front{0, 0, 0.5f}, behind{0, 0, -0.5f};
+        auto bare = std::make_shared<FrameSnapshot>(*s);
+        auto inFront = std::make_shared<FrameSnapshot>(*s);
+        inFront->tracerPosition = {front};
+        inFront->tracerSmoke = {1.0f};
+        auto atBack = std::make_shared<FrameSnapshot>(*s);
+        atBack->tracerPosition = {behind};
+        atBack->tracerSmoke = {1.0f};
+        w->setRenderScale(0.25);
+        const QImage body = grabFrame(bare), covered = grabFrame(inFront), hidden = grabFrame(atBack);
+        w->setRenderScale(1.0);
+        save(covered, "quarter_smoke_over_body");
+        QVERIFY(!body.isNull() && !covered.isNull() && !hidden.isNull());
+        const QPointF centre = w->project(front, body.size());
+        const Rgb b = pixelAt(body, centre), c = pixelAt(covered, centre), h = pixelAt(hidden, centre);
+        QVERIFY2(b.r > 10, qPrintable("the body is not drawn: " + str(b)));
+        const double expected = 255.0 * grey * gain + b.r * (1.0 - gain);
+        QVERIFY2(near(c.r, expected, kTol + 2) && near(c.b, 255.0 * grey * gain + b.b * (1.0 - gain), kTol + 2),
+                 qPrintable(str(c) + QStringLiteral(" expected %1 over ").arg(expected) + str(b)));
+        QVERIFY2(near(h.r, b.r, 2) && near(h.g, b.g, 2) && near(h.b, b.b, 2), qPrintable(str(h) + " vs " + str(b)));
+    }
+
     // Screenshots, thumbnails and flipbooks render at the size they ask for, whatever the preview.
     void renderImageIgnoresThePreviewResolution() {
         auto s = std::make_shared<FrameSnapshot>();
