@@ -58,6 +58,15 @@ bool waitPrepared(ViewportWidget& w) {
     (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
     return w.preparationIdle();
 }
+
+// The stream row's wait: for the worker's sort without processing events, so the update that
+// setSnapshot posted does not paint the previous frame meanwhile, then one paint, which takes
+// the prepared frame and uploads it. Each frame is then painted once, as in the other rows.
+bool waitPreparedPaintOnce(ViewportWidget& w) {
+    for (int i = 0; i < 100000 && w.preparing(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    (void)w.grabFramebuffer();
+    return w.preparationIdle();
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -135,7 +144,10 @@ int main(int argc, char** argv) {
     c0 = processCpuMs();
     for (int f = 0; f < frames; ++f) {
         w.setSnapshot(snaps[std::size_t(f + 1) % snaps.size()]);
-        waitPrepared(w);  // sorts on the worker, then paints (upload + draw)
+        if (!waitPreparedPaintOnce(w)) {  // sorts on the worker, then paints (upload + draw)
+            std::fprintf(stderr, "stream: frame %d was not prepared\n", f);
+            return 1;
+        }
         finish(w);
         prepSum += w.stats().prepMs;
         uploadSum += w.stats().uploadMs;
@@ -153,7 +165,8 @@ int main(int argc, char** argv) {
     const float dist = w.cameraDistance();
     for (int f = 0; f < frames; ++f) {
         w.setCamera(target, dist, 25.0f + 2.0f * float(f), 12.0f);
-        QCoreApplication::processEvents();
+        // One paint a frame: events are not processed here, so the update that setCamera posted
+        // does not paint as well (the paint takes whatever sort the worker has finished).
         (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
         finish(w);
     }
