@@ -130,6 +130,7 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     keys.reserve(n);
     std::vector<std::uint8_t> visibleIn(n, 0);  // bit l: the tracer is visible in layer l
     double sumE = 0.0, sx = 0.0, sy = 0.0, sz = 0.0, sxx = 0.0;
+    float nearest2 = INFINITY;  // m^2
     for (std::size_t i = 0; i < n; ++i) {
         const pyro::Vec3 p = s.tracerPosition[i];
         if (!pyro::isFinite(p)) continue;
@@ -151,11 +152,13 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
             sz += double(emission) * p.z;
             sxx += double(emission) * double(pyro::lengthSquared(p));
         }
+        nearest2 = std::min(nearest2, pyro::lengthSquared(p - view.eye));
         const float depth = pyro::dot(p - view.eye, view.forward);
         // Farthest first: descending depth is ascending ~bits; ties broken by index.
         keys.push_back((std::uint64_t(~orderedBits(depth)) << 32) | std::uint64_t(i));
     }
     out->culled = n - keys.size();
+    out->nearestDistance = std::sqrt(nearest2);
     tbb::parallel_sort(keys.begin(), keys.end());
 
     // The sorted tracers and their sprites: each tracer's first sprite from a prefix sum of the

@@ -3,6 +3,7 @@
 // No GL here, so it runs on the FramePreparer's own thread, never on the GUI or simulation thread.
 #pragma once
 
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -63,6 +64,7 @@ struct PreparedFrame {
     std::vector<SpriteInstance> sprites;   // the tracers' visible layers, in that order, each
                                            // tracer's layers in draw order (what is drawn)
     std::size_t culled = 0;                // tracers dropped: invisible in every layer or not finite
+    float nearestDistance = INFINITY;      // m, from view.eye to the nearest drawn tracer
 
     // The fire light: flame-weighted centroid of the additive layers' emission.
     pyro::Vec3 lightPosition;

@@ -7,8 +7,16 @@
 // colour; ZERO, ONE_MINUS_SRC_ALPHA for alpha) serves both kinds: a blended sprite writes
 // (c*a, a) to target 0 and (0, a) to targets 1 and 2, so it hides what is behind it in all three;
 // an additive sprite writes (0, 0) to target 0 and adds its light and weight to 1 and 2. All
-// layers of all tracers therefore go back to front in one instanced draw, and a smoke puff in
-// front of a flame really hides it.
+// layers of all tracers therefore go back to front in one draw, and a smoke puff in front of a
+// flame really hides it.
+//
+// The particle stages are compiled two ways. With POINT_SPRITES defined a sprite is one GL point
+// of the sprite's projected size (gl_PointSize) and the fragment stage reads its position in the
+// sprite from gl_PointCoord; the draw enlarges the viewport by a guard band so that sprites whose
+// centre lies just outside the frame still show their visible part (points are clipped by their
+// centre). Without it a sprite is one instanced triangle around its circle, camera-facing in
+// world space: for sprites larger than the implementation's largest point (a camera close to
+// the smoke), or when points are turned off.
 //
 // The resolve pass then tones the flame light the way an emitting and absorbing gas does: thin
 // flame adds linearly (A), thick flame saturates towards the colour of its emitters (A / W, the
@@ -23,7 +31,9 @@
 namespace pyro::app::shaders {
 
 const char* const kParticleVertex = R"(#version 330 core
+#ifndef POINT_SPRITES
 layout(location = 0) in vec2 aCorner;     // corner of the triangle around the unit circle
+#endif
 layout(location = 1) in vec3 iPosition;   // m
 layout(location = 2) in vec3 iFraction;   // fuel, flame, smoke mass fractions
 layout(location = 3) in vec2 iTempSeed;   // temperature K, per-tracer seed [0,1)
@@ -44,8 +54,12 @@ uniform vec3 uLightColor;
 uniform float uLightIntensity;
 uniform float uLightRange;   // m
 uniform float uVisibleStrength;  // below it a layer's sprite is not drawn (kVisibleStrength)
-
+#ifdef POINT_SPRITES
+uniform float uPixelsPerMetre;   // a sprite's pixels per metre of size at unit depth (m)
+uniform vec2 uGuardScale;        // the frame's share of the guard-banded viewport, per axis
+#else
 out vec2 vUV;
+#endif
 out vec4 vColor;     // additive: light per unit weight * weight; blended: lit colour, opacity
 out float vWeight;   // additive: optical weight (fraction * gain)
 flat out int vAdditive;
@@ -90,19 +104,27 @@ void main() {
     vAdditive = uAdditive[layer];
     float seed = iTempSeed.y;
     vRim = vec4(cos(6.2831853 * seed), sin(6.2831853 * seed), cos(19.0 * seed), sin(19.0 * seed));
-    vUV = aCorner;
     if (strength < uVisibleStrength) {  // invisible in this layer: collapse outside the clip volume
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         return;
     }
     float size = uSize[layer] * (0.85 + 0.3 * fract(seed * 7.31));
+#ifdef POINT_SPRITES
+    vec4 c = uViewProj * vec4(iPosition, 1.0);
+    gl_PointSize = size * uPixelsPerMetre / max(c.w, 1e-6);
+    gl_Position = vec4(c.xy * uGuardScale, c.zw);
+#else
+    vUV = aCorner;
     vec3 world = iPosition + (uCamRight * aCorner.x + uCamUp * aCorner.y) * (0.5 * size);
     gl_Position = uViewProj * vec4(world, 1.0);
+#endif
 }
 )";
 
 const char* const kParticleFragment = R"(#version 330 core
+#ifndef POINT_SPRITES
 in vec2 vUV;
+#endif
 in vec4 vColor;
 in float vWeight;
 flat in int vAdditive;
@@ -112,6 +134,9 @@ layout(location = 1) out vec4 oFlame;
 layout(location = 2) out vec4 oWeight;
 
 void main() {
+#ifdef POINT_SPRITES
+    vec2 vUV = vec2(2.0 * gl_PointCoord.x - 1.0, 1.0 - 2.0 * gl_PointCoord.y);  // y up, as the camera's
+#endif
     float r2 = dot(vUV, vUV);
     if (r2 >= 1.0) discard;
     // Soft round sprite, (1 - r^2)^2, with a ragged rim that varies per tracer; flat at the centre:
@@ -139,6 +164,8 @@ void main() {
     }
 }
 )";
+
+const char* const kPointSpritesDefine = "#define POINT_SPRITES 1\n";
 
 const char* const kResolveVertex = R"(#version 330 core
 // One triangle that covers the viewport (no vertex buffer: gl_VertexID 0, 1, 2).

@@ -3,10 +3,12 @@
 
 namespace pyro::app::shaders {
 
-// Tracer billboards: every render layer of every tracer in one instanced draw, into the
-// three floating-point targets described in shaders.cpp.
+// Tracer sprites: every render layer of every tracer in one draw, into the three
+// floating-point targets described in shaders.cpp; as points with kPointSpritesDefine after the
+// #version line, as instanced triangles without.
 extern const char* const kParticleVertex;
 extern const char* const kParticleFragment;
+extern const char* const kPointSpritesDefine;
 // Resolve: scene + toned flame light into the destination framebuffer.
 extern const char* const kResolveVertex;
 extern const char* const kResolveFragment;

@@ -2,8 +2,11 @@
 // three layers (a synthetic campfire snapshot, so the figure does not depend on the solver).
 //
 //   xvfb-run -a -s "-screen 0 1600x1000x24" pyrograph-viewport-bench [--tracers 262144]
-//        [--size 1280x720] [--frames 60] [--scale 0.5 | --auto] [--png out.png] [--grab frame.png]
+//        [--size 1280x720] [--frames 60] [--scale 0.5 | --auto] [--triangles] [--png out.png]
+//        [--grab frame.png]
 //
+// --triangles draws every sprite as a triangle, as the widget does when a sprite outgrows the
+// largest point (ViewportWidget::setPointSprites(false)): the design before point sprites.
 // --scale draws at that preview resolution (ViewportWidget::setRenderScale), scaled up to the
 // window; --auto lets the widget choose it (setAutoRenderScale), and the scale it settled on is
 // printed after the draw measurement. --png writes renderImage() (always full resolution);
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
     QString png, grab;
     const QStringList args = app.arguments();
     const bool automatic = args.contains(QStringLiteral("--auto"));
+    const bool triangles = args.contains(QStringLiteral("--triangles"));  // sprites never as points
     for (int i = 1; i + 1 < args.size(); ++i) {
         if (args[i] == "--tracers") tracers = args[++i].toULongLong();
         else if (args[i] == "--frames") frames = std::max(1, args[++i].toInt());
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
     w.setShowOverlay(false);
     w.setRenderScale(scale);
     w.setAutoRenderScale(automatic);
+    w.setPointSprites(!triangles);
     w.resize(size);
     w.show();
     if (!QTest::qWaitForWindowExposed(&w) || !w.stats().glOk) {
@@ -110,8 +115,9 @@ int main(int argc, char** argv) {
     finish(w);
 
     std::printf("renderer: %s\n", qPrintable(w.stats().glRenderer));
-    std::printf("tracers: %zu, layers: %d, drawn tracers: %zu in %zu sprites, window %dx%d, drawn at %dx%d (scale %.2f)\n",
-                tracers, w.stats().layers, w.stats().drawnTracers, w.stats().drawnSprites, size.width(), size.height(),
+    std::printf("tracers: %zu, layers: %d, drawn tracers: %zu in %zu sprites (%s), window %dx%d, drawn at %dx%d (scale %.2f)\n",
+                tracers, w.stats().layers, w.stats().drawnTracers, w.stats().drawnSprites,
+                w.stats().pointSprites ? "points" : "triangles", size.width(), size.height(),
                 w.stats().renderSize.width(), w.stats().renderSize.height(), w.renderScale());
 
     // draw: redraw the uploaded frame.

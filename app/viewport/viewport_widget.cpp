@@ -98,11 +98,14 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     // GL
     bool glReady = false, glFailed = false;
     QString glError;
-    std::unique_ptr<QOpenGLShaderProgram> particleProg, sphereProg, groundProg, lineProg, pointProg, resolveProg;
+    std::unique_ptr<QOpenGLShaderProgram> particleProg, particlePointProg, sphereProg, groundProg, lineProg, pointProg, resolveProg;
     GLuint resolveVao = 0;
     HdrTarget widgetTarget, imageTarget;  // paintGL's and renderImage's
     HdrTarget opaqueTarget;               // the ground and bodies at the output's size, below full preview resolution
-    GLuint quadVbo = 0, spriteVbo = 0, particleVao = 0, instanceVbo = 0;
+    GLuint quadVbo = 0, spriteVbo = 0, particleVao = 0, particlePointVao = 0, instanceVbo = 0;
+    bool pointSprites = true;     // setPointSprites
+    float maxPointSize = 1.0f;    // pixels (GL_POINT_SIZE_RANGE)
+    GLint maxViewport[2] = {0, 0};  // GL_MAX_VIEWPORT_DIMS
     std::size_t instanceCapacity = 0;  // bytes
     GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, sphereInstVbo = 0;
     GLsizei sphereIndexCount = 0;
@@ -133,7 +136,11 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     // frame is opaque, the ground and bodies are drawn at `out` into opaqueTarget instead, and
     // only their depth goes into `target`, for the particles' depth test.
     bool drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target);
-    void drawParticles(const QMatrix4x4& vp, const LightParams& L);
+    // proj: the camera's projection; px: the target's size.
+    void drawParticles(const QMatrix4x4& vp, const QMatrix4x4& proj, const QSize& px, const LightParams& L);
+    // The guard band (pixels on each side) with which the sprites can be drawn as points, or -1
+    // when some sprite may be larger than the largest point (or points are off).
+    int pointGuardBand(const QMatrix4x4& proj, const QSize& px) const;
     void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
     void drawGround(const QMatrix4x4& vp, const LightParams& L);
     // scale: drawn pixels per output pixel (the preview resolution), for the points' size.
@@ -165,10 +172,17 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
 
 // ---- GL resources ------------------------------------------------------------------------
 
-static std::unique_ptr<QOpenGLShaderProgram> makeProgram(const char* vs, const char* fs, QString& error) {
+// define: a line inserted after each source's #version line (empty for none).
+static std::unique_ptr<QOpenGLShaderProgram> makeProgram(const char* vs, const char* fs, QString& error,
+                                                         const char* define = "") {
+    auto withDefine = [define](const char* src) {
+        QByteArray s(src);
+        const qsizetype eol = s.indexOf('\n');
+        return eol < 0 ? s : s.insert(eol + 1, define);
+    };
     auto p = std::make_unique<QOpenGLShaderProgram>();
-    if (!p->addShaderFromSourceCode(QOpenGLShader::Vertex, vs) ||
-        !p->addShaderFromSourceCode(QOpenGLShader::Fragment, fs) || !p->link()) {
+    if (!p->addShaderFromSourceCode(QOpenGLShader::Vertex, withDefine(vs)) ||
+        !p->addShaderFromSourceCode(QOpenGLShader::Fragment, withDefine(fs)) || !p->link()) {
         error += p->log();
         return nullptr;
     }
@@ -187,12 +201,13 @@ bool ViewportWidget::Impl::initGL() {
     }
     stats.glRenderer = QString::fromLatin1(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
     particleProg = makeProgram(shaders::kParticleVertex, shaders::kParticleFragment, glError);
+    particlePointProg = makeProgram(shaders::kParticleVertex, shaders::kParticleFragment, glError, shaders::kPointSpritesDefine);
     sphereProg = makeProgram(shaders::kSphereVertex, shaders::kSphereFragment, glError);
     groundProg = makeProgram(shaders::kGroundVertex, shaders::kGroundFragment, glError);
     lineProg = makeProgram(shaders::kLineVertex, shaders::kLineFragment, glError);
     pointProg = makeProgram(shaders::kPointVertex, shaders::kPointFragment, glError);
     resolveProg = makeProgram(shaders::kResolveVertex, shaders::kResolveFragment, glError);
-    if (!particleProg || !sphereProg || !groundProg || !lineProg || !pointProg || !resolveProg) {
+    if (!particleProg || !particlePointProg || !sphereProg || !groundProg || !lineProg || !pointProg || !resolveProg) {
         glFailed = true;
         glError = QStringLiteral("Viewport shaders failed to build: ") + glError;
         return false;
@@ -221,18 +236,32 @@ bool ViewportWidget::Impl::initGL() {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glGenBuffers(1, &instanceVbo);
-    glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    const GLsizei stride = sizeof(SpriteInstance);
-    auto field = [](std::size_t offset) { return reinterpret_cast<void*>(offsetof(SpriteInstance, tracer) + offset); };
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, x)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, fuel)));
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, temperature)));
-    glEnableVertexAttribArray(4);
-    glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, reinterpret_cast<void*>(offsetof(SpriteInstance, layer)));
-    for (GLuint a = 1; a <= 4; ++a) glVertexAttribDivisor(a, 1);  // one sprite per instance
+    // The sprite attributes (locations 1-4) from the instance buffer, one set per `divisor`
+    // instances (0: per vertex).
+    auto spriteAttributes = [this](GLuint divisor) {
+        glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
+        const GLsizei stride = sizeof(SpriteInstance);
+        auto field = [](std::size_t offset) { return reinterpret_cast<void*>(offsetof(SpriteInstance, tracer) + offset); };
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, x)));
+        glEnableVertexAttribArray(2);
+        glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, fuel)));
+        glEnableVertexAttribArray(3);
+        glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, temperature)));
+        glEnableVertexAttribArray(4);
+        glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, reinterpret_cast<void*>(offsetof(SpriteInstance, layer)));
+        for (GLuint a = 1; a <= 4; ++a) glVertexAttribDivisor(a, divisor);
+    };
+    spriteAttributes(1);  // one sprite per instance
+
+    // Point sprites: the same attributes, one vertex per sprite.
+    glGenVertexArrays(1, &particlePointVao);
+    glBindVertexArray(particlePointVao);
+    spriteAttributes(0);
+    GLfloat pointRange[2] = {1.0f, 1.0f};
+    glGetFloatv(GL_POINT_SIZE_RANGE, pointRange);
+    maxPointSize = pointRange[1];
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
 
     // Ground: the same quad.
     glGenVertexArrays(1, &groundVao);
@@ -310,13 +339,14 @@ void ViewportWidget::Impl::destroyGL() {
     glDeleteQueries(2, timerQuery);
     const GLuint buffers[] = {quadVbo, spriteVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, pointVbo};
     glDeleteBuffers(GLsizei(std::size(buffers)), buffers);
-    const GLuint arrays[] = {particleVao, sphereVao, groundVao, lineVao, pointVao, resolveVao};
+    const GLuint arrays[] = {particleVao, particlePointVao, sphereVao, groundVao, lineVao, pointVao, resolveVao};
     glDeleteVertexArrays(GLsizei(std::size(arrays)), arrays);
     releaseTarget(widgetTarget);
     releaseTarget(imageTarget);
     releaseTarget(opaqueTarget);
     resolveProg.reset();
     particleProg.reset();
+    particlePointProg.reset();
     sphereProg.reset();
     groundProg.reset();
     lineProg.reset();
@@ -456,8 +486,41 @@ void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& 
                             GLsizei(uploaded->snapshot->bodies.size()));
 }
 
-void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams& L) {
+int ViewportWidget::Impl::pointGuardBand(const QMatrix4x4& proj, const QSize& px) const {
+    if (!pointSprites || !uploaded) return -1;
+    float largestSize = 0.0f;  // m: the vertex stage varies a layer's size by up to 1.15x
+    for (const auto& layer : uploaded->layers)
+        largestSize = std::max(largestSize, 1.15f * (std::isfinite(layer.particleSize) ? layer.particleSize : 0.0f));
+    // The nearest sprite is at least this far from the eye: the preparer's nearest distance
+    // less how far the eye has moved since (the frame may have been sorted for an earlier view).
+    const pyro::Vec3 eye{camera.eye().x(), camera.eye().y(), camera.eye().z()};
+    const float nearest = uploaded->nearestDistance - pyro::length(eye - uploaded->view.eye);
+    // A sprite that can reach the frame lies within the view's corners widened by the guard
+    // band, at most half the largest point; its depth is then at least its distance times the
+    // cosine of that corner's angle from the view axis.
+    const float guard = 0.5f * maxPointSize;
+    const float tx = (1.0f + 2.0f * guard / float(px.width())) / proj(0, 0);
+    const float ty = (1.0f + 2.0f * guard / float(px.height())) / proj(1, 1);
+    const float depth = nearest / std::sqrt(1.0f + tx * tx + ty * ty);
+    if (!(depth > 0.0f)) return -1;
+    const float pixelsPerMetre = proj(1, 1) * 0.5f * float(px.height());
+    const float largest = largestSize * pixelsPerMetre / depth;  // pixels, the largest sprite's diameter
+    if (!(largest <= maxPointSize)) return -1;
+    const int band = int(std::ceil(0.5f * largest)) + 1;
+    if (px.width() + 2 * band > maxViewport[0] || px.height() + 2 * band > maxViewport[1]) return -1;
+    return band;
+}
+
+void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const QMatrix4x4& proj, const QSize& px,
+                                         const LightParams& L) {
+    stats.pointSprites = false;
     if (!uploaded || uploaded->sprites.empty() || uploaded->layers.empty()) return;
+    // Points where every sprite fits in one, else triangles. A point has one vertex and a
+    // smaller square than the triangle: under llvmpipe 1.2-1.3x faster at full resolution and
+    // about 1.1x below it (docs/performance.md, "Viewport").
+    const int band = pointGuardBand(proj, px);
+    const bool points = band >= 0;
+    QOpenGLShaderProgram* const prog = points ? particlePointProg.get() : particleProg.get();
     const int n = int(uploaded->layers.size());
     GLint species[kMaxRenderLayers] = {}, additive[kMaxRenderLayers] = {}, ramp[kMaxRenderLayers] = {};
     QVector3D color[kMaxRenderLayers], rampParams[kMaxRenderLayers];
@@ -472,22 +535,22 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
         size[i] = std::isfinite(layer.particleSize) ? std::max(0.0f, layer.particleSize) : 0.0f;
         rampParams[i] = QVector3D(layer.rampLow, layer.rampHigh, layer.blueCore ? 1.0f : 0.0f);
     }
-    particleProg->bind();
-    particleProg->setUniformValue("uViewProj", vp);
-    particleProg->setUniformValue("uCamRight", camera.right());
-    particleProg->setUniformValue("uCamUp", camera.up());
-    particleProg->setUniformValueArray("uSpecies", species, n);
-    particleProg->setUniformValueArray("uAdditive", additive, n);
-    particleProg->setUniformValueArray("uRampMode", ramp, n);
-    particleProg->setUniformValueArray("uColor", color, n);
-    particleProg->setUniformValueArray("uGain", gain, n, 1);
-    particleProg->setUniformValueArray("uSize", size, n, 1);
-    particleProg->setUniformValueArray("uRamp", rampParams, n);
-    particleProg->setUniformValue("uLightPos", L.position);
-    particleProg->setUniformValue("uLightColor", L.color);
-    particleProg->setUniformValue("uLightIntensity", L.intensity);
-    particleProg->setUniformValue("uLightRange", L.range);
-    particleProg->setUniformValue("uVisibleStrength", kVisibleStrength);
+    prog->bind();
+    prog->setUniformValue("uViewProj", vp);
+    prog->setUniformValue("uCamRight", camera.right());
+    prog->setUniformValue("uCamUp", camera.up());
+    prog->setUniformValueArray("uSpecies", species, n);
+    prog->setUniformValueArray("uAdditive", additive, n);
+    prog->setUniformValueArray("uRampMode", ramp, n);
+    prog->setUniformValueArray("uColor", color, n);
+    prog->setUniformValueArray("uGain", gain, n, 1);
+    prog->setUniformValueArray("uSize", size, n, 1);
+    prog->setUniformValueArray("uRamp", rampParams, n);
+    prog->setUniformValue("uLightPos", L.position);
+    prog->setUniformValue("uLightColor", L.color);
+    prog->setUniformValue("uLightIntensity", L.intensity);
+    prog->setUniformValue("uLightRange", L.range);
+    prog->setUniformValue("uVisibleStrength", kVisibleStrength);
 
     // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
@@ -496,9 +559,25 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const LightParams
     glBlendEquation(GL_FUNC_ADD);
     glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
-    glBindVertexArray(particleVao);
-    // One instance per sprite: the tracers back to front, each tracer's visible layers together.
-    glDrawArraysInstanced(GL_TRIANGLES, 0, 3, GLsizei(uploaded->sprites.size()));
+    // The sprites back to front, each tracer's visible layers together.
+    if (points) {
+        // The viewport grows by the band on each side, and the positions shrink to match, so the
+        // frame's pixels stay where they were: a point centred in the band is kept (a point is
+        // clipped by its centre) and draws its part inside the frame.
+        const float w = float(px.width() + 2 * band), h = float(px.height() + 2 * band);
+        prog->setUniformValue("uPixelsPerMetre", proj(1, 1) * 0.5f * float(px.height()));
+        prog->setUniformValue("uGuardScale", QVector2D(float(px.width()) / w, float(px.height()) / h));
+        glViewport(-band, -band, GLsizei(w), GLsizei(h));
+        glEnable(GL_PROGRAM_POINT_SIZE);
+        glBindVertexArray(particlePointVao);
+        glDrawArrays(GL_POINTS, 0, GLsizei(uploaded->sprites.size()));
+        glDisable(GL_PROGRAM_POINT_SIZE);
+        glViewport(0, 0, px.width(), px.height());
+    } else {
+        glBindVertexArray(particleVao);
+        glDrawArraysInstanced(GL_TRIANGLES, 0, 3, GLsizei(uploaded->sprites.size()));  // one instance per sprite
+    }
+    stats.pointSprites = points;
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     const GLenum sceneOnly = GL_COLOR_ATTACHMENT0;
@@ -544,7 +623,8 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
     const GLfloat zero[4] = {0, 0, 0, 0};
 
     // The output's aspect (a scaled size rounds each axis on its own).
-    const QMatrix4x4 vp = camera.projection(float(out.width()) / float(std::max(1, out.height()))) * camera.view();
+    const QMatrix4x4 proj = camera.projection(float(out.width()) / float(std::max(1, out.height())));
+    const QMatrix4x4 vp = proj * camera.view();
     const LightParams L = light();
     auto drawOpaque = [&] {
         if (ground) drawGround(vp, L);
@@ -581,7 +661,7 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
     } else if (!transparent) {
         drawOpaque();
     }
-    drawParticles(vp, L);
+    drawParticles(vp, proj, px, L);
     if (!transparent) {
         // Split, the debug overlay is opaque in the particles' layer: its colour, transmittance 0.
         if (split) {
@@ -752,6 +832,13 @@ void ViewportWidget::setShowBodies(bool show) {
     d_->bodies = show;
     update();
 }
+
+void ViewportWidget::setPointSprites(bool on) {
+    d_->pointSprites = on;
+    update();
+}
+
+bool ViewportWidget::pointSprites() const { return d_->pointSprites; }
 
 void ViewportWidget::setBackgroundColor(const QColor& color) {
     d_->background = color;

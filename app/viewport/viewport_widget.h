@@ -49,6 +49,10 @@ public:
     bool showOverlay() const;
     void setShowGround(bool show);     // ground plane with grid (default on)
     void setShowBodies(bool show);     // shaded spheres (default on)
+    // Sprites as GL points whenever every sprite fits in the implementation's largest point (the
+    // default; otherwise one triangle each, as with this off). Both draw the same picture.
+    void setPointSprites(bool on);
+    bool pointSprites() const;
     void setBackgroundColor(const QColor& color);
 
     // Camera: orbit around target (m) at distance (m); yaw about +y, pitch above the horizon.
@@ -88,6 +92,7 @@ public:
         QSize renderSize;         // pixels the last widget frame was drawn at (before scaling up)
         std::size_t drawnTracers = 0;
         std::size_t drawnSprites = 0;  // billboards: the drawn tracers' visible layers
+        bool pointSprites = false;     // the last frame drew its sprites as points (setPointSprites)
         int layers = 0;
         bool glOk = false;        // an OpenGL 3.3 core context was obtained
         QString glRenderer;

@@ -82,6 +82,23 @@ private Q_SLOTS:
         }
     }
 
+    // The viewport draws points only when the nearest sprite fits in one: the preparer records
+    // the distance from the eye to the nearest drawn tracer, and a nearer culled one (invisible in
+    // every layer, or not finite) does not count.
+    void theNearestDrawnTracersDistanceIsRecorded() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {layer(Species::Smoke, BlendMode::Alpha, 1.0f)};
+        // Eye at z = +10: drawn tracers 4, 5 and 12 m away; a culled one (no smoke) 1 m away
+        // and a NaN one.
+        s->tracerPosition = {{0, 4, 10}, {3, 0, 6}, {0, 0, 9}, {std::nanf(""), 0, 9}, {0, 0, -2}};
+        s->tracerSmoke = {0.5f, 0.5f, 0.0f, 0.5f, 0.5f};
+        auto p = prepareFrame(s, {{0, 0, 10}, {0, 0, -1}}, {});
+        QCOMPARE(p->tracers.size(), std::size_t(3));
+        QCOMPARE(p->nearestDistance, 4.0f);  // (0, 4, 10): 4 m beside the eye; (3, 0, 6): 5 m
+        auto none = prepareFrame(std::make_shared<FrameSnapshot>(), {}, {});
+        QVERIFY(std::isinf(none->nearestDistance));
+    }
+
     // The shader collapses a sprite whose strength is under 1/512 (shaders.cpp); the cull uses
     // the same strength, so it never drops a sprite the shader would draw.
     void theLayerStrengthIsTheShadersOpacityOrBrightestLight() {

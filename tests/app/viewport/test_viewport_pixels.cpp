@@ -387,6 +387,62 @@ private Q_SLOTS:
         QVERIFY2(near(h.r, b.r, 2) && near(h.g, b.g, 2) && near(h.b, b.b, 2), qPrintable(str(h) + " vs " + str(b)));
     }
 
+    // A sprite drawn as a point is the billboard's own circle: the billboard lies in a plane
+    // parallel to the image, so it projects to a circle of the diameter the point is given. The
+    // two ways therefore draw the same picture, to rounding (2 levels), including a sprite whose
+    // centre lies just outside the frame (a point is clipped by its centre; the guard band keeps
+    // it) and the ragged rim, whose orientation a flipped point coordinate would mirror.
+    void pointSpritesAndTrianglesDrawTheSamePicture() {
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Flame, BlendMode::Additive, {1.0f, 0.5f, 0.15f}, 0.4f, 0.25f),
+                     makeLayer(Species::Smoke, BlendMode::Alpha, {0.6f, 0.6f, 0.6f}, 0.7f, 0.4f)};
+        float edge = 0.0f;  // x of a point that projects 4 px left of the frame
+        while (w->project({edge, 0.0f, 0.0f}, kSize).x() > -4.0) edge -= 0.005f;
+        s->tracerPosition = {{edge, 0.0f, 0.0f}, {0.3f, 0.2f, 0.2f}, {-0.2f, -0.1f, -0.3f}, {0.0f, 0.0f, 0.1f}};
+        s->tracerFlame = {0.0f, 1.0f, 0.5f, 0.8f};
+        s->tracerSmoke = {1.0f, 0.2f, 0.9f, 0.4f};
+        w->setPointSprites(true);
+        const QImage points = render(s);
+        const bool drewPoints = w->stats().pointSprites;
+        w->setPointSprites(false);
+        const QImage triangles = render(s);
+        const bool drewTriangles = !w->stats().pointSprites;
+        w->setPointSprites(true);
+        save(points, "sprites_as_points");
+        save(triangles, "sprites_as_triangles");
+        QVERIFY2(drewPoints, "the sprites fit in points but were drawn as triangles");
+        QVERIFY2(drewTriangles, "point sprites were turned off but drawn");
+        int worst = 0, atEdge = 0;
+        for (int y = 0; y < points.height(); ++y)
+            for (int x = 0; x < points.width(); ++x) {
+                const QColor a = points.pixelColor(x, y), b = triangles.pixelColor(x, y);
+                worst = std::max({worst, std::abs(a.red() - b.red()), std::abs(a.green() - b.green()),
+                                  std::abs(a.blue() - b.blue()), std::abs(a.alpha() - b.alpha())});
+                if (x < 3) atEdge += b.red() > 20;
+            }
+        QVERIFY2(atEdge > 0, "the sprite outside the frame does not reach into it: the test shows nothing");
+        QVERIFY2(worst <= 2, qPrintable(QStringLiteral("a pixel differs by %1 levels").arg(worst)));
+    }
+
+    // Close to the camera a sprite outgrows the largest point the implementation draws (255 px
+    // under llvmpipe), and the frame falls back to triangles: the puff still shows at the
+    // opacity the "over" law gives it at its centre, C = c a.
+    void aSpriteLargerThanTheLargestPointIsDrawnAsATriangle() {
+        const float gain = 0.6f, grey = 0.5f;
+        auto s = std::make_shared<FrameSnapshot>();
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain, 0.6f)};
+        s->tracerPosition = {{0.0f, 0.0f, 1.7f}};  // 0.3 m in front of the eye
+        s->tracerSmoke = {1.0f};
+        const QImage img = render(s);
+        QVERIFY2(!w->stats().pointSprites, "a sprite of several hundred pixels was drawn as a point");
+        const Rgb c = pixelAt(img, w->project({0.0f, 0.0f, 1.7f}, kSize));
+        QVERIFY2(near(c.r, 255.0 * grey * gain), qPrintable(str(c)));
+        // Farther away the same sprite fits in a point again.
+        s->tracerPosition = {{0.0f, 0.0f, 0.0f}};
+        (void)render(s);
+        QVERIFY(w->stats().pointSprites);
+    }
+
     // Screenshots, thumbnails and flipbooks render at the size they ask for, whatever the preview.
     void renderImageIgnoresThePreviewResolution() {
         auto s = std::make_shared<FrameSnapshot>();
