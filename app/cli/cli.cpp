@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pyrograph/core/errors.h"
+#include "pyrograph/nodes/json_io.h"
 #include "pyrograph/nodes/preset.h"
 #include "pyrograph/nodes/runtime.h"
 
@@ -149,21 +150,12 @@ std::optional<double> Args::number(const std::string& name, double min, double m
 
 // ---- files ------------------------------------------------------------------------------
 
-std::string readFile(const fs::path& path, std::uintmax_t maxBytes) {
-    std::error_code ec;
-    const auto status = fs::status(path, ec);
-    if (ec || !fs::exists(status)) throw Failure(path.string() + ": no such file");
-    if (fs::is_directory(status)) throw Failure(path.string() + ": is a directory, expected a JSON file");
-    const auto size = fs::file_size(path, ec);
-    if (!ec && size > maxBytes)
-        throw Failure(path.string() + ": file is too large (" + std::to_string(size) + " bytes, limit " +
-                      std::to_string(maxBytes) + ")");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Failure(path.string() + ": cannot open for reading");
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw Failure(path.string() + ": read error");
-    return s.str();
+std::string readFile(const fs::path& path) {
+    std::string text;
+    // Regular files only, of at most nodes::kMaxJsonFileBytes: a device (/dev/zero) or a FIFO
+    // is refused before it is opened, where reading it would block or never end.
+    if (auto problem = nodes::readTextFile(path, text)) throw Failure(path.string() + ": " + *problem);
+    return text;
 }
 
 void writeOutput(const std::string& path, const std::string& contents) {
@@ -178,6 +170,23 @@ void writeOutput(const std::string& path, const std::string& contents) {
     } catch (const std::exception& e) {
         throw Failure(e.what());
     }
+}
+
+void checkOutputPath(const std::string& path) {
+    if (path == "-") return;
+    std::error_code ec;
+    const fs::path p(path);
+    if (fs::is_directory(fs::status(p, ec))) throw Failure(path + ": is a directory, expected a file name");
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    if (!fs::is_directory(fs::status(dir, ec))) throw Failure(path + ": cannot save: no directory " + dir.string());
+    if (::access(dir.c_str(), W_OK) != 0) throw Failure(path + ": cannot save: " + dir.string() + " is not writable");
+}
+
+bool sameOutput(const std::string& a, const std::string& b) {
+    if (a == "-" || b == "-") return a == b;
+    std::error_code ea, eb;
+    const fs::path pa = fs::weakly_canonical(a, ea), pb = fs::weakly_canonical(b, eb);
+    return ea || eb ? a == b : pa == pb;
 }
 
 // ---- scenes -----------------------------------------------------------------------------
@@ -207,8 +216,11 @@ bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::stri
     }
     // The "format" field tells a runtime export from a preset. A document that does not
     // parse is handed to the preset reader, whose error names the line and the problem.
-    const auto doc = nlohmann::ordered_json::parse(text, nullptr, false);
-    if (!doc.is_discarded() && doc.is_object() && doc.contains("format") && doc["format"].is_string() &&
+    // Parsed safely: a document nested deeper than nodes::kMaxJsonDepth is refused before the
+    // parser descends into it (a plain parse of 50,000 nested arrays overflowed the stack).
+    nlohmann::ordered_json doc;
+    const bool parsed = !nodes::parseJsonSafely(text, doc);
+    if (parsed && doc.is_object() && doc.contains("format") && doc["format"].is_string() &&
         doc["format"].get<std::string>() == nodes::kRuntimeFormat) {
         out.runtime = true;
         nodes::RuntimeLoadResult r = nodes::loadRuntime(text, file);

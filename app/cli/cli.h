@@ -89,11 +89,16 @@ LoadedScene loadScene(const std::string& file);
 // and fills `errors` when the file is unusable.
 bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::string>& errors);
 
-// Reads a whole file (at most maxBytes). Throws Failure naming the file.
-// The limit matches the preset loader's (16 MiB): larger scene files are refused before parsing.
-std::string readFile(const std::filesystem::path& path, std::uintmax_t maxBytes = 16ull << 20);
+// Reads a whole scene file as the preset loader does (nodes::readTextFile: a regular file of at
+// most 16 MiB). Throws Failure naming the file.
+std::string readFile(const std::filesystem::path& path);
 // Writes atomically (temp + rename); "-" writes to stdout. Throws Failure.
 void writeOutput(const std::string& path, const std::string& contents);
+// Throws Failure when writeOutput(path, ...) cannot succeed for want of a directory or of the
+// right to write in it ("-", stdout, always can): checked before a long run, not after it.
+void checkOutputPath(const std::string& path);
+// True when the two output paths name the same file (or both stdout).
+bool sameOutput(const std::string& a, const std::string& b);
 
 // ---- terminal ---------------------------------------------------------------------------
 

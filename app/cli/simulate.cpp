@@ -108,6 +108,11 @@ int runSimulate(int argc, char** argv) {
     const auto statsOut = args.value("--stats-json");
     const auto dumpOut = args.value("--dump");
 
+    if (statsOut && dumpOut && sameOutput(*statsOut, *dumpOut))
+        throw UsageError("--stats-json and --dump name the same file, " + *dumpOut + ": one would overwrite the other");
+    for (const auto& out : {statsOut, dumpOut})
+        if (out) checkOutputPath(*out);
+
     LoadedScene s = loadScene(args.positional()[0]);
     if (seed) s.scene.simulation.solver.seed = std::uint64_t(*seed);
 

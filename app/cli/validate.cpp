@@ -47,6 +47,8 @@ int runValidate(int argc, char** argv) {
         if (gInterrupted) return kExitInterrupted;
     }
     bar.finish();
+    std::cout.flush();
+    if (!std::cout) throw Failure("<stdout>: write error");  // e.g. > /dev/full: the "ok" lines were lost
     if (bad) {
         std::cerr << bad << " of " << files.size() << " file" << (files.size() == 1 ? "" : "s") << " failed validation\n";
         return kExitFailure;

@@ -1,12 +1,15 @@
 #include "clipboard.h"
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "pyrograph/nodes/json_io.h"
 
 namespace pyro::editor {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keys in insertion order, as presets write them
 
 namespace {
 
@@ -91,8 +94,10 @@ QString bundleToJson(const NodeBundle& bundle) {
 }
 
 NodeBundle bundleFromJson(const QString& text) {
-    json doc = json::parse(text.toStdString(), nullptr, /*allow_exceptions=*/false);
-    if (doc.is_discarded()) throw ClipboardError("clipboard: not JSON");
+    // Safely: the clipboard is anyone's text, and a plain parse of deeply nested arrays
+    // overflows the stack.
+    json doc;
+    if (pyro::nodes::parseJsonSafely(text.toStdString(), doc)) throw ClipboardError("clipboard: not JSON");
     if (!doc.is_object() || doc.value("format", std::string()) != "pyrograph-clipboard")
         throw ClipboardError("clipboard: not Pyrograph nodes");
     NodeBundle b;

@@ -1,4 +1,4 @@
-#include "json_io.h"
+#include "pyrograph/nodes/json_io.h"
 
 #include <fstream>
 #include <set>
@@ -174,6 +174,7 @@ std::optional<std::string> readTextFile(const std::filesystem::path& path, std::
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) return "cannot read the file: " + ec.message();
     if (ec || !fs::exists(st)) return std::string("no such file");
     if (fs::is_directory(st)) return std::string("is a directory, not a file");
     if (!fs::is_regular_file(st)) return std::string("not a regular file");

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_io.h"
+#include "pyrograph/nodes/json_io.h"
 #include "number_format.h"
 
 namespace pyro::nodes {
@@ -464,8 +464,47 @@ void savePresetFile(const Graph& graph, const std::filesystem::path& path) {
     writeFileAtomically(path, graphToString(graph));
 }
 
-void writeFileAtomically(const std::filesystem::path& path, const std::string& contents) {
+namespace {
+
+// Writes `contents` into the existing file at `path` in place (a device or a pipe, which a
+// rename would replace with a regular file).
+void writeInPlace(const std::filesystem::path& path, const std::string& contents) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd < 0) throw std::runtime_error(path.string() + ": cannot open for writing: " + std::strerror(errno));
+    const char* p = contents.data();
+    std::size_t left = contents.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const int err = errno;
+            ::close(fd);
+            throw std::runtime_error(path.string() + ": write failed: " + std::strerror(err));
+        }
+        p += n;
+        left -= std::size_t(n);
+    }
+    if (::close(fd) != 0) throw std::runtime_error(path.string() + ": close failed: " + std::strerror(errno));
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::filesystem::path& requested, const std::string& contents) {
     namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path path = requested;
+    // A symbolic link stays a link: the file it points at is the one replaced.
+    if (fs::is_symlink(fs::symlink_status(requested, ec))) {
+        const fs::path target = fs::weakly_canonical(requested, ec);
+        if (!ec) path = target;
+    }
+    // A device or a pipe (/dev/null, /dev/stdout) is written in place: renaming a temporary
+    // file over it would replace the device with a regular file.
+    const fs::file_status st = fs::status(path, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st)) {
+        writeInPlace(path, contents);
+        return;
+    }
     static std::atomic<unsigned> counter{0};
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
     const fs::path tmp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +

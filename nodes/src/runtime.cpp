@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_io.h"
+#include "pyrograph/nodes/json_io.h"
 #include "number_format.h"
 #include "pyrograph/core/errors.h"
 
@@ -299,6 +299,55 @@ struct ReaderV {
     }
 };
 
+// The JSON pointer of a field the core names ("emitters[0].halfExtents" ->
+// "/simulation/emitters/0/half_extents"): the export's keys are the core's field names in
+// snake case. Falls back to "/simulation" when the pointer does not name a value of `doc`.
+std::string simulationPointer(const json& doc, const std::string& field) {
+    std::string p = "/simulation/";
+    for (const char c : field) {
+        if (c == '.' || c == '[') p += '/';
+        else if (c == ']') continue;
+        else if (c >= 'A' && c <= 'Z') p += std::string("_") + char(c - 'A' + 'a');
+        else p += c;
+    }
+    try {
+        if (doc.contains(json::json_pointer(p))) return p;
+    } catch (const json::exception&) {
+    }
+    return "/simulation";
+}
+
+// The numbers of `obj` (at JSON pointer `at`) against the ranges the node type `type` declares
+// for the parameters of the same ids, so a runtime export is held to the ranges a preset is.
+void checkDeclaredRanges(const json& obj, const std::string& at, const char* type) {
+    const NodeDecl* decl = findNodeType(type);
+    if (!decl || !obj.is_object()) return;
+    for (const ParamDecl& p : decl->params) {
+        if (p.type != ParamType::Float && p.type != ParamType::Int) continue;
+        const auto it = obj.find(p.id);
+        if (it == obj.end() || !it->is_number()) continue;
+        const double v = it->get<double>();
+        if (!(v >= p.min && v <= p.max))
+            throw Failure{at + "/" + p.id, "must lie in [" + formatNumber(p.min) + ", " + formatNumber(p.max) + "]" +
+                                               (p.unit.empty() ? std::string() : " " + p.unit) + ", got " + formatNumber(v)};
+    }
+}
+
+// What loadRuntime checks beyond the field types and the core's ranges: the Output and Render
+// Layer settings against their nodes' declared ranges, the bake range's order, and that
+// something is simulated, as a preset's validation does.
+void checkScene(const json& doc, const CompiledScene& scene) {
+    if (const auto out = doc.find("output"); out != doc.end()) checkDeclaredRanges(*out, "/output", "output");
+    if (const auto layers = doc.find("layers"); layers != doc.end() && layers->is_array())
+        for (std::size_t i = 0; i < layers->size(); ++i)
+            checkDeclaredRanges((*layers)[i], "/layers/" + std::to_string(i), "render_layer");
+    if (scene.output.bakeEnd < scene.output.bakeStart)
+        throw Failure{"/output/bake_end", "bake end (" + std::to_string(scene.output.bakeEnd) +
+                                              ") is before bake start (" + std::to_string(scene.output.bakeStart) + ")"};
+    if (scene.simulation.emitters.empty() && scene.simulation.initialShapes.empty())
+        throw Failure{"/simulation/emitters", "no emitter or initial shape: nothing to simulate"};
+}
+
 }  // namespace
 
 std::string exportRuntime(const CompiledScene& scene) {
@@ -340,7 +389,12 @@ RuntimeLoadResult loadRuntime(const std::string& text, const std::string& file) 
         ReaderV r{doc, "", {"format", "version"}};
         describe(r, scene);
         ReaderV::finish(r);
-        pyro::validateDescription(scene.simulation);
+        try {
+            pyro::validateDescription(scene.simulation);
+        } catch (const pyro::InvalidDescriptionError& e) {
+            return fail(simulationPointer(doc, e.field()), std::string(e.what()).substr(e.field().size() + 2));
+        }
+        checkScene(doc, scene);
         result.ok = true;
         result.scene = std::move(scene);
         result.error.clear();

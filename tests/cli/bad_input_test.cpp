@@ -7,6 +7,7 @@
 
 #include "cli_run.h"
 #include "pyrograph/nodes/preset.h"
+#include "pyrograph/nodes/runtime.h"
 
 using namespace clitest;
 namespace fs = std::filesystem;
@@ -117,6 +118,51 @@ private Q_SLOTS:
         QVERIFY2(breakFirstNumber(doc, "", pointer), "the export holds no number");
         writeAll(file("broken-runtime.json"), doc.dump(1));
         refusedByEveryCommand(file("broken-runtime.json"), {pointer});
+    }
+
+    // Nesting deeper than the loaders' limit is refused before any parser descends into it,
+    // inside a preset's parameter and inside a runtime export alike: a plain parse of 50,000
+    // nested arrays overflowed the stack.
+    void aDocumentNested100000DeepIsRefusedNotACrash() {
+        const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+        writeAll(file("deep-preset.json"),
+                 R"({"format": "pyrograph-preset", "version": 2, "name": "deep", "nodes": [{"id": "e", "type": "emitter", "params": {"vorton_rate": )" +
+                     deep + "}}], \"connections\": []}");
+        refusedByEveryCommand(file("deep-preset.json"), {"/nodes/0/params/vorton_rate/0/0", "nested more than"});
+        writeAll(file("deep-runtime.json"), R"({"format": ")" + std::string(pyro::nodes::kRuntimeFormat) +
+                                                R"(", "version": 1, "simulation": )" + deep + "}");
+        refusedByEveryCommand(file("deep-runtime.json"), {"/simulation/0/0", "nested more than"});
+    }
+
+    // A device is refused as input before it is read: /dev/zero never ends.
+    void aDeviceIsRefusedNotReadForever() {
+        if (!fs::exists("/dev/zero")) QSKIP("no /dev/zero");
+        refuses({"validate", "/dev/zero"}, "/dev/zero", {"not a regular file"});
+        refuses({"simulate", "/dev/zero", "--frames", "1"}, "/dev/zero", {"not a regular file"});
+    }
+
+    // Outputs are checked before the run: a missing directory fails at once and leaves no
+    // other output behind, and two outputs naming one file are refused (one would be lost).
+    void outputsThatCannotBeWrittenAreRefusedBeforeTheRun() {
+        const fs::path stats = file("stats.json");
+        const Run missingDir = runCli({"simulate", q(campfire_), "--frames", "2", "--stats-json", q(stats), "--dump",
+                                       q(file("no-such-dir") / "dump.json")});
+        QVERIFY2(missingDir.finished && !missingDir.crashed && missingDir.exitCode == 1, missingDir.describe().c_str());
+        QVERIFY2(missingDir.err.find("no-such-dir") != std::string::npos, missingDir.describe().c_str());
+        QVERIFY2(!fs::exists(stats), "the statistics were written although the dump could not be");
+        const Run same = runCli({"simulate", q(campfire_), "--frames", "2", "--stats-json", q(stats), "--dump",
+                                 q(dir_ / "." / "stats.json")});
+        QVERIFY2(same.finished && !same.crashed && same.exitCode == 2, same.describe().c_str());
+        QVERIFY2(same.err.find("same file") != std::string::npos, same.describe().c_str());
+    }
+
+    // Writing to a device writes into it: /dev/null stays a device (a rename over it would
+    // have replaced it with a regular file, for root).
+    void anExportToDevNullLeavesTheDevice() {
+        if (!fs::is_character_file("/dev/null")) QSKIP("no /dev/null");
+        const Run r = runCli({"export", q(campfire_), "--out", "/dev/null"});
+        QVERIFY2(r.ok(), r.describe().c_str());
+        QVERIFY2(fs::is_character_file("/dev/null"), "/dev/null is no longer a device");
     }
 
     void badCommandLinesExitWithStatusTwo() {

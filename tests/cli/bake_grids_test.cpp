@@ -7,6 +7,7 @@
 #include <openvdb/io/File.h>
 
 #include "cli_run.h"
+#include "pyrograph/bake/vdb_bake.h"
 
 using namespace clitest;
 namespace fs = std::filesystem;
@@ -128,6 +129,16 @@ private Q_SLOTS:
             for (const char* g : {"density", "flame", "fuel", "temperature", "vel"})
                 QVERIFY2(listing.contains(QString(g) + " "), qPrintable("vdb_print does not list " + QString(g) + ":\n" + listing));
         }
+    }
+
+    // Frame file names stay under the file system's 255 bytes whatever the scene is called,
+    // and keep the characters a shell and every DCC tool accept.
+    void frameFileNamesAreShortAndPlain() {
+        QCOMPARE(pyro::bake::frameFileName("camp fire/2", 7), std::string("camp_fire_2.0007.vdb"));
+        QCOMPARE(pyro::bake::frameFileName("", 12), std::string("bake.0012.vdb"));
+        const std::string longName = pyro::bake::frameFileName(std::string(300, 'n'), 1);
+        QCOMPARE(longName, std::string(pyro::bake::kMaxFileStemLength, 'n') + ".0001.vdb");
+        QVERIFY(longName.size() + 4 <= 255);  // with the writer's ".tmp"
     }
 
     void halfPrecisionMakesSmallerFiles() {

@@ -3,6 +3,10 @@
 // the frames reported as written, each a complete file, and no temporary file.
 #include <QtTest>
 
+#include <csignal>
+
+#include <sys/resource.h>
+
 
 #include "cli_run.h"
 #include "pyrograph/bake/vdb_bake.h"
@@ -68,6 +72,47 @@ private Q_SLOTS:
         QVERIFY2(listDir(dir) == expected, joined(listDir(dir)).c_str());
         for (const auto& f : expected) {
             const std::string e = pyro::bake::checkFrameFile(dir / f);
+            QVERIFY2(e.empty(), e.c_str());
+        }
+    }
+
+    // A write that fails part-way (here a file-size limit, as a full disk or a quota would)
+    // is reported, and no cut-short frame is left under a frame's name: OpenVDB's writer does
+    // not report its stream's failures, so the bake reads each frame's last grid back.
+    void aBakeCutShortByAWriteFailureLeavesOnlyWholeFrames() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = tmp.path().toStdString();
+        pyro::bake::BakeSettings s;
+        s.voxelSize = 0.02f;
+        // Measure a frame's size, then allow a little more than one frame (writes beyond the
+        // limit fail with EFBIG once SIGXFSZ is ignored).
+        (void)pyro::bake::bakeScene(campfire(), 3, 3, dir / "probe", s, {});
+        const auto frameBytes = fs::file_size(dir / "probe" / "campfire.0003.vdb");
+        QVERIFY(frameBytes > 4096);
+        rlimit old{};
+        QVERIFY(getrlimit(RLIMIT_FSIZE, &old) == 0);
+        rlimit cap = old;
+        cap.rlim_cur = rlim_t(frameBytes + frameBytes / 2);
+        if (old.rlim_max != RLIM_INFINITY && cap.rlim_cur > old.rlim_max) QSKIP("a file size limit is already set");
+        const auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
+        QVERIFY(setrlimit(RLIMIT_FSIZE, &cap) == 0);
+        std::string error;
+        try {
+            // A file per frame: each stays under the limit until the frames outgrow it.
+            (void)pyro::bake::bakeScene(campfire(), 3, 60, dir / "bake", s, {});
+        } catch (const pyro::bake::BakeError& e) {
+            error = e.what();
+        }
+        setrlimit(RLIMIT_FSIZE, &old);
+        std::signal(SIGXFSZ, oldHandler);
+        QVERIFY2(!error.empty(), "no frame outgrew the limit: the test shows nothing");
+        QVERIFY2(error.find("cut short") != std::string::npos, error.c_str());
+        const auto names = listDir(dir / "bake");
+        QVERIFY(!names.empty());
+        for (const auto& f : names) {
+            QVERIFY2(f.size() > 4 && f.substr(f.size() - 4) == ".vdb", ("a temporary file is left: " + f).c_str());
+            const std::string e = pyro::bake::checkFrameFile(dir / "bake" / f);
             QVERIFY2(e.empty(), e.c_str());
         }
     }

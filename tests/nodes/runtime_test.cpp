@@ -1,5 +1,6 @@
 // The runtime export holds exactly the compiled scene, simulates bit for bit like it, and its
 // loader returns errors instead of throwing.
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -74,7 +75,7 @@ private Q_SLOTS:
         s.simulation.solver.timeStep = 1.0f / 60.0f;
         s.simulation.fluid.radiativeCooling = 1.17549435e-38f;  // smallest normal float
         s.simulation.emitters.at(0).temperature = 1234.5678f;
-        s.layers.at(0).gain = 3.4028235e38f;
+        s.layers.at(0).gain = std::nextafter(10000.0f, 0.0f);  // the largest float under the gain's bound
         RuntimeLoadResult r = loadRuntime(exportRuntime(s));
         QVERIFY2(r.ok, r.error.c_str());
         QVERIFY(r.scene.simulation.solver.timeStep == s.simulation.solver.timeStep);
@@ -134,8 +135,29 @@ private Q_SLOTS:
         broken["layers"][0]["wobble"] = 1;
         expectLoadError(broken.dump(), "/layers/0/wobble: unknown key");
         broken = doc;
-        broken["simulation"]["emitters"][0]["vorton_radius"] = -1.0;  // core refuses it
-        expectLoadError(broken.dump(), "invalid simulation");
+        broken["simulation"]["emitters"][0]["vorton_radius"] = -1.0;  // core refuses it, named by its JSON path
+        expectLoadError(broken.dump(), "/simulation/emitters/0/vorton_radius: must be positive");
+        broken = doc;
+        broken["simulation"]["emitters"][0]["center"] = {1e30, 0, 0};  // beyond the core's coordinate bound
+        expectLoadError(broken.dump(), "/simulation/emitters/0/center: must lie within");
+        broken = doc;
+        broken["simulation"]["stages"].push_back(broken["simulation"]["stages"][0]);
+        expectLoadError(broken.dump(), "is listed twice");
+        // Held to the ranges the Output and Render Layer nodes declare, as a preset is.
+        broken = doc;
+        broken["output"]["voxel_size"] = 0.0;
+        expectLoadError(broken.dump(), "/output/voxel_size: must lie in [0.0001, 10] m, got 0");
+        broken = doc;
+        broken["layers"][0]["gain"] = -2.0;
+        expectLoadError(broken.dump(), "/layers/0/gain: must lie in");
+        broken = doc;
+        broken["output"]["bake_start"] = 50;
+        broken["output"]["bake_end"] = 10;
+        expectLoadError(broken.dump(), "/output/bake_end: bake end (10) is before bake start (50)");
+        broken = doc;
+        broken["simulation"]["emitters"] = nlohmann::ordered_json::array();
+        broken["simulation"]["initial_shapes"] = nlohmann::ordered_json::array();
+        expectLoadError(broken.dump(), "nothing to simulate");
         RuntimeLoadResult missing = loadRuntimeFile("/nonexistent/dir/effect.json");
         QVERIFY(!missing.ok);
         QVERIFY2(missing.error.find("no such file") != std::string::npos, missing.error.c_str());

@@ -8,7 +8,9 @@
 #include <csignal>
 #include <random>
 
+#include <fcntl.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -151,6 +153,54 @@ private Q_SLOTS:
         QVERIFY2(fs::exists(live), "the temporary of a running process was removed");
         QVERIFY2(fs::exists(other), "a temporary of another file was removed");
         QVERIFY(fs::exists(file));
+    }
+
+    // Saving through a symbolic link replaces the file it points at and keeps the link.
+    void aSaveThroughASymbolicLinkKeepsTheLink() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = tmp.path().toStdString();
+        fs::create_directories(dir / "real");
+        const fs::path target = dir / "real" / "fire.json", link = dir / "fire.json";
+        std::ofstream(target) << "{\"old\": 1}\n";
+        fs::create_symlink(target, link);
+        nodes::writeFileAtomically(link, "{\"new\": 2}\n");
+        QVERIFY2(fs::is_symlink(fs::symlink_status(link)), "the link was replaced by a file");
+        std::ifstream in(target);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        QCOMPARE(text, std::string("{\"new\": 2}\n"));
+    }
+
+    // A device is written in place: renaming over /dev/null would replace the device with a
+    // regular file (for root). A FIFO stands in for the device, read by a child process.
+    void aSaveToAPipeWritesIntoItAndKeepsIt() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path fifo = fs::path(tmp.path().toStdString()) / "pipe.json";
+        QVERIFY(::mkfifo(fifo.c_str(), 0600) == 0);
+        int fds[2];
+        QVERIFY(::pipe(fds) == 0);
+        const pid_t reader = ::fork();
+        QVERIFY(reader >= 0);
+        if (reader == 0) {  // reads the FIFO to its end and passes the bytes on
+            ::close(fds[0]);
+            const int in = ::open(fifo.c_str(), O_RDONLY);
+            char buf[256];
+            ssize_t n;
+            while (in >= 0 && (n = ::read(in, buf, sizeof buf)) > 0) (void)!::write(fds[1], buf, std::size_t(n));
+            ::_exit(0);
+        }
+        ::close(fds[1]);
+        nodes::writeFileAtomically(fifo, "{}\n");
+        std::string got;
+        char buf[256];
+        ssize_t n;
+        while ((n = ::read(fds[0], buf, sizeof buf)) > 0) got.append(buf, std::size_t(n));
+        ::close(fds[0]);
+        int status = 0;
+        ::waitpid(reader, &status, 0);
+        QCOMPARE(got, std::string("{}\n"));
+        QVERIFY2(fs::is_fifo(fs::status(fifo)), "the pipe was replaced by a regular file");
     }
 };
 

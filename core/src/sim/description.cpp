@@ -1,6 +1,7 @@
 // Stage names, the default pipeline, and validation of a SimulationDesc.
 #include "pyrograph/core/description.h"
 
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -39,6 +40,13 @@ namespace {
     throw InvalidDescriptionError(field, problem);
 }
 
+// The shortest text that reads back as v ("1", "100000", "0.0001").
+std::string num(float v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
 void finite(const std::string& f, float v) {
     if (!std::isfinite(v)) refuse(f, "must be a finite number");
 }
@@ -47,11 +55,20 @@ void finite(const std::string& f, Vec3 v) {
 }
 void range(const std::string& f, float v, float lo, float hi) {
     finite(f, v);
-    if (v < lo || v > hi) refuse(f, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (v < lo || v > hi) refuse(f, "must lie in [" + num(lo) + ", " + num(hi) + "], got " + num(v));
 }
 void positive(const std::string& f, float v, float hi = 1e9f) {
     finite(f, v);
-    if (!(v > 0.0f) || v > hi) refuse(f, "must be positive and at most " + std::to_string(hi));
+    if (!(v > 0.0f) || v > hi) refuse(f, "must be positive and at most " + num(hi) + ", got " + num(v));
+}
+// A point of the scene: finite and within kMaxCoordinate of the origin on each axis, so that
+// float positions keep centimetres and the bake's voxel indices (at its smallest voxel,
+// 0.1 mm) fit in 32 bits.
+constexpr float kMaxCoordinate = 1.0e5f;  // m
+void position(const std::string& f, Vec3 v) {
+    finite(f, v);
+    if (std::fabs(v.x) > kMaxCoordinate || std::fabs(v.y) > kMaxCoordinate || std::fabs(v.z) > kMaxCoordinate)
+        refuse(f, "must lie within 100000 m of the origin on each axis");
 }
 void nonZero(const std::string& f, Vec3 v) {
     finite(f, v);
@@ -128,7 +145,7 @@ void validateDescription(const SimulationDesc& d) {
         const EmitterDesc& e = d.emitters[i];
         const std::string p = "emitters[" + std::to_string(i) + "]";
         if (int(e.shape) < 0 || int(e.shape) > int(EmitterShape::Disc)) refuse(p + ".shape", "unknown shape");
-        finite(p + ".center", e.center);
+        position(p + ".center", e.center);
         finite(p + ".halfExtents", e.halfExtents);
         if (e.halfExtents.x < 0 || e.halfExtents.y < 0 || e.halfExtents.z < 0 || length(e.halfExtents) > 1.0e4f)
             refuse(p + ".halfExtents", "must be non-negative and at most 10000");
@@ -149,7 +166,7 @@ void validateDescription(const SimulationDesc& d) {
         const InitialShapeDesc& sh = d.initialShapes[i];
         const std::string p = "initialShapes[" + std::to_string(i) + "]";
         if (int(sh.kind) < 0 || int(sh.kind) > int(InitialShapeKind::HeavyBall)) refuse(p + ".kind", "unknown kind");
-        finite(p + ".center", sh.center);
+        position(p + ".center", sh.center);
         nonZero(p + ".axis", sh.axis);
         positive(p + ".radius", sh.radius, 1.0e4f);
         positive(p + ".thickness", sh.thickness, 1.0e4f);
@@ -162,7 +179,7 @@ void validateDescription(const SimulationDesc& d) {
     for (std::size_t i = 0; i < d.bodies.size(); ++i) {
         const SphereBodyDesc& b = d.bodies[i];
         const std::string p = "bodies[" + std::to_string(i) + "]";
-        finite(p + ".center", b.center);
+        position(p + ".center", b.center);
         finite(p + ".velocity", b.velocity);
         positive(p + ".radius", b.radius, 1.0e4f);
         positive(p + ".density", b.density, 1.0e6f);
@@ -178,9 +195,15 @@ void validateDescription(const SimulationDesc& d) {
         range(p + ".gust", w.gust, 0.0f, 1.0e4f);
         range(p + ".gustFrequency", w.gustFrequency, 0.0f, 1.0e3f);
     }
-    for (std::size_t i = 0; i < d.stages.size(); ++i)
-        if (int(d.stages[i]) < 0 || int(d.stages[i]) >= kStageCount)
-            refuse("stages[" + std::to_string(i) + "]", "unknown stage");
+    bool seen[kStageCount] = {};
+    for (std::size_t i = 0; i < d.stages.size(); ++i) {
+        const int id = int(d.stages[i]);
+        if (id < 0 || id >= kStageCount) refuse("stages[" + std::to_string(i) + "]", "unknown stage");
+        if (seen[id])
+            refuse("stages[" + std::to_string(i) + "]",
+                   std::string("stage '") + stageName(d.stages[i]) + "' is listed twice: each stage runs once a substep");
+        seen[id] = true;
+    }
 }
 
 }  // namespace pyro

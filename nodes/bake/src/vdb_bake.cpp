@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <system_error>
 
@@ -160,11 +161,57 @@ std::string frameFileName(const std::string& name, int frame) {
                         c == '_' || c == '.';
         clean.push_back(ok ? c : '_');
     }
+    // File names are limited to 255 bytes: the name keeps its first 200 characters, which leaves
+    // room for the frame number, ".vdb" and a writer's ".tmp".
+    if (clean.size() > kMaxFileStemLength) clean.resize(kMaxFileStemLength);
     if (clean.empty() || clean == "." || clean == "..") clean = "bake";
     char num[16];
     std::snprintf(num, sizeof num, "%04d", frame);
     return clean + "." + num + ".vdb";
 }
+
+namespace {
+
+// Why the .vdb file at `path` does not end in a whole grid named `last`, or nothing when it
+// does. The file is written front to back, so a write that failed (a full disk, a file size
+// or quota limit) leaves a prefix of it, whose last grid is cut short or missing: reading that
+// one grid back proves the file whole.
+std::optional<std::string> readBackProblem(const fs::path& path, const std::string& last) {
+    try {
+        openvdb::io::File in(path.string());
+        in.setCopyMaxBytes(0);  // read it in place, without a private copy
+        in.open();              // the header and the grid descriptors
+        const openvdb::GridBase::Ptr grid = in.readGrid(last);
+        in.close();
+        if (!grid) return "no grid " + last;
+        return std::nullopt;
+    } catch (const std::exception& e) {
+        // A cut-short file can hand OpenVDB garbage as a grid type name, which its message
+        // quotes whole: keep the first 120 printable characters, runs of blanks as one.
+        std::string brief;
+        for (const char* c = e.what(); *c && brief.size() < 120; ++c) {
+            const unsigned char u = static_cast<unsigned char>(*c);
+            if (u < 0x20 || u >= 0x7f || u == ' ') {
+                if (!brief.empty() && brief.back() != ' ') brief.push_back(' ');
+            } else {
+                brief.push_back(*c);
+            }
+        }
+        while (!brief.empty() && brief.back() == ' ') brief.pop_back();
+        return brief.size() == 120 ? brief + "..." : brief;
+    }
+}
+
+// "; the disk is full" when the file system holding `dir` has next to no space left.
+std::string freeSpaceNote(const fs::path& dir) {
+    std::error_code ec;
+    const fs::space_info sp = fs::space(dir.empty() ? fs::path(".") : dir, ec);
+    if (ec) return {};
+    if (sp.available < (std::uintmax_t(1) << 20)) return "; the disk is full (" + std::to_string(sp.available) + " bytes free)";
+    return {};
+}
+
+}  // namespace
 
 bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings& s,
                 const std::function<bool()>& cancel) {
@@ -227,7 +274,7 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
     }
     if (cancel && cancel()) return false;
 
-    openvdb::GridPtrVec grids{density, flame, fuel, temperature, vel};
+    openvdb::GridPtrVec grids{density, flame, temperature, vel, fuel};  // fuel last: see below
     openvdb::MetaMap meta;
     meta.insertMeta("creator", openvdb::StringMetadata("pyrograph"));
     meta.insertMeta("scene", openvdb::StringMetadata(sim.description().name));
@@ -254,11 +301,15 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
         fs::remove(tmp, ec);
         throw BakeError(tmp.string() + ": cannot write: " + e.what());
     }
-    // A write that failed silently (full disk) leaves a short file: check before publishing.
+    // io::File writes through a stream whose failures it does not report: on a full disk the
+    // file is cut short without an error. So its last grid is read back (readBackProblem)
+    // before the frame is published under its name. Fuel goes last: it is usually the smallest
+    // grid, and reading it back costs little (reading every grid back made a bake 1.6x slower).
     std::error_code ec;
-    if (!fs::is_regular_file(tmp, ec) || fs::file_size(tmp, ec) == 0 || ec) {
+    if (auto problem = readBackProblem(tmp, grids.back()->getName())) {
         fs::remove(tmp, ec);
-        throw BakeError(tmp.string() + ": write failed (file missing or empty)");
+        throw BakeError(tmp.string() + ": the file was cut short while writing (reading it back: " + *problem + ")" +
+                        freeSpaceNote(tmp.parent_path()));
     }
     fs::rename(tmp, file, ec);
     if (ec) {

@@ -248,6 +248,20 @@ private Q_SLOTS:
         QCOMPARE(pe->getFloat("temperature"), 777.0);
     }
 
+    // The clipboard holds anyone's text: 100,000 nested arrays are refused (a plain parse of
+    // them overflowed the stack) and the graph is left as it was.
+    void pastingDeeplyNestedTextIsRefusedAndKeepsTheGraph() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        const std::size_t before = doc->graph().nodes().size();
+        const QString deep = QStringLiteral(R"({"format": "pyrograph-clipboard", "nodes": )") +
+                             QString(100000, '[') + QString(100000, ']') + "}";
+        QString error;
+        QVERIFY(doc->paste(deep, {10, 10}, &error).isEmpty());
+        QVERIFY2(!error.isEmpty(), "no message for the refused paste");
+        QCOMPARE(doc->graph().nodes().size(), before);
+        QVERIFY(doc->graph().findNode(e.toStdString()));
+    }
+
     void theInspectorShowsTheDeclaredRangeAndUnit() {
         const QString e = doc->addNode("emitter", {0, 0});
         Inspector insp(doc.get());

@@ -46,6 +46,8 @@ Graph loadPresetFile(const std::filesystem::path& path);
 // Throws std::runtime_error naming the file on failure; the old file stays intact.
 void savePresetFile(const Graph& graph, const std::filesystem::path& path);
 // After a successful save it also removes the temporaries a killed save left beside `path`.
+// A symbolic link is kept (the file it points at is replaced), and a device or a pipe
+// (/dev/null) is written in place, not replaced by a regular file.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
 // Removes ".NAME.tmp-PID-N" files beside `path` whose process no longer exists (a save killed
 // before its rename); returns how many. Temporaries of running processes are left alone.

@@ -69,7 +69,8 @@ struct BakeResult {
 
 // The file name of one frame: "<name>.<frame, zero padded to 4 digits>.vdb". Characters
 // other than letters, digits, '-', '_' and '.' in the name are replaced by '_'; an empty
-// name becomes "bake".
+// name becomes "bake", and a name longer than kMaxFileStemLength is cut to that length.
+inline constexpr std::size_t kMaxFileStemLength = 200;  // characters of the name kept in a frame's file name
 std::string frameFileName(const std::string& name, int frame);
 
 // Empty when `path` is a whole bake frame (it opens and holds exactly the five grids listed
