@@ -466,23 +466,32 @@ void savePresetFile(const Graph& graph, const std::filesystem::path& path) {
 
 namespace {
 
-// Writes `contents` into the existing file at `path` in place (a device or a pipe, which a
-// rename would replace with a regular file).
-void writeInPlace(const std::filesystem::path& path, const std::string& contents) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-    if (fd < 0) throw std::runtime_error(path.string() + ": cannot open for writing: " + std::strerror(errno));
+// Writes all of `contents` to fd (retrying short writes and interruptions); false with errno
+// set on failure.
+bool writeAll(int fd, const std::string& contents) {
     const char* p = contents.data();
     std::size_t left = contents.size();
     while (left > 0) {
         const ssize_t n = ::write(fd, p, left);
         if (n < 0) {
             if (errno == EINTR) continue;
-            const int err = errno;
-            ::close(fd);
-            throw std::runtime_error(path.string() + ": write failed: " + std::strerror(err));
+            return false;
         }
         p += n;
         left -= std::size_t(n);
+    }
+    return true;
+}
+
+// Writes `contents` into the existing file at `path` in place (a device or a pipe, which a
+// rename would replace with a regular file).
+void writeInPlace(const std::filesystem::path& path, const std::string& contents) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd < 0) throw std::runtime_error(path.string() + ": cannot open for writing: " + std::strerror(errno));
+    if (!writeAll(fd, contents)) {
+        const int err = errno;
+        ::close(fd);
+        throw std::runtime_error(path.string() + ": write failed: " + std::strerror(err));
     }
     if (::close(fd) != 0) throw std::runtime_error(path.string() + ": close failed: " + std::strerror(errno));
 }
@@ -517,18 +526,10 @@ void writeFileAtomically(const std::filesystem::path& requested, const std::stri
     };
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) throw failure("cannot create a temporary file in " + dir.string());
-    const char* p = contents.data();
-    std::size_t left = contents.size();
-    while (left > 0) {
-        const ssize_t n = ::write(fd, p, left);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            auto e = failure("write failed");
-            ::close(fd);
-            throw e;
-        }
-        p += n;
-        left -= std::size_t(n);
+    if (!writeAll(fd, contents)) {
+        auto e = failure("write failed");
+        ::close(fd);
+        throw e;
     }
     if (::fsync(fd) != 0) {
         auto e = failure("fsync failed");
