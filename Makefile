@@ -6,7 +6,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PRESET_FILE ?= presets/campfire.json
 
-.PHONY: all deps configure build test test-asan tsan run bench tracer-instructions thread-profile soak fuzz clean
+.PHONY: all deps configure build test test-asan tsan run bench tracer-instructions thread-profile soak fuzz fuzz-smoke clean
 
 all: build
 
@@ -63,6 +63,11 @@ soak: build
 
 fuzz: deps
 	bash scripts/fuzz.sh
+
+# CI's short run of the same: builds core and nodes with clang (a second compiler catches code
+# that only GCC happens to accept) and runs 20,000 inputs from the seed corpus.
+fuzz-smoke: deps
+	bash scripts/fuzz.sh 20000
 
 clean:
 	rm -rf build build-asan build-tsan build-tsan-tbb build-release build-fuzz

@@ -162,7 +162,7 @@ bool allExtrapolate(const Mover& m, const Vec3 (&u0)[K], const Vec3* uPrev, cons
     for (std::size_t l = 0; l < K; l += 8) {
         lanes8::F8 d2;
         lanes8::lengthSquaredXyz(d + 3 * l, d2);
-        ok &= (lanes8::at(age + l) > zero) & (d2 <= jump2);
+        ok &= (lanes8::load(age + l) > zero) & (d2 <= jump2);
     }
     return lanes8::allOf(ok);
 }
@@ -188,7 +188,7 @@ void extrapolateBatch(const Mover& m, const Vec3 (&u0)[K], Vec3* position, Vec3*
     }
     const lanes8::F8 zero{}, huge = zero + 3.0e38f, dt8 = zero + m.dt;
     static_assert(K % 8 == 0);
-    for (std::size_t l = 0; l < K; l += 8) lanes8::at(age + l) = lanes8::at(age + l) + dt8;  // (GCC left it scalar)
+    for (std::size_t l = 0; l < K; l += 8) lanes8::store(age + l, lanes8::load(age + l) + dt8);  // (GCC left it scalar)
     for (std::size_t l = 0; l < K; l += 8) {  // speed2()
         lanes8::F8 q;
         lanes8::lengthSquaredXyz(u + 3 * l, q);

@@ -235,7 +235,7 @@ void killStage(State& s, float /*dt*/) {
             [=](std::size_t i) {
                 lanes8::F8 r2;
                 lanes8::lengthSquaredXyz(position + 3 * i, r2);
-                return lanes8::allOf((lanes8::at(age + i) <= age8) & (r2 <= esc8));
+                return lanes8::allOf((lanes8::load(age + i) <= age8) & (r2 <= esc8));
             });
         if (keptT.count == nt) return;
         const bool resampled = transferFollows(s.desc.stages);

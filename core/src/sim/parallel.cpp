@@ -31,9 +31,9 @@ Box finiteBox(const Vec3* pts, std::size_t b, std::size_t e) {
     std::size_t i = b;
     for (; i + 8 <= e; i += 8) {
         const float* f = &pts[i].x;
-        const V8 v0 = lanes8::at(f);
-        const V8 v1 = lanes8::at(f + 8);
-        const V8 v2 = lanes8::at(f + 16);
+        const V8 v0 = lanes8::load(f);
+        const V8 v1 = lanes8::load(f + 8);
+        const V8 v2 = lanes8::load(f + 16);
         bad += (v0 - v0) + (v1 - v1) + (v2 - v2);
         lo0 = v0 < lo0 ? v0 : lo0;
         lo1 = v1 < lo1 ? v1 : lo1;

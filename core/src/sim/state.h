@@ -168,7 +168,7 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
     // candidate mispredicted often). The kept ones are gathered over the runs (a run holds only
     // a few slots), their kernel values computed together in one SIMD loop, then handed on in
     // slot order.
-    using lanes8::F8, lanes8::I8, lanes8::at;
+    using lanes8::F8, lanes8::I8, lanes8::load;
     static_assert(CellList::kSlotPadding >= 8);
     constexpr std::size_t kBatch = 64;
     std::uint32_t keptSlot[kBatch + 8];
@@ -184,11 +184,11 @@ void State::forEachPseCandidate(Vec3 x, float h, std::uint32_t self, Walk&& walk
     };
     walk([&](std::size_t s0, std::size_t s1) {
         for (std::size_t b = s0; b < s1; b += 8) {
-            const F8 dx = at(X + b) - x.x;
-            const F8 dy = at(Y + b) - x.y;
-            const F8 dz = at(Z + b) - x.z;
+            const F8 dx = load(X + b) - x.x;
+            const F8 dy = load(Y + b) - x.y;
+            const F8 dz = load(Z + b) - x.z;
             const F8 r2 = dx * dx + dy * dy + dz * dz;
-            const F8 eps = 0.5f * (h + at(H + b));
+            const F8 eps = 0.5f * (h + load(H + b));
             const I8 in = r2 < cut2 * (eps * eps);  // also rejects non-finite neighbours
             const std::size_t lanes = std::min<std::size_t>(8, s1 - b);
             for (std::size_t l = 0; l < lanes; ++l) {

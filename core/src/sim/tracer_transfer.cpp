@@ -142,7 +142,7 @@ void tracerTransferStage(State& s, float /*dt*/) {
     const float rhoT = s.desc.fluid.ambientDensity * s.desc.fluid.ambientTemperature;  // kg K / m^3
     Tracers& tr = s.tracers;
     parallelFor(tr.size(), [&](std::size_t b, std::size_t e) {
-        using lanes8::F8, lanes8::at;
+        using lanes8::F8, lanes8::store;
         typedef PaddedSampler<TracerScalars, 4>::Lane Lane;
         const PaddedSampler<TracerScalars, 4>::View f4 = sampler;
         const Vec3* const x = tr.position.data();
@@ -161,11 +161,11 @@ void tracerTransferStage(State& s, float /*dt*/) {
             const std::size_t p = b + r;
             F8 t8, fuel8, flame8, smoke8;
             lanes8::splitXyzw(q, t8, fuel8, flame8, smoke8);
-            at(T + p) = t8;
-            at(fuel + p) = fuel8;
-            at(flame + p) = flame8;
-            at(smoke + p) = smoke8;
-            at(density + p) = rhoT8 / t8;
+            store(T + p, t8);
+            store(fuel + p, fuel8);
+            store(flame + p, flame8);
+            store(smoke + p, smoke8);
+            store(density + p, rhoT8 / t8);
         });
         for (std::size_t p = b + runs; p < e; ++p) {  // the rest one by one
             const TracerScalars f = f4(x[p]);

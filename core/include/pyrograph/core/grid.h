@@ -203,19 +203,19 @@ struct GridCells {
     // 32-bit integers (the simulation's grids hold at most 128^3 points).
     static constexpr int kRun = 8;
     void locateRun(const Vec3* p, int* scaled, float* t) const {
-        using lanes8::F8, lanes8::I8, lanes8::at;
+        using lanes8::F8, lanes8::I8, lanes8::load, lanes8::store;
         static_assert(sizeof(Vec3) == 3 * sizeof(float));
         const float* f = &p->x;
         for (int c = 0; c < 3; ++c) {
-            F8 u = (at(f + 8 * c) - at(run_.o[c])) * at(run_.inv[c]);
+            F8 u = (load(f + 8 * c) - load(run_.o[c])) * load(run_.inv[c]);
             u = u >= 0.0f ? u : F8{};  // also catches NaN
-            const F8 top = at(run_.max[c]);
+            const F8 top = load(run_.max[c]);
             u = u <= top ? u : top;
             I8 k = __builtin_convertvector(u, I8);
-            const I8 kTop = at(run_.maxCell[c]);
+            const I8 kTop = load(run_.maxCell[c]);
             k = k < kTop ? k : kTop;
-            at(t + 8 * c) = u - __builtin_convertvector(k, F8);
-            at(scaled + 8 * c) = k * at(run_.stride[c]);
+            store(t + 8 * c, u - __builtin_convertvector(k, F8));
+            store(scaled + 8 * c, k * load(run_.stride[c]));
         }
     }
 
@@ -362,7 +362,7 @@ public:
         Lane interpolated(std::size_t first, float tx, float ty, float tz) const {
             if constexpr (Lanes == 4) {
                 using lanes8::F8;  // one x-pair: two padded points
-                typedef float Pair __attribute__((vector_size(32), aligned(4 * sizeof(float)), may_alias));
+                typedef F8 Pair __attribute__((aligned(4 * sizeof(float)), may_alias));  // see lanes8::detail::F8u
                 const Lane* c = d + first;
                 const Lane* cy = c + cells.sy;
                 const Lane* cz = c + cells.sz;

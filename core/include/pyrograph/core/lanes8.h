@@ -9,25 +9,35 @@ typedef float F8 __attribute__((vector_size(32)));
 typedef int I8 __attribute__((vector_size(32)));
 
 namespace detail {
-// The same vectors at the alignment of their elements, and allowed to alias them.
-typedef float F8u __attribute__((vector_size(32), aligned(alignof(float)), may_alias));
-typedef int I8u __attribute__((vector_size(32), aligned(alignof(int)), may_alias));
+// The same vectors at the alignment of their elements, and allowed to alias them. The lower
+// alignment is given to a typedef of the vector type, not in the vector's own declaration:
+// clang ignores an `aligned` below the vector's size there and emits aligned loads (movaps),
+// which fault on the unaligned addresses these views are made for (GCC honours both forms).
+typedef F8 F8u __attribute__((aligned(alignof(float)), may_alias));
+typedef I8 I8u __attribute__((aligned(alignof(int)), may_alias));
 }  // namespace detail
 
-// p[0 .. 8) as one vector, to read or assign (at any alignment). References, not values: core
-// is built for AVX in the release preset and its callers may not be, and a function that
-// passed such a vector by value would pass it differently in the two.
-inline const detail::F8u& at(const float* p) { return *reinterpret_cast<const detail::F8u*>(p); }
-inline detail::F8u& at(float* p) { return *reinterpret_cast<detail::F8u*>(p); }
-inline const detail::I8u& at(const int* p) { return *reinterpret_cast<const detail::I8u*>(p); }
-inline detail::I8u& at(int* p) { return *reinterpret_cast<detail::I8u*>(p); }
+// p[0 .. 8) read as one vector, or v written there (at any alignment). The load goes through a
+// pointer to the under-aligned type: clang drops that alignment from a reference to it, and
+// a function that returned one (as these did) compiled to aligned loads under clang.
+// Always inlined: core is built for AVX in the release preset and its callers may not be, and
+// an out-of-line copy would pass the vector differently in the two (the ABI change GCC's
+// -Wpsabi notes, silenced here for that reason: no call is ever made).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+[[gnu::always_inline]] inline F8 load(const float* p) { return *reinterpret_cast<const detail::F8u*>(p); }
+[[gnu::always_inline]] inline I8 load(const int* p) { return *reinterpret_cast<const detail::I8u*>(p); }
+[[gnu::always_inline]] inline void store(float* p, const F8& v) { *reinterpret_cast<detail::F8u*>(p) = v; }
+[[gnu::always_inline]] inline void store(int* p, const I8& v) { *reinterpret_cast<detail::I8u*>(p) = v; }
+#pragma GCC diagnostic pop
 
 // The x, y and z of 8 consecutive 3-float records at p (24 floats, e.g. Vec3 p[0 .. 8)), one
 // vector each: six 4-float loads paired into three vectors, then five shuffles within their
 // 4-float halves (vshufps). A general two-vector shuffle per output took 22 instructions
 // (GCC lowers each to two permutes and a blend, with their index vectors).
 inline void splitXyz(const float* p, F8& x, F8& y, F8& z) {
-    typedef float F4 __attribute__((vector_size(16), aligned(alignof(float)), may_alias));
+    typedef float F4a __attribute__((vector_size(16)));
+    typedef F4a F4 __attribute__((aligned(alignof(float)), may_alias));  // see detail::F8u
     const F4* q = reinterpret_cast<const F4*>(p);
     // Records 0-3 in the low halves, 4-7 in the high ones:
     // m03 = x0 y0 z0 x1 | x4 y4 z4 x5, m14 = y1 z1 x2 y2 | y5 z5 x6 y6, m25 = z2 x3 y3 z3 | z6 x7 y7 z7
