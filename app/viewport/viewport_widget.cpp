@@ -261,6 +261,7 @@ bool ViewportWidget::Impl::initGL() {
     GLfloat pointRange[2] = {1.0f, 1.0f};
     glGetFloatv(GL_POINT_SIZE_RANGE, pointRange);
     maxPointSize = pointRange[1];
+    stats.maxPointSize = maxPointSize;
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
 
     // Ground: the same quad.

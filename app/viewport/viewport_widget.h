@@ -93,6 +93,7 @@ public:
         std::size_t drawnTracers = 0;
         std::size_t drawnSprites = 0;  // billboards: the drawn tracers' visible layers
         bool pointSprites = false;     // the last frame drew its sprites as points (setPointSprites)
+        float maxPointSize = 0.0f;     // pixels: the largest point the GL draws (GL_POINT_SIZE_RANGE)
         int layers = 0;
         bool glOk = false;        // an OpenGL 3.3 core context was obtained
         QString glRenderer;

@@ -431,11 +431,13 @@ private Q_SLOTS:
         const float gain = 0.6f, grey = 0.5f;
         auto s = std::make_shared<FrameSnapshot>();
         s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain, 0.6f)};
-        s->tracerPosition = {{0.0f, 0.0f, 1.7f}};  // 0.3 m in front of the eye
+        const pyro::Vec3 closeBy{0.0f, 0.0f, 1.9f};  // 0.1 m in front of the eye: about 1,500 px across here
+        s->tracerPosition = {closeBy};
         s->tracerSmoke = {1.0f};
         const QImage img = render(s);
-        QVERIFY2(!w->stats().pointSprites, "a sprite of several hundred pixels was drawn as a point");
-        const Rgb c = pixelAt(img, w->project({0.0f, 0.0f, 1.7f}, kSize));
+        if (w->stats().maxPointSize >= 4096.0f) QSKIP("this GL draws points larger than the sprite");
+        QVERIFY2(!w->stats().pointSprites, "a sprite larger than the largest point was drawn as a point");
+        const Rgb c = pixelAt(img, w->project(closeBy, kSize));
         QVERIFY2(near(c.r, 255.0 * grey * gain), qPrintable(str(c)));
         // Farther away the same sprite fits in a point again.
         s->tracerPosition = {{0.0f, 0.0f, 0.0f}};
