@@ -51,23 +51,17 @@ void finish(ViewportWidget& w) {
     w.doneCurrent();
 }
 
-// Waits for the worker's sort, then paints once so the result is uploaded.
-bool waitPrepared(ViewportWidget& w) {
+// Waits for the worker's sort, then paints once so the result is uploaded. With `events` false
+// (the stream row) no events are processed meanwhile, so the update that setSnapshot posted
+// does not paint the previous frame as well: each frame is then painted once, as in the other
+// rows.
+bool waitPrepared(ViewportWidget& w, bool events = true) {
     for (int i = 0; i < 100000 && w.preparing(); ++i) {
-        QCoreApplication::processEvents();
+        if (events) QCoreApplication::processEvents();
         std::this_thread::sleep_for(std::chrono::milliseconds(1));  // do not spin: CPU time is measured
     }
-    QCoreApplication::processEvents();
+    if (events) QCoreApplication::processEvents();
     (void)w.grabFramebuffer();  // forces paintGL (repaint() may be coalesced away)
-    return w.preparationIdle();
-}
-
-// The stream row's wait: for the worker's sort without processing events, so the update that
-// setSnapshot posted does not paint the previous frame meanwhile, then one paint, which takes
-// the prepared frame and uploads it. Each frame is then painted once, as in the other rows.
-bool waitPreparedPaintOnce(ViewportWidget& w) {
-    for (int i = 0; i < 100000 && w.preparing(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    (void)w.grabFramebuffer();
     return w.preparationIdle();
 }
 }  // namespace
@@ -150,7 +144,7 @@ int main(int argc, char** argv) {
     c0 = processCpuMs();
     for (int f = 0; f < frames; ++f) {
         w.setSnapshot(snaps[std::size_t(f + 1) % snaps.size()]);
-        if (!waitPreparedPaintOnce(w)) {  // sorts on the worker, then paints (upload + draw)
+        if (!waitPrepared(w, /*events=*/false)) {  // sorts on the worker, then paints (upload + draw)
             std::fprintf(stderr, "stream: frame %d was not prepared\n", f);
             return 1;
         }

@@ -104,7 +104,6 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     HdrTarget opaqueTarget;               // the ground and bodies at the output's size, below full preview resolution
     GLuint quadVbo = 0, spriteVbo = 0, particleVao = 0, particlePointVao = 0, instanceVbo = 0;
     bool pointSprites = true;     // setPointSprites
-    float maxPointSize = 1.0f;    // pixels (GL_POINT_SIZE_RANGE)
     GLint maxViewport[2] = {0, 0};  // GL_MAX_VIEWPORT_DIMS
     std::size_t instanceCapacity = 0;  // bytes
     GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, sphereInstVbo = 0;
@@ -139,8 +138,9 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     // proj: the camera's projection; px: the target's size.
     void drawParticles(const QMatrix4x4& vp, const QMatrix4x4& proj, const QSize& px, const LightParams& L);
     // The guard band (pixels on each side) with which the sprites can be drawn as points, or -1
-    // when some sprite may be larger than the largest point (or points are off).
-    int pointGuardBand(const QMatrix4x4& proj, const QSize& px) const;
+    // when some sprite may be larger than the largest point (or points are off). largestSize:
+    // the largest sprite's size (m); pixelsPerMetre: pixels per metre of size at unit depth.
+    int pointGuardBand(float largestSize, float pixelsPerMetre, const QMatrix4x4& proj, const QSize& px) const;
     void drawSpheres(const QMatrix4x4& vp, const LightParams& L);
     void drawGround(const QMatrix4x4& vp, const LightParams& L);
     // scale: drawn pixels per output pixel (the preview resolution), for the points' size.
@@ -260,8 +260,7 @@ bool ViewportWidget::Impl::initGL() {
     spriteAttributes(0);
     GLfloat pointRange[2] = {1.0f, 1.0f};
     glGetFloatv(GL_POINT_SIZE_RANGE, pointRange);
-    maxPointSize = pointRange[1];
-    stats.maxPointSize = maxPointSize;
+    stats.maxPointSize = pointRange[1];
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
 
     // Ground: the same quad.
@@ -487,11 +486,10 @@ void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& 
                             GLsizei(uploaded->snapshot->bodies.size()));
 }
 
-int ViewportWidget::Impl::pointGuardBand(const QMatrix4x4& proj, const QSize& px) const {
+int ViewportWidget::Impl::pointGuardBand(float largestSize, float pixelsPerMetre, const QMatrix4x4& proj,
+                                         const QSize& px) const {
     if (!pointSprites || !uploaded) return -1;
-    float largestSize = 0.0f;  // m: the vertex stage varies a layer's size by up to 1.15x
-    for (const auto& layer : uploaded->layers)
-        largestSize = std::max(largestSize, 1.15f * (std::isfinite(layer.particleSize) ? layer.particleSize : 0.0f));
+    const float maxPointSize = stats.maxPointSize;
     // The nearest sprite is at least this far from the eye: the preparer's nearest distance
     // less how far the eye has moved since (the frame may have been sorted for an earlier view).
     const pyro::Vec3 eye{camera.eye().x(), camera.eye().y(), camera.eye().z()};
@@ -504,7 +502,6 @@ int ViewportWidget::Impl::pointGuardBand(const QMatrix4x4& proj, const QSize& px
     const float ty = (1.0f + 2.0f * guard / float(px.height())) / proj(1, 1);
     const float depth = nearest / std::sqrt(1.0f + tx * tx + ty * ty);
     if (!(depth > 0.0f)) return -1;
-    const float pixelsPerMetre = proj(1, 1) * 0.5f * float(px.height());
     const float largest = largestSize * pixelsPerMetre / depth;  // pixels, the largest sprite's diameter
     if (!(largest <= maxPointSize)) return -1;
     const int band = int(std::ceil(0.5f * largest)) + 1;
@@ -516,12 +513,6 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const QMatrix4x4&
                                          const LightParams& L) {
     stats.pointSprites = false;
     if (!uploaded || uploaded->sprites.empty() || uploaded->layers.empty()) return;
-    // Points where every sprite fits in one, else triangles. A point has one vertex and a
-    // smaller square than the triangle: under llvmpipe 1.2-1.3x faster at full resolution and
-    // about 1.1x below it (docs/performance.md, "Viewport").
-    const int band = pointGuardBand(proj, px);
-    const bool points = band >= 0;
-    QOpenGLShaderProgram* const prog = points ? particlePointProg.get() : particleProg.get();
     const int n = int(uploaded->layers.size());
     GLint species[kMaxRenderLayers] = {}, additive[kMaxRenderLayers] = {}, ramp[kMaxRenderLayers] = {};
     QVector3D color[kMaxRenderLayers], rampParams[kMaxRenderLayers];
@@ -536,6 +527,15 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const QMatrix4x4&
         size[i] = std::isfinite(layer.particleSize) ? std::max(0.0f, layer.particleSize) : 0.0f;
         rampParams[i] = QVector3D(layer.rampLow, layer.rampHigh, layer.blueCore ? 1.0f : 0.0f);
     }
+    // Points where every sprite fits in one, else triangles. A point has one vertex and a
+    // smaller square than the triangle: under llvmpipe 1.2-1.3x faster at full resolution and
+    // about 1.1x below it (docs/performance.md, "Viewport"). The vertex stage varies a layer's
+    // size by up to 1.15x.
+    const float largestSize = 1.15f * *std::max_element(size, size + n);  // m
+    const float pixelsPerMetre = proj(1, 1) * 0.5f * float(px.height());
+    const int band = pointGuardBand(largestSize, pixelsPerMetre, proj, px);
+    const bool points = band >= 0;
+    QOpenGLShaderProgram* const prog = points ? particlePointProg.get() : particleProg.get();
     prog->bind();
     prog->setUniformValue("uViewProj", vp);
     prog->setUniformValue("uCamRight", camera.right());
@@ -566,7 +566,7 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const QMatrix4x4&
         // frame's pixels stay where they were: a point centred in the band is kept (a point is
         // clipped by its centre) and draws its part inside the frame.
         const float w = float(px.width() + 2 * band), h = float(px.height() + 2 * band);
-        prog->setUniformValue("uPixelsPerMetre", proj(1, 1) * 0.5f * float(px.height()));
+        prog->setUniformValue("uPixelsPerMetre", pixelsPerMetre);
         prog->setUniformValue("uGuardScale", QVector2D(float(px.width()) / w, float(px.height()) / h));
         glViewport(-band, -band, GLsizei(w), GLsizei(h));
         glEnable(GL_PROGRAM_POINT_SIZE);

@@ -25,12 +25,6 @@ bool hasErrors(const std::vector<Issue>& issues) {
 
 namespace {
 
-std::string rangeText(const ParamDecl& p) {
-    std::string r = "[" + formatNumber(p.min) + ", " + formatNumber(p.max) + "]";
-    if (!p.unit.empty()) r += " " + p.unit;
-    return r;
-}
-
 void checkNumber(std::vector<Issue>& out, const Node& n, const ParamDecl& p, double v, const char* component) {
     std::string what = component ? std::string("component ") + component + " " : std::string();
     if (!std::isfinite(v)) {
@@ -39,7 +33,7 @@ void checkNumber(std::vector<Issue>& out, const Node& n, const ParamDecl& p, dou
     }
     if (v < p.min || v > p.max)
         out.push_back({Severity::Error, n.id, p.id,
-                       what + "value " + formatNumber(v) + " is outside the allowed range " + rangeText(p)});
+                       what + "value " + formatNumber(v) + " is outside the allowed range " + declaredRangeText(p)});
 }
 
 void checkParams(std::vector<Issue>& out, const Node& n, const NodeDecl& d) {

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "pyrograph/nodes/declaration.h"
+
 namespace pyro::nodes {
 
 // Shortest text that reads back as the same double, without an exponent for ordinary
@@ -16,6 +18,13 @@ inline std::string formatNumber(double v) {
     auto r = plain ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
                    : std::to_chars(buf, buf + sizeof buf, v);
     return std::string(buf, r.ptr);
+}
+
+// A parameter's declared range as messages write it: "[0.0001, 10] m".
+inline std::string declaredRangeText(const ParamDecl& p) {
+    std::string r = "[" + formatNumber(p.min) + ", " + formatNumber(p.max) + "]";
+    if (!p.unit.empty()) r += " " + p.unit;
+    return r;
 }
 
 // The double whose shortest text is the shortest text of `f`, so that JSON shows 0.1 rather

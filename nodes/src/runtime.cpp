@@ -328,8 +328,7 @@ void checkDeclaredRanges(const json& obj, const std::string& at, const char* typ
         if (it == obj.end() || !it->is_number()) continue;
         const double v = it->get<double>();
         if (!(v >= p.min && v <= p.max))
-            throw Failure{at + "/" + p.id, "must lie in [" + formatNumber(p.min) + ", " + formatNumber(p.max) + "]" +
-                                               (p.unit.empty() ? std::string() : " " + p.unit) + ", got " + formatNumber(v)};
+            throw Failure{at + "/" + p.id, "must lie in " + declaredRangeText(p) + ", got " + formatNumber(v)};
     }
 }
 

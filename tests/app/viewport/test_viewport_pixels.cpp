@@ -53,6 +53,19 @@ QString str(Rgb c) { return QStringLiteral("(%1,%2,%3,%4)").arg(c.r).arg(c.g).ar
 
 bool near(int v, double expected, int tol = kTol) { return std::abs(double(v) - expected) <= tol; }
 
+// The largest difference of any channel (red, green, blue, alpha) at any pixel of two images
+// of one size, in 8-bit levels.
+int largestDifference(const QImage& a, const QImage& b) {
+    int worst = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const QColor p = a.pixelColor(x, y), q = b.pixelColor(x, y);
+            worst = std::max({worst, std::abs(p.red() - q.red()), std::abs(p.green() - q.green()),
+                              std::abs(p.blue() - q.blue()), std::abs(p.alpha() - q.alpha())});
+        }
+    return worst;
+}
+
 }  // namespace
 
 class PixelTest : public QObject {
@@ -340,16 +353,11 @@ private Q_SLOTS:
         QVERIFY(!full.isNull());
         QCOMPARE(quarter.size(), full.size());
         QVERIFY2(drawn.width() < full.width() / 2, "the particles were not drawn at a quarter");
-        int worst = 0, lit = 0;
-        const QColor bg = Qt::black;
+        int lit = 0;
         for (int y = 0; y < full.height(); ++y)
-            for (int x = 0; x < full.width(); ++x) {
-                const QColor a = full.pixelColor(x, y), b = quarter.pixelColor(x, y);
-                worst = std::max({worst, std::abs(a.red() - b.red()), std::abs(a.green() - b.green()),
-                                  std::abs(a.blue() - b.blue())});
-                lit += a != bg;
-            }
+            for (int x = 0; x < full.width(); ++x) lit += full.pixelColor(x, y) != QColor(Qt::black);
         QVERIFY2(lit > full.width() * full.height() / 4, "the ground and the ball cover little of the frame");
+        const int worst = largestDifference(full, quarter);
         QVERIFY2(worst <= 2, qPrintable(QStringLiteral("a pixel differs by %1 levels").arg(worst)));
     }
 
@@ -412,15 +420,11 @@ private Q_SLOTS:
         save(triangles, "sprites_as_triangles");
         QVERIFY2(drewPoints, "the sprites fit in points but were drawn as triangles");
         QVERIFY2(drewTriangles, "point sprites were turned off but drawn");
-        int worst = 0, atEdge = 0;
-        for (int y = 0; y < points.height(); ++y)
-            for (int x = 0; x < points.width(); ++x) {
-                const QColor a = points.pixelColor(x, y), b = triangles.pixelColor(x, y);
-                worst = std::max({worst, std::abs(a.red() - b.red()), std::abs(a.green() - b.green()),
-                                  std::abs(a.blue() - b.blue()), std::abs(a.alpha() - b.alpha())});
-                if (x < 3) atEdge += b.red() > 20;
-            }
+        int atEdge = 0;
+        for (int y = 0; y < triangles.height(); ++y)
+            for (int x = 0; x < 3; ++x) atEdge += triangles.pixelColor(x, y).red() > 20;
         QVERIFY2(atEdge > 0, "the sprite outside the frame does not reach into it: the test shows nothing");
+        const int worst = largestDifference(points, triangles);
         QVERIFY2(worst <= 2, qPrintable(QStringLiteral("a pixel differs by %1 levels").arg(worst)));
     }
 
