@@ -100,6 +100,10 @@ int runBake(int argc, char** argv) {
         throw Failure(e.what());
     }
     bar.finish();
+    if (result.staleTemporariesRemoved > 0)
+        std::cerr << "pyrograph-cli bake: removed " << result.staleTemporariesRemoved << " temporary file"
+                  << (result.staleTemporariesRemoved == 1 ? "" : "s") << " that an interrupted bake left in " << *out
+                  << "\n";
     auto listing = [&]() {
         if (result.files.empty()) return std::string("no frames");
         std::string r = std::to_string(result.files.size()) + " frame" + (result.files.size() == 1 ? "" : "s") +

@@ -190,6 +190,9 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
         box.setWindowTitle(QObject::tr("Bake finished"));
         box.setText(QObject::tr("Wrote %1 frame(s) (%2) to %3.")
                         .arg(result.frames.size()).arg(framesText(result.frames), where));
+        if (result.staleTemporariesRemoved > 0)
+            box.setInformativeText(QObject::tr("Removed %1 temporary file(s) that an interrupted bake had left there.")
+                                       .arg(result.staleTemporariesRemoved));
     }
     box.exec();
 }

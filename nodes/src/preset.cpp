@@ -514,10 +514,8 @@ void writeFileAtomically(const std::filesystem::path& requested, const std::stri
         writeInPlace(path, contents);
         return;
     }
-    static std::atomic<unsigned> counter{0};
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-    const fs::path tmp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                std::to_string(counter++));
+    const fs::path tmp = temporaryPathFor(path);
     auto failure = [&](const std::string& what) {
         const int err = errno;
         std::error_code ec;
@@ -545,6 +543,14 @@ void writeFileAtomically(const std::filesystem::path& requested, const std::stri
         ::close(dfd);
     }
     removeStaleTemporaries(path);
+}
+
+std::filesystem::path temporaryPathFor(const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    static std::atomic<unsigned> counter{0};
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    return dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                  std::to_string(counter++));
 }
 
 std::size_t removeStaleTemporaries(const std::filesystem::path& path) {

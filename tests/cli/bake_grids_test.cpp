@@ -138,7 +138,7 @@ private Q_SLOTS:
         QCOMPARE(pyro::bake::frameFileName("", 12), std::string("bake.0012.vdb"));
         const std::string longName = pyro::bake::frameFileName(std::string(300, 'n'), 1);
         QCOMPARE(longName, std::string(pyro::bake::kMaxFileStemLength, 'n') + ".0001.vdb");
-        QVERIFY(longName.size() + 4 <= 255);  // with the writer's ".tmp"
+        QVERIFY(longName.size() + 24 <= 255);  // with the writer's ".", ".tmp-PID-N"
     }
 
     void halfPrecisionMakesSmallerFiles() {

@@ -4,6 +4,9 @@
 #include <QtTest>
 
 #include <csignal>
+#include <fstream>
+
+#include <sys/wait.h>
 
 #include <sys/resource.h>
 
@@ -153,6 +156,34 @@ private Q_SLOTS:
             QVERIFY2(e.empty(), e.c_str());
         }
         QVERIFY2(QString::fromLocal8Bit(p.readAllStandardError()).contains("interrupted"), "no message");
+    }
+
+    // A SIGKILL inside a frame's write leaves its ".NAME.tmp-PID-N" temporary behind (nothing
+    // can catch it). The next bake of the scene into the directory removes the temporaries of
+    // processes that no longer exist, whichever frame they were for, and says so; a running
+    // process's temporary and another scene's stay.
+    void theNextBakeRemovesTheTemporariesOfKilledBakes() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = tmp.path().toStdString();
+        const pid_t dead = ::fork();
+        QVERIFY(dead >= 0);
+        if (dead == 0) ::_exit(0);
+        int status = 0;
+        QCOMPARE(::waitpid(dead, &status, 0), dead);  // reaped: the pid no longer exists
+        const std::string d = std::to_string(dead), live = std::to_string(::getpid());
+        const std::vector<std::string> stale{".campfire.0002.vdb.tmp-" + d + "-0", ".campfire.0417.vdb.tmp-" + d + "-7"};
+        const std::vector<std::string> kept{".campfire.0003.vdb.tmp-" + live + "-1", ".torch.0002.vdb.tmp-" + d + "-0",
+                                            ".campfire.vdb.tmp-" + d + "-0", "campfire.0002.vdb.tmp-" + d + "-0"};
+        for (const auto& n : stale) std::ofstream(dir / n) << "half a frame";
+        for (const auto& n : kept) std::ofstream(dir / n) << "not ours to remove";
+        const Run r = runCli({"bake", q(sourceDir() / "presets" / "campfire.json"), "--frames", "2-2", "--out", q(dir),
+                              "--voxel-size", "0.05"});
+        QVERIFY2(r.exitCode == 0, r.describe().c_str());
+        QVERIFY2(r.err.find("removed 2 temporary files that an interrupted bake left") != std::string::npos, r.err.c_str());
+        for (const auto& n : stale) QVERIFY2(!fs::exists(dir / n), ("a dead bake's temporary stayed: " + n).c_str());
+        for (const auto& n : kept) QVERIFY2(fs::exists(dir / n), ("a temporary that is not a dead bake's was removed: " + n).c_str());
+        QVERIFY(pyro::bake::checkFrameFile(dir / "campfire.0002.vdb").empty());
     }
 };
 

@@ -18,6 +18,7 @@
 #include "pyrograph/core/errors.h"
 #include "pyrograph/core/parallel.h"
 #include "pyrograph/core/simulation.h"
+#include "pyrograph/nodes/preset.h"
 
 namespace pyro::bake {
 
@@ -283,8 +284,10 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
     meta.insertMeta("voxel_size", openvdb::FloatMetadata(s.voxelSize));
     meta.insertMeta("ambient_temperature", openvdb::FloatMetadata(ambient));
 
-    fs::path tmp = file;
-    tmp += ".tmp";
+    // ".NAME.tmp-PID-N" beside the frame, as every atomic writer here names its temporaries:
+    // one a SIGKILL leaves behind is removed by the next bake into the directory
+    // (removeStaleFrameTemporaries).
+    const fs::path tmp = nodes::temporaryPathFor(file);
     try {
         openvdb::io::File out(tmp.string());
         std::uint32_t compression = openvdb::io::COMPRESS_NONE;
@@ -320,6 +323,27 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
     return true;
 }
 
+std::size_t removeStaleFrameTemporaries(const fs::path& dir, const std::string& sceneName) {
+    // A frame's name is "<stem>.<digits>.vdb"; its temporaries are ".<frame name>.tmp-PID-N".
+    const std::string stem = frameFileName(sceneName, 0);
+    const std::string head = "." + stem.substr(0, stem.size() - std::string("0000.vdb").size());
+    const std::string mark = ".vdb.tmp-";
+    std::set<std::string> frames;
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.rfind(head, 0) != 0) continue;
+        const std::size_t at = name.find(mark, head.size());
+        if (at == std::string::npos || at == head.size()) continue;
+        const std::string digits = name.substr(head.size(), at - head.size());
+        if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+        frames.insert(name.substr(1, at + 4 - 1));  // "<stem>.<digits>.vdb"
+    }
+    std::size_t removed = 0;
+    for (const std::string& f : frames) removed += nodes::removeStaleTemporaries(dir / f);
+    return removed;
+}
+
 BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int lastFrame, const fs::path& dir,
                      const BakeSettings& settings, const BakeCallback& progress) {
     if (firstFrame < 0 || lastFrame < firstFrame)
@@ -335,6 +359,7 @@ BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int last
     Simulation sim(scene.simulation);  // throws InvalidDescriptionError for a bad description
 
     BakeResult result;
+    result.staleTemporariesRemoved = removeStaleFrameTemporaries(dir, scene.simulation.name);
     BakeProgress p;
     p.firstFrame = firstFrame;
     p.lastFrame = lastFrame;

@@ -49,6 +49,11 @@ void savePresetFile(const Graph& graph, const std::filesystem::path& path);
 // A symbolic link is kept (the file it points at is replaced), and a device or a pipe
 // (/dev/null) is written in place, not replaced by a regular file.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+// A new temporary file name beside `path`, ".NAME.tmp-PID-N" (N counts this process's
+// temporaries), for a writer that renames it over `path` when it is whole. Every atomic writer
+// (the saves here, the bake's frames) names its temporaries so, and removeStaleTemporaries
+// recognises them.
+std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
 // Removes ".NAME.tmp-PID-N" files beside `path` whose process no longer exists (a save killed
 // before its rename); returns how many. Temporaries of running processes are left alone.
 std::size_t removeStaleTemporaries(const std::filesystem::path& path);

@@ -10,8 +10,9 @@
 // The transform is a uniform linear transform with the bake voxel size (voxel centres at
 // integer multiples of the voxel size, world units metres).
 //
-// Files are written to <file>.tmp and renamed, so a file with the final name is always a
-// whole frame, whatever happens (cancel, crash, full disk).
+// Files are written to a temporary ".<file>.tmp-PID-N" beside them and renamed, so a file
+// with the final name is always a whole frame, whatever happens (cancel, crash, full disk). A
+// temporary left by a killed bake is removed by the next bake of the scene into the directory.
 //
 // No OpenVDB header is included here: openvdb.h is expensive and stays in the .cpp.
 #pragma once
@@ -65,6 +66,7 @@ struct BakeResult {
     bool cancelled = false;
     std::vector<int> frames;                    // frames written, each a whole file
     std::vector<std::filesystem::path> files;   // same order as frames
+    std::size_t staleTemporariesRemoved = 0;    // temporaries of killed bakes of this scene removed first
 };
 
 // The file name of one frame: "<name>.<frame, zero padded to 4 digits>.vdb". Characters
@@ -86,8 +88,12 @@ BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int last
                      const std::filesystem::path& dir, const BakeSettings& settings,
                      const BakeCallback& progress = {});
 
+// Removes the temporaries that bakes of the scene `sceneName` killed while writing a frame
+// left in `dir` (".<name>.<frame>.vdb.tmp-PID-N" of a process that no longer exists); those of
+// running processes stay. Returns how many. bakeScene does this before its first frame.
+std::size_t removeStaleFrameTemporaries(const std::filesystem::path& dir, const std::string& sceneName);
 // Writes the current state of `sim` (its fluid and velocity grids) to `file`, atomically
-// (file.tmp, then rename). Returns false without leaving any file behind if `cancel`
+// (a temporary beside it, then rename). Returns false without leaving any file behind if `cancel`
 // returns true part way through. Throws BakeError on failure.
 bool writeFrame(const Simulation& sim, const std::filesystem::path& file, const BakeSettings& settings,
                 const std::function<bool()>& cancel = {});
