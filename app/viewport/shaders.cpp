@@ -66,8 +66,11 @@ flat out int vAdditive;
 flat out vec4 vRim;  // the rim's two phases per tracer: cos, sin of 2 pi seed and of 19 seed
 
 // Blackbody-like glow: dark red, orange, yellow, white with rising temperature; an optional
-// blue band at the ramp's low end, where fuel has just reached its activation temperature.
-vec3 temperatureRamp(float T, vec3 r) {
+// blue band at the ramp's low end where fuel is still burning. A real flame's blue is the light
+// of its reaction zone (excited CH and C2 radicals), at its base where fuel meets air, and not of
+// cooling gas: so the band is weighted by the fuel's share of fuel and flame (`burning`, 0..1),
+// and flame that has cooled to the ramp's low end far from any fuel dims through dark red.
+vec3 temperatureRamp(float T, vec3 r, float burning) {
     float span = max(r.y - r.x, 1.0);
     float t = clamp((T - r.x) / span, 0.0, 1.0);
     vec3 c;
@@ -78,7 +81,7 @@ vec3 temperatureRamp(float T, vec3 r) {
     c *= clamp(1.0 - (r.x - T) / (0.25 * span), 0.0, 1.0);  // below the ramp the glow dies out
     if (r.z > 0.5) {
         float d = (T - r.x) / (0.05 * span);
-        c = mix(c, vec3(0.25, 0.45, 1.0), 0.85 * exp(-d * d));
+        c = mix(c, vec3(0.25, 0.45, 1.0), 0.85 * exp(-d * d) * burning);
     }
     return c;
 }
@@ -87,7 +90,12 @@ void main() {
     int layer = int(iLayer);
     int sp = uSpecies[layer];
     float f = clamp(sp == 0 ? iFraction.x : (sp == 1 ? iFraction.y : iFraction.z), 0.0, 1.0);
-    vec3 base = uRampMode[layer] == 1 ? temperatureRamp(iTempSeed.x, uRamp[layer]) : uColor[layer];
+    // Fuel's share of the burning species: 1 where only fuel is, 0 where the fuel is spent. A
+    // third of the mixture as fuel already shows the whole band (the campfire's base holds
+    // 0.1-0.4 of each).
+    float fuelFlame = max(iFraction.x, 0.0) + max(iFraction.y, 0.0);
+    float burning = fuelFlame > 0.0 ? smoothstep(0.0, 0.3, max(iFraction.x, 0.0) / fuelFlame) : 0.0;
+    vec3 base = uRampMode[layer] == 1 ? temperatureRamp(iTempSeed.x, uRamp[layer], burning) : uColor[layer];
     float strength;
     vWeight = 0.0;
     if (uAdditive[layer] == 1) {

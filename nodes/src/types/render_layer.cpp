@@ -23,11 +23,12 @@ NodeDecl declareRenderLayer() {
     b.addFloat("particle_size", "Particle size").unit("m").range(0.0001, 100).softRange(0.005, 0.5).defaultValue(0.08)
         .tooltip("Size of each tracer's billboard.");
     b.addFloat("ramp_low", "Ramp low").unit("K").range(1, 100000).softRange(200, 3000).defaultValue(600.0)
-        .tooltip("Temperature where the ramp starts (blue core, near ignition).");
+        .tooltip("Temperature where the ramp starts (the blue core, where fuel ignites).");
     b.addFloat("ramp_high", "Ramp high").unit("K").range(1, 100000).softRange(200, 5000).defaultValue(1800.0)
         .tooltip("Temperature where the ramp reaches white hot.");
     b.addBool("blue_core", "Blue core").defaultValue(true)
-        .tooltip("The ramp shows blue just above the ramp's low end, as a flame's base does.");
+        .tooltip("The ramp shows blue just above its low end where fuel is still burning, as at a flame's "
+                 "base; spent flame cools through dark red.");
     b.compile([](const Node& n, CompileContext& ctx) {
         RenderLayer l;
         l.name = n.id;

@@ -184,7 +184,10 @@ private Q_SLOTS:
         QVERIFY2(near(c.r, r) && near(c.b, b), qPrintable(str(c) + QStringLiteral(" expected r %1 b %2").arg(r).arg(b)));
     }
 
-    void theTemperatureRampGlowsWarmWithABlueCoreNearActivation() {
+    // A flame's blue is the light of its reaction zone, where fuel burns: the band at the ramp's
+    // low end is weighted by the fuel's share of fuel and flame, so flame that has cooled to
+    // that temperature with its fuel spent glows dim red, exactly as with no blue core at all.
+    void theTemperatureRampGlowsWarmWithABlueCoreWhereFuelBurns() {
         RenderLayer L = makeLayer(Species::Flame, BlendMode::Additive, {1, 1, 1}, 0.8f);
         L.colorMode = ColorMode::TemperatureRamp;
         L.rampLow = 600.0f;
@@ -192,22 +195,28 @@ private Q_SLOTS:
         L.blueCore = true;
         auto s = std::make_shared<FrameSnapshot>();
         s->layers = {L};
-        const pyro::Vec3 cool{-0.5f, 0, 0}, hot{0.5f, 0, 0};
-        s->tracerPosition = {cool, hot};
-        s->tracerFlame = {1.0f, 1.0f};
-        s->tracerTemperature = {600.0f, 1300.0f};
+        const pyro::Vec3 burning{-0.6f, 0, 0}, spent{0, 0, 0}, hot{0.6f, 0, 0};
+        s->tracerPosition = {burning, spent, hot};
+        s->tracerFuel = {0.5f, 0.0f, 0.0f};
+        s->tracerFlame = {1.0f, 1.0f, 1.0f};
+        s->tracerTemperature = {600.0f, 600.0f, 1300.0f};
         QImage img = render(s);
         save(img, "ramp_blue_core");
-        const Rgb core = pixelAt(img, w->project(cool, kSize));
+        const Rgb core = pixelAt(img, w->project(burning, kSize));
+        const Rgb cooled = pixelAt(img, w->project(spent, kSize));
         const Rgb body = pixelAt(img, w->project(hot, kSize));
         QVERIFY2(core.b > core.r && core.b > core.g, qPrintable(str(core)));
+        QVERIFY2(cooled.r > cooled.g && cooled.g >= cooled.b && cooled.r > 2 * cooled.b + 10, qPrintable(str(cooled)));
         QVERIFY2(body.r > body.g && body.g > body.b, qPrintable(str(body)));
-        // Without the blue core the activation temperature glows dim red, still warm.
+        // Without the blue core the activation temperature glows dim red, still warm, burning or not.
         auto s2 = std::make_shared<FrameSnapshot>(*s);
         s2->layers[0].blueCore = false;
         img = render(s2);
-        const Rgb red = pixelAt(img, w->project(cool, kSize));
+        const Rgb red = pixelAt(img, w->project(burning, kSize));
+        const Rgb redSpent = pixelAt(img, w->project(spent, kSize));
         QVERIFY2(red.r > red.g && red.g >= red.b && red.r > 2 * red.b + 10, qPrintable(str(red)));
+        QVERIFY2(near(redSpent.r, cooled.r, 2) && near(redSpent.g, cooled.g, 2) && near(redSpent.b, cooled.b, 2),
+                 qPrintable(str(redSpent) + " vs " + str(cooled)));
         // Hotter is brighter (a blackbody ramp rises monotonically in luminance).
         QVERIFY(body.r + body.g + body.b > red.r + red.g + red.b);
     }
