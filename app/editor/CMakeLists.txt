@@ -13,6 +13,7 @@ set(PYRO_EDITOR_SOURCES
   file_actions.cpp
   flipbook.cpp
   presets_browser.cpp
+  timeline.cpp
   main_window.cpp
   app_paths.cpp
 )

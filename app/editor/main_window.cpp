@@ -30,6 +30,8 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QToolBar>
+#include <QVBoxLayout>
+#include <cmath>
 #include <filesystem>
 
 #include "add_node_popup.h"
@@ -41,6 +43,7 @@
 #include "inspector.h"
 #include "node_canvas.h"
 #include "presets_browser.h"
+#include "timeline.h"
 #include "pyrograph/nodes/preset.h"
 #include "pyrograph/nodes/runtime.h"
 #include "simulation_controller.h"
@@ -65,12 +68,24 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     viewport_->setController(controller_);
     viewport_->setShowOverlay(true);
     viewport_->setMinimumSize(320, 240);
+    timeline_ = new Timeline(controller_, viewport_);
+    controller_->cache().setBudget(
+        std::size_t(std::max(64, QSettings().value("cacheMegabytes", int(app::FrameCache::kDefaultBudgetBytes >> 20)).toInt()))
+        << 20);
     canvas_ = new NodeCanvasView(doc_);
+    auto* viewArea = new QWidget;
+    viewArea->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);  // as the canvas: the stretch factors share
+    auto* viewColumn = new QVBoxLayout(viewArea);
+    viewColumn->setContentsMargins(0, 0, 0, 0);
+    viewColumn->setSpacing(0);
+    viewColumn->addWidget(viewport_, 1);
+    viewColumn->addWidget(timeline_);
     splitter_ = new QSplitter(Qt::Vertical);
-    splitter_->addWidget(viewport_);
+    splitter_->addWidget(viewArea);
     splitter_->addWidget(canvas_);
     splitter_->setStretchFactor(0, 3);
     splitter_->setStretchFactor(1, 2);
+    splitter_->setSizes({600, 400});  // the viewport three fifths at first, whatever the size hints say
     setCentralWidget(splitter_);
 
     inspector_ = new Inspector(doc_);
@@ -130,8 +145,10 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
         issuesLabel_->setStyleSheet(errors ? "color: #ff7070;" : (warnings ? "color: #e8b020;" : "color: #70d070;"));
         issuesLabel_->setToolTip(lines.join('\n'));
     });
+    connect(timeline_, &Timeline::frameShown, this, [this](quint64 frame, bool cached) {
+        frameLabel_->setText(cached ? tr("Frame %1 (cached)").arg(frame) : tr("Frame %1").arg(frame));
+    });
     connect(controller_, &app::SimulationController::frameReady, this, [this](quint64 frame) {
-        frameLabel_->setText(tr("Frame %1").arg(frame));
         // The first time a preset has run a while, its picture becomes its browser thumbnail.
         if (!thumbnailTaken_ && frame >= 120 && !doc_->filePath().isEmpty() && isVisible() &&
             !presets_->hasThumbnail(doc_->filePath())) {
@@ -141,7 +158,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     });
     connect(controller_, &app::SimulationController::simulationError, this,
             [this](const QString& m) { statusBar()->showMessage(tr("Simulation: %1").arg(m), 10000); });
-    connect(controller_, &app::SimulationController::playingChanged, this, [this](bool playing) {
+    connect(timeline_, &Timeline::playingChanged, this, [this](bool playing) {
         QSignalBlocker b(playAct_);
         playAct_->setChecked(playing);
         playAct_->setText(playing ? tr("Pause") : tr("Play"));
@@ -221,18 +238,21 @@ void MainWindow::buildActions() {
     addAct_ = canvasAct(tr("&Add Node…"), QKeySequence(tr("Shift+A")), [this] { canvas_->openAddMenu(); });
     frameAllAct_ = canvasAct(tr("Frame &All"), QKeySequence(tr("Home")), [this] { canvas_->frameAll(); });
     frameSelAct_ = canvasAct(tr("Frame &Selected"), QKeySequence(tr("F")), [this] { canvas_->frameSelected(); });
-    playAct_ = make(tr("Play"), QKeySequence(tr("Space")), [this] {
-        if (controller_->isPlaying())
-            controller_->pause();
-        else
-            controller_->play();
-    });
+    // Transport through the timeline: on a cached frame it plays and steps the cache.
+    playAct_ = make(tr("Play"), QKeySequence(tr("Space")), [this] { timeline_->togglePlay(); });
     playAct_->setCheckable(true);
-    stepAct_ = make(tr("Step"), QKeySequence(tr("Ctrl+Right")), [this] { controller_->stepOnce(); });
+    playAct_->setObjectName("playAction");
+    stepAct_ = make(tr("Step"), QKeySequence(tr("Ctrl+Right")), [this] { timeline_->step(); });
+    stepBackAct_ = make(tr("Step Back"), QKeySequence(tr("Ctrl+Left")), [this] { timeline_->stepBack(); });
+    stepBackAct_->setToolTip(tr("Show the previous cached frame"));
+    stepAct_->setObjectName("stepAction");
+    stepBackAct_->setObjectName("stepBackAction");
     resetAct_ = make(tr("Reset"), QKeySequence(tr("Ctrl+R")), [this] {
+        if (timeline_->isScrubbed()) timeline_->pause();  // stop the cache's playback; the reset's frame 0 shows live
         controller_->reset();
         frameLabel_->setText(tr("Frame 0"));
     });
+    resetAct_->setObjectName("resetAction");
 }
 
 void MainWindow::buildMenus() {
@@ -334,10 +354,24 @@ void MainWindow::buildMenus() {
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
     sim->addAction(playAct_);
     sim->addAction(stepAct_);
+    sim->addAction(stepBackAct_);
     sim->addAction(resetAct_);
+    sim->addSeparator();
+    QAction* budget = sim->addAction(tr("Cache Budget…"));
+    budget->setObjectName("cacheBudgetAction");
+    connect(budget, &QAction::triggered, this, [this] {
+        bool ok = false;
+        const int mb = QInputDialog::getInt(this, tr("Cache budget"),
+                                            tr("Memory for the frames the timeline keeps (MB):"),
+                                            int(controller_->cache().budget() >> 20), 64, 1 << 20, 256, &ok);
+        if (!ok) return;
+        controller_->cache().setBudget(std::size_t(mb) << 20);
+        QSettings().setValue("cacheMegabytes", mb);
+    });
 
     QToolBar* tb = addToolBar(tr("Transport"));
     tb->setObjectName("transport");
+    tb->addAction(stepBackAct_);
     tb->addAction(playAct_);
     tb->addAction(stepAct_);
     tb->addAction(resetAct_);
@@ -491,7 +525,7 @@ void MainWindow::bakeVdb() {
     const auto scene = compileOrExplain(tr("Bake VDB"));
     if (!scene) return;
     const bool wasPlaying = controller_->isPlaying();
-    controller_->pause();  // the bake runs its own simulation; free the cores for it
+    timeline_->pause();  // the bake runs its own simulation; free the cores for it
     runBakeDialog(*scene, q(doc_->graph().name), this);
     if (wasPlaying) controller_->play();
 #else
@@ -586,7 +620,7 @@ void MainWindow::exportFlipbook() {
     const int framesPerCell = step->value(), warm = warmup->value();
     const bool alpha = transparent->isChecked();
     const bool wasPlaying = controller_->isPlaying();
-    controller_->pause();
+    timeline_->pause();  // and the cache's playback, which would swap the frame on screen
     controller_->setScene(*scene, true);
     const int total = warm + layout.frames() * framesPerCell;
     QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, total, this);
@@ -652,7 +686,10 @@ void MainWindow::schedulePush(bool reset) {
     if (pushPending_) return;
     pushPending_ = true;
     // Coalesce the bursts of one edit (a paste, a slider drag) into one compile.
-    QTimer::singleShot(0, this, [this] { pushSceneNow(pushReset_); });
+    // A pushSceneNow() in between (the screenshot path, tests) has sent the graph already.
+    QTimer::singleShot(0, this, [this] {
+        if (pushPending_) pushSceneNow(pushReset_);
+    });
 }
 
 void MainWindow::pushSceneNow(bool reset) {
@@ -669,6 +706,9 @@ void MainWindow::pushSceneNow(bool reset) {
         return;
     }
     controller_->setScene(*r.scene, reset);
+    const int fps = r.scene->output.previewFps;
+    const float dt = r.scene->simulation.solver.timeStep;
+    timeline_->setFramePeriodMs(int(std::lround(fps > 0 ? 1000.0 / fps : (dt > 0.0f ? 1000.0 * dt : 1000.0 / 60.0))));
 }
 
 bool MainWindow::startSession(const QString& file, bool offerRecoveryFirst) {

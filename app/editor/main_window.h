@@ -27,6 +27,7 @@ class NodeCanvasView;
 class Inspector;
 class PresetsBrowser;
 class Autosave;
+class Timeline;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -44,6 +45,7 @@ public:
     Inspector* inspector() const { return inspector_; }
     app::ViewportWidget* viewport() const { return viewport_; }
     app::SimulationController* controller() const { return controller_; }
+    Timeline* timeline() const { return timeline_; }
 
     bool openFile(const QString& path);  // shows a dialog and keeps the graph on failure
     // After a crash: offers the stale autosave (if any). Returns true if one was recovered.
@@ -90,6 +92,7 @@ private:
     PresetsBrowser* presets_;
     app::SimulationController* controller_;
     app::ViewportWidget* viewport_;
+    Timeline* timeline_;
     Autosave* autosave_ = nullptr;
     QSplitter* splitter_;
     QLabel* frameLabel_;
@@ -101,7 +104,7 @@ private:
 
     QAction *newAct_, *openAct_, *saveAct_, *saveAsAct_, *exportAct_, *bakeAct_, *flipbookAct_, *quitAct_;
     QAction *undoAct_, *redoAct_, *cutAct_, *copyAct_, *pasteAct_, *dupAct_, *delAct_, *muteAct_, *addAct_;
-    QAction *frameAllAct_, *frameSelAct_, *playAct_, *stepAct_, *resetAct_;
+    QAction *frameAllAct_, *frameSelAct_, *playAct_, *stepAct_, *stepBackAct_, *resetAct_;
 };
 
 }  // namespace pyro::editor

@@ -4,6 +4,7 @@ set(CMAKE_AUTOMOC ON)
 
 add_library(pyrograph_viewport STATIC
   simulation_controller.cpp
+  frame_cache.cpp
   frame_prep.cpp
   orbit_camera.cpp
   shaders.cpp

@@ -45,6 +45,7 @@ struct SimulationController::Worker {
     mutable std::mutex snapshotMutex;
     std::shared_ptr<const FrameSnapshot> latest;
     std::atomic<std::uint64_t> frame{0};
+    FrameCache cache;  // every published frame, for the timeline (thread-safe itself)
 
     // ---- worker-thread only ----
     std::unique_ptr<pyro::Simulation> sim;
@@ -79,6 +80,7 @@ void SimulationController::Worker::fail(const QString& message, bool stopPlaying
 void SimulationController::Worker::publish(bool withVelocity) {
     auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity);
     frame.store(snap->frame);
+    cache.add(snap);
     {
         std::lock_guard lk(snapshotMutex);
         latest = snap;
@@ -156,6 +158,15 @@ void SimulationController::Worker::run() {
                 changed = true;
             } catch (const std::exception& e) {
                 fail(QStringLiteral("Reset failed: %1").arg(QString::fromUtf8(e.what())), true);
+            }
+        }
+        if (doStep && changed && sim) {
+            // A new scene or a reset is published before the step that follows it, so that its
+            // first frame (the initial shapes) is seen and cached like every other.
+            try {
+                publish(withVelocity);
+            } catch (const std::exception& e) {
+                fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
             }
         }
         if (doStep) {
@@ -305,6 +316,9 @@ bool SimulationController::runFramesBlocking(int frames, int timeoutMs) {
 }
 
 std::uint64_t SimulationController::frame() const { return w_->frame.load(); }
+
+FrameCache& SimulationController::cache() { return w_->cache; }
+const FrameCache& SimulationController::cache() const { return w_->cache; }
 
 std::thread::id SimulationController::workerThreadId() const {
     std::lock_guard lk(w_->m);

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "frame_cache.h"
 #include "pyrograph/core/simulation.h"
 #include "pyrograph/nodes/scene.h"
 
@@ -50,6 +51,10 @@ public:
     // Added by the viewport owner -------------------------------------------------------
     // Frames stepped since the last construction/reset of the simulation (GUI-safe read).
     std::uint64_t frame() const;
+    // Every frame published since the last reset, within the cache's budget: the timeline's
+    // frames (FrameCache). Each publish adds its snapshot before frameReady is emitted.
+    FrameCache& cache();
+    const FrameCache& cache() const;
     // The id of the worker thread that steps the simulation (tests: it is not the GUI's).
     std::thread::id workerThreadId() const;
     // True once a scene has been accepted and a Simulation built from it.

@@ -13,6 +13,11 @@ pyrograph_add_test(NAME editor_view
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/view_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
+# The timeline: scrubbing, stepping and playing the preview's cached frames.
+pyrograph_add_test(NAME editor_timeline
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/timeline_tests.cpp
+  LIBS pyrograph_editor
+  LABELS gui editor)
 # Crash recovery: the test re-runs itself as an editor that is killed after its autosave.
 pyrograph_add_test(NAME editor_recovery
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/recovery_tests.cpp

@@ -1,0 +1,74 @@
+// The timeline under the viewport: a slider over the frames the preview has cached
+// (SimulationController::cache()), so the artist can scrub back through the run, step through
+// it frame by frame, and play it again without simulating.
+//
+// The simulation itself only runs forward. While a cached frame is shown ("scrubbed") the live
+// simulation is paused and the viewport draws that frame; Play plays the cache from there at the
+// preview's frame rate and, at the newest cached frame, goes on simulating live. Step shows the
+// next cached frame (simulating one more at the newest), Step Back the previous one. A frame the
+// simulation publishes while a cached frame is shown (a reset, a live edit) brings the view back
+// to the live frame.
+#pragma once
+
+#include <QTimer>
+#include <QWidget>
+#include <cstdint>
+#include <memory>
+
+class QLabel;
+class QSlider;
+
+namespace pyro::app {
+struct FrameSnapshot;
+class SimulationController;
+class ViewportWidget;
+}  // namespace pyro::app
+
+namespace pyro::editor {
+
+class Timeline : public QWidget {
+    Q_OBJECT
+public:
+    Timeline(app::SimulationController* controller, app::ViewportWidget* viewport, QWidget* parent = nullptr);
+
+    // Playback: of the cache while a cached frame is shown, of the live simulation otherwise.
+    void play();
+    void pause();
+    void togglePlay();
+    bool isPlaying() const;
+    void step();
+    void stepBack();
+    // Shows cached frame `frame` (clamped to the cache), pausing the live simulation.
+    void showFrame(std::uint64_t frame);
+    // Back to the newest frame, the live one (playback paused).
+    void goLive();
+
+    bool isScrubbed() const { return scrubbed_; }
+    std::uint64_t shownFrame() const { return shown_; }
+    // The cache is played at this many milliseconds a frame (the Output node's preview rate).
+    void setFramePeriodMs(int ms);
+    QSlider* slider() const { return slider_; }
+
+Q_SIGNALS:
+    // The frame on screen changed: its number, and whether it comes from the cache (scrubbed).
+    void frameShown(quint64 frame, bool cached);
+    void playingChanged(bool playing);
+
+private:
+    void liveFrameArrived(quint64 frame);
+    void updateRange();
+    void playbackTick();
+
+    app::SimulationController* controller_;
+    app::ViewportWidget* viewport_;
+    QSlider* slider_;
+    QLabel* label_;
+    QTimer playback_;
+    bool scrubbed_ = false;
+    std::uint64_t shown_ = 0;
+    // The newest published frame the timeline has seen, and its number (liveFrameArrived).
+    std::shared_ptr<const app::FrameSnapshot> knownLatest_;
+    std::uint64_t knownLast_ = 0;
+};
+
+}  // namespace pyro::editor

@@ -1,0 +1,139 @@
+// The timeline under the viewport: scrubbing back through the preview's cached frames, stepping
+// through them, and playing them again, driven through the slider's keys and the transport's
+// actions. The simulation only runs forward: none of this may step it, until the view passes
+// the newest cached frame.
+#include <QAction>
+#include <QLabel>
+#include <QSlider>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "main_window.h"
+#include "simulation_controller.h"
+#include "timeline.h"
+#include "viewport_widget.h"
+
+using namespace pyro;
+using namespace pyro::editor;
+
+class TimelineTests : public QObject {
+    Q_OBJECT
+    QTemporaryDir recovery;
+
+    MainWindow::Options options() const {
+        MainWindow::Options o;
+        o.autosave = false;
+        o.recoveryRoot = recovery.path();
+        return o;
+    }
+    static QAction* action(MainWindow& w, const char* name) { return w.findChild<QAction*>(QLatin1String(name)); }
+    static QString frameText(MainWindow& w) { return w.findChild<QLabel*>("frameLabel")->text(); }
+
+    // Opens the campfire and simulates `frames` frames, paused, until the timeline shows the last.
+    static bool runTo(MainWindow& w, int frames) {
+        if (!w.openFile(QStringLiteral(PYROGRAPH_SOURCE_DIR "/presets/campfire.json"))) return false;
+        w.pushSceneNow(true);
+        if (!w.controller()->runFramesBlocking(frames)) return false;
+        return QTest::qWaitFor([&] { return w.timeline()->shownFrame() == std::uint64_t(frames); }, 30000);
+    }
+
+private Q_SLOTS:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QVERIFY(recovery.isValid());
+    }
+
+    // Home on the slider goes to the first cached frame while the fire plays: the simulation
+    // pauses, the viewport draws that very cached snapshot, and the frame counter says so.
+    void scrubbingTheTimelineShowsACachedFrameAndPausesTheSimulation() {
+        MainWindow w(options());  // not shown: offscreen cannot host the GL viewport; keys go to the slider
+        QVERIFY(runTo(w, 30));
+        action(w, "playAction")->trigger();
+        QVERIFY(w.controller()->isPlaying());
+        QSlider* slider = w.timeline()->slider();
+        QTest::keyClick(slider, Qt::Key_Home);
+        QVERIFY(!w.controller()->isPlaying());
+        QVERIFY(w.timeline()->isScrubbed());
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(0));
+        QVERIFY(w.viewport()->snapshot() == w.controller()->cache().at(0));
+        QCOMPARE(frameText(w), QStringLiteral("Frame 0 (cached)"));
+        QVERIFY(!action(w, "playAction")->isChecked());
+        for (int i = 0; i < 3; ++i) QTest::keyClick(slider, Qt::Key_Right);
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(3));
+        QVERIFY(w.viewport()->snapshot() == w.controller()->cache().at(3));
+        // Frames published before the pause reach the GUI afterwards: they must not end the scrub.
+        const std::uint64_t simulated = w.controller()->frame();
+        QTest::qWait(300);
+        QVERIFY(w.timeline()->isScrubbed());
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(3));
+        QVERIFY(w.viewport()->snapshot() == w.controller()->cache().at(3));
+        QCOMPARE(w.controller()->frame(), simulated);  // nothing was simulated meanwhile
+    }
+
+    // Step Back and Step walk the cache one frame at a time without simulating; Step at the
+    // newest cached frame simulates the next one.
+    void stepAndStepBackWalkTheCacheWithoutSimulating() {
+        MainWindow w(options());
+        QVERIFY(runTo(w, 20));
+        action(w, "stepBackAction")->trigger();
+        action(w, "stepBackAction")->trigger();
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(18));
+        QCOMPARE(frameText(w), QStringLiteral("Frame 18 (cached)"));
+        QCOMPARE(w.controller()->frame(), std::uint64_t(20));
+        action(w, "stepAction")->trigger();
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(19));
+        action(w, "stepAction")->trigger();
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(20));
+        QVERIFY(!w.timeline()->isScrubbed());  // the newest cached frame is the live one
+        QCOMPARE(frameText(w), QStringLiteral("Frame 20"));
+        QCOMPARE(w.controller()->frame(), std::uint64_t(20));
+        action(w, "stepAction")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(w.timeline()->shownFrame(), std::uint64_t(21), 30000);
+        QCOMPARE(w.controller()->frame(), std::uint64_t(21));
+        QCOMPARE(w.controller()->cache().range().first, std::uint64_t(0));
+        // Step Back stops at the first cached frame.
+        w.timeline()->showFrame(0);
+        action(w, "stepBackAction")->trigger();
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(0));
+    }
+
+    // Play on a cached frame plays the cache, frame after frame, then goes on simulating from
+    // the newest frame: the run continues (no reset), and no cached frame is simulated again.
+    void playingFromACachedFramePlaysTheCacheThenGoesOnLive() {
+        MainWindow w(options());
+        QVERIFY(runTo(w, 12));
+        w.timeline()->showFrame(4);
+        std::vector<std::pair<quint64, bool>> shown;
+        connect(w.timeline(), &Timeline::frameShown, this,
+                [&](quint64 f, bool cached) { shown.emplace_back(f, cached); });
+        action(w, "playAction")->trigger();
+        QVERIFY(action(w, "playAction")->isChecked());
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->frame() >= 16, 60000);
+        action(w, "playAction")->trigger();  // pause
+        QVERIFY(!w.controller()->isPlaying());
+        QVERIFY(shown.size() >= 12);
+        for (std::size_t i = 0; i < shown.size(); ++i) {
+            QCOMPARE(shown[i].first, quint64(5 + i));  // every frame once, in order
+            QCOMPARE(shown[i].second, 5 + i < 12);     // cached up to the newest, then live
+        }
+        QCOMPARE(w.controller()->cache().range().first, std::uint64_t(0));  // the same run
+    }
+
+    // Reset while scrubbed: the cache starts a new run at frame 0, shown live.
+    void aResetStartsANewRun() {
+        MainWindow w(options());
+        QVERIFY(runTo(w, 10));
+        w.timeline()->showFrame(5);
+        QVERIFY(w.timeline()->isScrubbed());
+        action(w, "resetAction")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(!w.timeline()->isScrubbed() && w.timeline()->shownFrame() == 0, 30000);
+        QCOMPARE(w.controller()->cache().range().first, std::uint64_t(0));
+        QCOMPARE(w.controller()->cache().range().last, std::uint64_t(0));
+        QCOMPARE(w.timeline()->slider()->maximum(), 0);
+        QCOMPARE(frameText(w), QStringLiteral("Frame 0"));
+    }
+};
+
+QTEST_MAIN(TimelineTests)
+#include "timeline_tests.moc"
