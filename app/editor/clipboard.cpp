@@ -1,11 +1,13 @@
 #include "clipboard.h"
 
+#include <cmath>
 #include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "pyrograph/nodes/json_io.h"
+#include "pyrograph/nodes/preset.h"
 
 namespace pyro::editor {
 
@@ -27,33 +29,24 @@ json valueToJson(const nodes::ParamValue& v) {
         v);
 }
 
-float component(const json& a, int i, const std::string& where) {
-    if (!a.is_array() || a.size() != 3 || !a[i].is_number())
-        throw ClipboardError(where + ": expected an array of 3 numbers");
-    return a[i].get<float>();
+// A pasted value is checked as a preset's is (its type, an enum's options, a float's range),
+// so that a paste cannot put into the graph what saving would write and loading refuse.
+nodes::ParamValue valueFromJson(const json& j, const nodes::ParamDecl& decl, const std::string& where) {
+    try {
+        return nodes::paramFromJson(decl, j, "clipboard", where);
+    } catch (const nodes::PresetError& e) {
+        throw ClipboardError(e.jsonPath() + ": " + e.problem());  // the path begins "clipboard: /nodes/..."
+    }
 }
 
-nodes::ParamValue valueFromJson(const json& j, const nodes::ParamDecl& decl,
-                                const std::string& where) {
-    switch (decl.type) {
-    case nodes::ParamType::Float:
-        if (!j.is_number()) throw ClipboardError(where + ": expected a number");
-        return j.get<double>();
-    case nodes::ParamType::Int:
-        if (!j.is_number_integer()) throw ClipboardError(where + ": expected an integer");
-        return j.get<long long>();
-    case nodes::ParamType::Bool:
-        if (!j.is_boolean()) throw ClipboardError(where + ": expected true or false");
-        return j.get<bool>();
-    case nodes::ParamType::Enum:
-        if (!j.is_string()) throw ClipboardError(where + ": expected an option id");
-        return j.get<std::string>();
-    case nodes::ParamType::Color:
-        return nodes::Color{component(j, 0, where), component(j, 1, where), component(j, 2, where)};
-    case nodes::ParamType::Vec3:
-        return pyro::Vec3{component(j, 0, where), component(j, 1, where), component(j, 2, where)};
-    }
-    throw ClipboardError(where + ": unknown parameter type");
+// The optional member `key` of `j`: `fallback` when absent, else `want`'s check or an error.
+template <class T>
+T optional(const json& j, const char* key, T fallback, bool (json::*want)() const, const char* expected,
+           const std::string& where) {
+    const auto it = j.find(key);
+    if (it == j.end()) return fallback;
+    if (!((*it).*want)()) throw ClipboardError(where + "/" + key + ": expected " + expected);
+    return it->template get<T>();
 }
 
 }  // namespace
@@ -93,12 +86,12 @@ QString bundleToJson(const NodeBundle& bundle) {
     return QString::fromStdString(doc.dump(2));
 }
 
-NodeBundle bundleFromJson(const QString& text) {
-    // Safely: the clipboard is anyone's text, and a plain parse of deeply nested arrays
-    // overflows the stack.
-    json doc;
-    if (pyro::nodes::parseJsonSafely(text.toStdString(), doc)) throw ClipboardError("clipboard: not JSON");
-    if (!doc.is_object() || doc.value("format", std::string()) != "pyrograph-clipboard")
+namespace {
+
+NodeBundle bundleFromDocument(const json& doc) {
+    const auto format = doc.is_object() ? doc.find("format") : doc.end();
+    if (!doc.is_object() || format == doc.end() || !format->is_string() ||
+        format->get<std::string>() != "pyrograph-clipboard")
         throw ClipboardError("clipboard: not Pyrograph nodes");
     NodeBundle b;
     const json& ns = doc.contains("nodes") ? doc["nodes"] : json::array();
@@ -116,12 +109,14 @@ NodeBundle bundleFromJson(const QString& text) {
         if (!seen.insert(n.id).second) throw ClipboardError(where + ": duplicate id " + n.id);
         const nodes::NodeDecl* decl = nodes::findNodeType(n.type);
         if (!decl) throw ClipboardError(where + ": unknown node type '" + n.type + "'");
-        n.muted = jn.value("muted", false);
-        n.meta.x = jn.value("x", 0.0);
-        n.meta.y = jn.value("y", 0.0);
-        const json params = jn.value("params", json::object());
+        n.muted = optional(jn, "muted", false, &json::is_boolean, "true or false", where);
+        n.meta.x = optional(jn, "x", 0.0, &json::is_number, "a number", where);
+        n.meta.y = optional(jn, "y", 0.0, &json::is_number, "a number", where);
+        if (!std::isfinite(n.meta.x) || !std::isfinite(n.meta.y)) throw ClipboardError(where + ": position out of range");
+        const json params = jn.contains("params") ? jn["params"] : json::object();
+        if (!params.is_object()) throw ClipboardError(where + "/params: expected an object");
         for (const auto& p : decl->params) {
-            if (params.is_object() && params.contains(p.id))
+            if (params.contains(p.id))
                 n.params[p.id] = valueFromJson(params[p.id], p, where + "/params/" + p.id);
             else
                 n.params[p.id] = p.defaultValue;
@@ -130,13 +125,31 @@ NodeBundle bundleFromJson(const QString& text) {
     }
     const json& cs = doc.contains("connections") ? doc["connections"] : json::array();
     if (!cs.is_array()) throw ClipboardError("clipboard: /connections is not an array");
-    for (const auto& jc : cs) {
-        if (!jc.is_object()) continue;
-        nodes::Connection c{jc.value("from", std::string()), jc.value("fromPort", std::string()),
-                            jc.value("to", std::string()), jc.value("toPort", std::string())};
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+        const json& jc = cs[i];
+        const std::string where = "clipboard: /connections/" + std::to_string(i);
+        if (!jc.is_object()) throw ClipboardError(where + ": expected an object");
+        auto text = [&](const char* key) {
+            return optional(jc, key, std::string(), &json::is_string, "a string", where);
+        };
+        nodes::Connection c{text("from"), text("fromPort"), text("to"), text("toPort")};
         if (seen.count(c.fromNode) && seen.count(c.toNode)) b.connections.push_back(c);
     }
     return b;
+}
+
+}  // namespace
+
+NodeBundle bundleFromJson(const QString& text) {
+    // Safely: the clipboard is anyone's text, and a plain parse of deeply nested arrays
+    // overflows the stack.
+    json doc;
+    if (pyro::nodes::parseJsonSafely(text.toStdString(), doc)) throw ClipboardError("clipboard: not JSON");
+    try {
+        return bundleFromDocument(doc);
+    } catch (const json::exception& e) {  // a check missed above: still a refusal, never a crash
+        throw ClipboardError(std::string("clipboard: ") + e.what());
+    }
 }
 
 void rebaseBundle(NodeBundle& bundle, const nodes::Graph& target, double dx, double dy) {

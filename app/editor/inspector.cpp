@@ -230,16 +230,19 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
         QAbstractSpinBox* spinBase = nullptr;
         QDoubleSpinBox* dspin = nullptr;
         QSpinBox* ispin = nullptr;
-        if (isInt) {
+        // QSpinBox holds an int: an integer parameter declared beyond its range (a seed, up to
+        // 2^53 - 1) is edited in a QDoubleSpinBox without decimals, whose double holds every
+        // integer of that range exactly.
+        if (isInt && d.min >= double(INT_MIN) && d.max <= double(INT_MAX)) {
             ispin = new QSpinBox;
-            ispin->setRange(int(std::max<double>(d.min, INT_MIN)), int(std::min<double>(d.max, INT_MAX)));
+            ispin->setRange(int(d.min), int(d.max));
             ispin->setSuffix(unitSuffix(d));
             spinBase = ispin;
         } else {
             dspin = new QDoubleSpinBox;
-            dspin->setDecimals(decimalsFor(d));
+            dspin->setDecimals(isInt ? 0 : decimalsFor(d));
             dspin->setRange(d.min, d.max);
-            dspin->setSingleStep((d.softMax - d.softMin) / 100.0);
+            dspin->setSingleStep(isInt ? 1.0 : (d.softMax - d.softMin) / 100.0);
             dspin->setSuffix(unitSuffix(d));
             spinBase = dspin;
         }
@@ -257,7 +260,7 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
             slider->setValue(sliderFromValue(d, x));
             if (ispin) {
                 QSignalBlocker b2(ispin);
-                ispin->setValue(int(x));
+                ispin->setValue(int(std::clamp(x, double(INT_MIN), double(INT_MAX))));  // the model may hold an out-of-range value
             } else {
                 QSignalBlocker b2(dspin);
                 dspin->setValue(x);
@@ -281,8 +284,9 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
             connect(ispin, qOverload<int>(&QSpinBox::valueChanged), this,
                     [=](int v) { set(nodes::ParamValue(static_cast<long long>(v)), 0); });
         else
-            connect(dspin, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
-                    [=](double v) { set(nodes::ParamValue(v), 0); });
+            connect(dspin, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [=](double v) {
+                set(isInt ? nodes::ParamValue(static_cast<long long>(std::llround(v))) : nodes::ParamValue(v), 0);
+            });
         return w;
     }
     case nodes::ParamType::Bool: {

@@ -390,7 +390,9 @@ void MainWindow::updateTitle() {
     const QString path = doc_->filePath();
     QString name = path.isEmpty() ? tr("untitled") : QFileInfo(path).fileName();
     if (isFactoryPreset(path)) name += tr(" (factory preset, read-only)");
-    setWindowTitle(QStringLiteral("%1%2 — Pyrograph").arg(name, doc_->isDirty() ? "*" : ""));
+    // Qt shows "*" at the placeholder while the window is modified (and the platform's own
+    // mark where it has one).
+    setWindowTitle(QStringLiteral("%1[*] — Pyrograph").arg(name));
     setWindowModified(doc_->isDirty());
 }
 
@@ -629,6 +631,10 @@ void MainWindow::exportFlipbook() {
     pd.setMinimumDuration(0);
     pd.setAutoClose(false);
     pd.setAutoReset(false);
+    // Up at once, modal, with its Cancel: QProgressDialog would only start its show timer at
+    // setValue(minimum), and the loop's first value is past it.
+    pd.setValue(0);
+    pd.show();
     std::vector<QImage> frames;
     QString failure;
     int done = 0;

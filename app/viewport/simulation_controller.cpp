@@ -37,6 +37,7 @@ struct SimulationController::Worker {
     std::uint64_t stepsDone = 0;   // steps completed since the controller was made
     std::uint64_t failures = 0;    // scene or step errors since the controller was made
     bool simulationExists = false;
+    bool sceneInFlight = false;   // the worker has taken a pending scene and is building it
     bool velocityWanted = false;  // copy the velocity grid into snapshots (velocity-slice view)
     bool republish = false;       // publish the current frame again (it now needs the velocity)
     std::thread::id workerId;
@@ -108,6 +109,7 @@ void SimulationController::Worker::run() {
             if (pendingScene) {
                 scene = std::move(pendingScene);
                 pendingScene.reset();
+                sceneInFlight = true;
             }
             doReset = pendingReset;
             pendingReset = false;
@@ -151,6 +153,7 @@ void SimulationController::Worker::run() {
             }
             std::lock_guard lk(m);
             simulationExists = bool(sim);
+            sceneInFlight = false;
         }
         if (doReset && sim) {
             try {
@@ -302,7 +305,8 @@ std::shared_ptr<const FrameSnapshot> SimulationController::latest() const {
 bool SimulationController::runFramesBlocking(int frames, int timeoutMs) {
     if (frames <= 0) return true;
     std::unique_lock lk(w_->m);
-    if (!w_->simulationExists && !w_->pendingScene) return false;
+    // A scene that is pending, or that the worker is building, will step once it exists.
+    if (!w_->simulationExists && !w_->pendingScene && !w_->sceneInFlight) return false;
     const std::uint64_t target = w_->stepsDone + std::uint64_t(frames);
     const std::uint64_t failuresBefore = w_->failures;
     w_->stepRequests += frames;

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <set>
 
@@ -87,6 +88,21 @@ public:
                            (j.is_array() ? "an array of " + std::to_string(j.size()) : std::string(typeOf(j))));
         return {number(j[0], path + "/0"), number(j[1], path + "/1"), number(j[2], path + "/2")};
     }
+    // A number stored as a 32-bit float: beyond its range it would become infinite, which
+    // JSON cannot hold (it would be written as null and the file would not load again).
+    float single(const json& j, const std::string& path) const {
+        const double v = number(j, path);
+        if (!std::isfinite(float(v))) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%g", v);
+            fail(path, std::string("out of range for a 32-bit float (magnitude above 3.4e38), got ") + text);
+        }
+        return float(v);
+    }
+    std::array<float, 3> singles(const json& j, const std::string& path) const {
+        triple(j, path);  // the shape and types, with their messages
+        return {single(j[0], path + "/0"), single(j[1], path + "/1"), single(j[2], path + "/2")};
+    }
     // Refuses keys not in `allowed`: a typo must not be silently ignored.
     void onlyKeys(const json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
         for (auto it = j.begin(); it != j.end(); ++it) {
@@ -126,16 +142,24 @@ ParamValue readParam(const Reader& r, const ParamDecl& p, const json& j, const s
             return v;
         }
         case ParamType::Color: {
-            auto t = r.triple(j, path);
-            return Color{float(t[0]), float(t[1]), float(t[2])};
+            auto t = r.singles(j, path);
+            return Color{t[0], t[1], t[2]};
         }
         case ParamType::Vec3: {
-            auto t = r.triple(j, path);
-            return pyro::Vec3{float(t[0]), float(t[1]), float(t[2])};
+            auto t = r.singles(j, path);
+            return pyro::Vec3{t[0], t[1], t[2]};
         }
     }
     return 0.0;
 }
+
+}  // namespace
+
+ParamValue paramFromJson(const ParamDecl& decl, const json& j, const std::string& file, const std::string& path) {
+    return readParam(Reader(file), decl, j, path);
+}
+
+namespace {
 
 json writeParam(const ParamValue& v) {
     return std::visit(

@@ -30,6 +30,12 @@ private:
     std::string file_, path_, problem_;
 };
 
+// One parameter's value as a preset (or the editor's clipboard) holds it, checked as the
+// preset reader checks it: its JSON type, an enum's declared options, a float triple's range.
+// Throws PresetError naming `file` and the JSON pointer `path`.
+ParamValue paramFromJson(const ParamDecl& decl, const nlohmann::ordered_json& j, const std::string& file,
+                         const std::string& path);
+
 // Parse a preset document (any supported version; older ones are migrated).
 // `file` is only used in error messages. Throws PresetError.
 Graph graphFromJson(const nlohmann::ordered_json& doc, const std::string& file = "<memory>");
