@@ -1,6 +1,7 @@
 #include "commands.h"
 
 #include <algorithm>
+#include <set>
 
 #include "document.h"
 
@@ -19,36 +20,42 @@ InsertNodesCommand::InsertNodesCommand(Document* doc, std::vector<nodes::Node> n
 }
 
 void InsertNodesCommand::redo() {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
     for (const auto& n : nodes_) {
         g.insertNode(n);
         doc_->notifyNodeAdded(n.id);
     }
-    replaced_.clear();
+    edits_.clear();
     for (const auto& w : wires_) {
         if (!g.canConnect(w).ok) continue;  // cannot happen for wires we built; stay safe
-        if (auto old = g.connect(w)) {
-            replaced_.push_back(*old);
+        std::size_t at = 0;
+        if (auto old = g.connect(w, &at)) {
+            edits_.push_back({false, at, *old});
             doc_->notifyConnectionRemoved(*old);
         }
+        edits_.push_back({true, g.connections().size() - 1, w});
         doc_->notifyConnectionAdded(w);
     }
 }
 
 void InsertNodesCommand::undo() {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
-    for (auto it = wires_.rbegin(); it != wires_.rend(); ++it) {
-        if (g.disconnect(*it)) doc_->notifyConnectionRemoved(*it);
+    // Exactly the reverse of redo: each added wire is the last one when its turn comes, and
+    // each replaced wire goes back to the index it had.
+    for (auto it = edits_.rbegin(); it != edits_.rend(); ++it) {
+        if (it->added) {
+            if (g.disconnect(it->wire)) doc_->notifyConnectionRemoved(it->wire);
+        } else {
+            g.insertConnectionUnchecked(it->wire, it->index);
+            doc_->notifyConnectionAdded(it->wire);
+        }
     }
     for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+        if (!g.findNode(it->id)) continue;
         for (const auto& w : g.removeNode(it->id)) doc_->notifyConnectionRemoved(w);
         doc_->notifyNodeRemoved(it->id);
-    }
-    for (const auto& w : replaced_) {
-        if (g.canConnect(w).ok) {
-            g.connect(w);
-            doc_->notifyConnectionAdded(w);
-        }
     }
 }
 
@@ -67,43 +74,49 @@ RemoveItemsCommand::RemoveItemsCommand(Document* doc, std::vector<std::string> n
 }
 
 void RemoveItemsCommand::redo() {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
     removed_.clear();
     removedWires_.clear();
     for (const auto& w : explicitWires_) {
-        if (g.disconnect(w)) {
-            removedWires_.push_back(w);
-            doc_->notifyConnectionRemoved(w);
-        }
+        const std::size_t at = g.indexOfConnection(w);
+        if (at == std::size_t(-1)) continue;
+        g.disconnect(w);  // removes the first equal wire: the one at `at`
+        removedWires_.push_back({false, at, w});
+        doc_->notifyConnectionRemoved(w);
     }
     // Remember nodes with their indices so undo restores the original order.
+    std::set<std::string> seen;
     for (const auto& id : ids_) {
         const auto idx = g.indexOf(id);
-        if (idx == std::size_t(-1)) continue;
-        removed_.emplace_back(idx, *g.findNode(id));
+        if (idx == std::size_t(-1) || !seen.insert(id).second) continue;
+        removed_.push_back({idx, *g.findNode(id), {}, {}});
     }
     std::sort(removed_.begin(), removed_.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+              [](const auto& a, const auto& b) { return a.index < b.index; });
     for (auto it = removed_.rbegin(); it != removed_.rend(); ++it) {
-        for (const auto& w : g.removeNode(it->second.id)) {
-            removedWires_.push_back(w);
-            doc_->notifyConnectionRemoved(w);
-        }
-        doc_->notifyNodeRemoved(it->second.id);
+        it->wires = g.removeNode(it->node.id, &it->wireIndices);
+        for (const auto& w : it->wires) doc_->notifyConnectionRemoved(w);
+        doc_->notifyNodeRemoved(it->node.id);
     }
 }
 
 void RemoveItemsCommand::undo() {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
-    for (const auto& [idx, node] : removed_) {
-        g.insertNode(node, idx);
-        doc_->notifyNodeAdded(node.id);
+    // The reverse of redo: nodes in ascending index, each with its wires at their indices
+    // (ascending, so every index is taken in the list as it was), then the explicit wires.
+    for (const auto& r : removed_) {
+        g.insertNode(r.node, r.index);
+        doc_->notifyNodeAdded(r.node.id);
+        for (std::size_t k = 0; k < r.wires.size(); ++k) {
+            g.insertConnectionUnchecked(r.wires[k], r.wireIndices[k]);
+            doc_->notifyConnectionAdded(r.wires[k]);
+        }
     }
     for (auto it = removedWires_.rbegin(); it != removedWires_.rend(); ++it) {
-        if (g.canConnect(*it).ok) {
-            g.connect(*it);
-            doc_->notifyConnectionAdded(*it);
-        }
+        g.insertConnectionUnchecked(it->wire, it->index);
+        doc_->notifyConnectionAdded(it->wire);
     }
 }
 
@@ -115,16 +128,19 @@ ConnectCommand::ConnectCommand(Document* doc, nodes::Connection c) : doc_(doc), 
 }
 
 void ConnectCommand::redo() {
-    replaced_ = doc_->mutableGraph().connect(c_);
+    Document::ChangeBatch batch(doc_);
+    replacedIndex_ = 0;
+    replaced_ = doc_->mutableGraph().connect(c_, &replacedIndex_);
     if (replaced_) doc_->notifyConnectionRemoved(*replaced_);
     doc_->notifyConnectionAdded(c_);
 }
 
 void ConnectCommand::undo() {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
     if (g.disconnect(c_)) doc_->notifyConnectionRemoved(c_);
-    if (replaced_ && g.canConnect(*replaced_).ok) {
-        g.connect(*replaced_);
+    if (replaced_) {
+        g.insertConnectionUnchecked(*replaced_, replacedIndex_);
         doc_->notifyConnectionAdded(*replaced_);
     }
 }
@@ -136,15 +152,21 @@ DisconnectCommand::DisconnectCommand(Document* doc, nodes::Connection c)
 }
 
 void DisconnectCommand::redo() {
-    if (doc_->mutableGraph().disconnect(c_)) doc_->notifyConnectionRemoved(c_);
+    Document::ChangeBatch batch(doc_);
+    auto& g = doc_->mutableGraph();
+    index_.reset();
+    const std::size_t at = g.indexOfConnection(c_);
+    if (at == std::size_t(-1)) return;
+    g.disconnect(c_);
+    index_ = at;
+    doc_->notifyConnectionRemoved(c_);
 }
 
 void DisconnectCommand::undo() {
-    auto& g = doc_->mutableGraph();
-    if (g.canConnect(c_).ok) {
-        g.connect(c_);
-        doc_->notifyConnectionAdded(c_);
-    }
+    Document::ChangeBatch batch(doc_);
+    if (!index_) return;
+    doc_->mutableGraph().insertConnectionUnchecked(c_, *index_);
+    doc_->notifyConnectionAdded(c_);
 }
 
 // ---- Move --------------------------------------------------------------------------------
@@ -156,6 +178,7 @@ MoveNodesCommand::MoveNodesCommand(Document* doc, std::map<std::string, Move> mo
 }
 
 void MoveNodesCommand::apply(bool forward) {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
     for (const auto& [id, m] : moves_) {
         const nodes::Node* n = g.findNode(id);
@@ -195,11 +218,13 @@ SetParamCommand::SetParamCommand(Document* doc, std::string nodeId, std::string 
 }
 
 void SetParamCommand::redo() {
+    Document::ChangeBatch batch(doc_);
     doc_->mutableGraph().setParam(node_, param_, to_);
     doc_->notifyParamChanged(node_, param_);
 }
 
 void SetParamCommand::undo() {
+    Document::ChangeBatch batch(doc_);
     doc_->mutableGraph().setParam(node_, param_, from_);
     doc_->notifyParamChanged(node_, param_);
 }
@@ -222,6 +247,7 @@ SetMutedCommand::SetMutedCommand(Document* doc, std::map<std::string, std::pair<
 }
 
 void SetMutedCommand::apply(bool forward) {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
     for (const auto& [id, s] : states_) {
         if (!g.findNode(id)) continue;
@@ -241,26 +267,25 @@ RenameNodeCommand::RenameNodeCommand(Document* doc, std::string from, std::strin
 }
 
 void RenameNodeCommand::rename(const std::string& from, const std::string& to) {
+    Document::ChangeBatch batch(doc_);
     auto& g = doc_->mutableGraph();
     const std::size_t index = g.indexOf(from);
     if (index == std::size_t(-1)) return;
     nodes::Node node = *g.findNode(from);
-    // Wires in their graph order, so single inputs get the same wire back.
-    std::vector<nodes::Connection> wires;
-    for (const auto& c : g.connections())
-        if (c.fromNode == from || c.toNode == from) wires.push_back(c);
-    for (const auto& w : g.removeNode(from)) doc_->notifyConnectionRemoved(w);
+    // Its wires with the indices they had, so each goes back to its place under the new name.
+    std::vector<std::size_t> at;
+    std::vector<nodes::Connection> wires = g.removeNode(from, &at);
+    for (const auto& w : wires) doc_->notifyConnectionRemoved(w);
     doc_->notifyNodeRemoved(from);
     node.id = to;
     g.insertNode(node, index);
     doc_->notifyNodeAdded(to);
-    for (auto c : wires) {
+    for (std::size_t k = 0; k < wires.size(); ++k) {
+        nodes::Connection c = wires[k];
         if (c.fromNode == from) c.fromNode = to;
         if (c.toNode == from) c.toNode = to;
-        if (g.canConnect(c).ok) {
-            g.connect(c);
-            doc_->notifyConnectionAdded(c);
-        }
+        g.insertConnectionUnchecked(c, at[k]);
+        doc_->notifyConnectionAdded(c);
     }
 }
 

@@ -1,5 +1,11 @@
 // The undo commands of the editor. Each one changes the graph only through nodes::Graph and
 // tells the Document, which emits the signals the views listen to.
+//
+// Law: undo gives back the graph exactly as it was before the command (graphToString byte for
+// byte: node order and wire order included, since Output's layers input is drawn in wire
+// order), and redo exactly as it was after. Commands that take wires away remember the index
+// each had in Graph::connections() and put it back there (Graph::insertConnectionUnchecked).
+// Each redo/undo holds a Document::ChangeBatch: one revalidation per execution.
 #pragma once
 
 #include <QPointF>
@@ -17,6 +23,13 @@ class Document;
 
 enum CommandId { kMoveCommandId = 1001, kSetParamCommandId = 1002 };
 
+// One change to Graph::connections(), with the index the wire had (removed) or got (added).
+struct WireEdit {
+    bool added = false;
+    std::size_t index = 0;
+    nodes::Connection wire;
+};
+
 // Inserts complete nodes and wires (add node, paste, duplicate, add-and-connect).
 class InsertNodesCommand : public QUndoCommand {
 public:
@@ -29,7 +42,8 @@ private:
     Document* doc_;
     std::vector<nodes::Node> nodes_;
     std::vector<nodes::Connection> wires_;
-    std::vector<nodes::Connection> replaced_;  // single-input wires replaced by wires_
+    // Filled by redo, in order: each wire added, and each single-input wire it replaced.
+    std::vector<WireEdit> edits_;
 };
 
 // Removes nodes (with every wire touching them) and standalone wires.
@@ -45,8 +59,15 @@ private:
     std::vector<std::string> ids_;
     std::vector<nodes::Connection> explicitWires_;
     // Filled by redo.
-    std::vector<std::pair<std::size_t, nodes::Node>> removed_;  // ascending index
-    std::vector<nodes::Connection> removedWires_;
+    struct RemovedNode {
+        std::size_t index = 0;  // in Graph::nodes()
+        nodes::Node node;
+        // Wires removed with it and their indices in Graph::connections() (ascending), when it went.
+        std::vector<nodes::Connection> wires;
+        std::vector<std::size_t> wireIndices;
+    };
+    std::vector<WireEdit> removedWires_;  // the explicit wires, in removal order
+    std::vector<RemovedNode> removed_;    // ascending index; removed in descending order
 };
 
 class ConnectCommand : public QUndoCommand {
@@ -59,6 +80,7 @@ private:
     Document* doc_;
     nodes::Connection c_;
     std::optional<nodes::Connection> replaced_;
+    std::size_t replacedIndex_ = 0;
 };
 
 class DisconnectCommand : public QUndoCommand {
@@ -70,6 +92,7 @@ public:
 private:
     Document* doc_;
     nodes::Connection c_;
+    std::optional<std::size_t> index_;  // where it was, when redo removed it
 };
 
 class MoveNodesCommand : public QUndoCommand {
@@ -119,7 +142,8 @@ private:
 };
 
 // Gives a node a new id (its name on the canvas, in layer names and in bake files). Done through
-// the Graph API: remove, re-insert at the same index with the new id, re-attach its wires.
+// the Graph API: remove, re-insert at the same index with the new id, re-attach its wires at the
+// indices they had (so the wire order, e.g. the layers' draw order, does not change).
 class RenameNodeCommand : public QUndoCommand {
 public:
     RenameNodeCommand(Document* doc, std::string from, std::string to);

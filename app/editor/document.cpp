@@ -175,15 +175,25 @@ void Document::moveNodes(const std::map<std::string, QPointF>& positions, int dr
     undo_.push(new MoveNodesCommand(this, std::move(moves), dragId));
 }
 
-void Document::setParam(const QString& nodeId, const QString& param, const nodes::ParamValue& value,
-                        int mergeId) {
+bool Document::setParam(const QString& nodeId, const QString& param, const nodes::ParamValue& value,
+                        int mergeId, QString* reason) {
+    auto fail = [&](const QString& why) {
+        if (reason) *reason = why;
+        return false;
+    };
+    const nodes::ParamCheck check = graph_.canSetParam(nodeId.toStdString(), param.toStdString(), value);
+    if (!check.ok) return fail(toQ(check.reason));
     const nodes::Node* n = graph_.findNode(nodeId.toStdString());
-    if (!n) return;
     auto it = n->params.find(param.toStdString());
-    if (it == n->params.end()) return;
-    if (it->second == value) return;
-    if (it->second.index() != value.index()) return;  // wrong value type: refuse quietly
+    if (it == n->params.end()) return fail(tr("node '%1': no value for param '%2'").arg(nodeId, param));
+    // The command keeps the value as given: it must have the stored value's type exactly (a
+    // whole number for a float param is refused here, not converted).
+    if (it->second.index() != value.index())
+        return fail(tr("node '%1', param '%2': expected a %3 value")
+                        .arg(nodeId, param, QString::fromLatin1(nodes::paramTypeName(n->decl().param(it->first)->type))));
+    if (it->second == value) return true;
     undo_.push(new SetParamCommand(this, n->id, it->first, it->second, value, mergeId));
+    return true;
 }
 
 void Document::setMuted(const QStringList& ids, bool muted) {
@@ -268,6 +278,7 @@ std::vector<nodes::Issue> Document::issuesFor(const std::string& nodeId) const {
 }
 
 void Document::revalidate() {
+    ++validations_;
     try {
         issues_ = nodes::validate(graph_);
     } catch (const std::exception& e) {
@@ -276,7 +287,21 @@ void Document::revalidate() {
     Q_EMIT issuesChanged();
 }
 
+Document::ChangeBatch::ChangeBatch(Document* doc) : doc_(doc) { ++doc_->batchDepth_; }
+
+Document::ChangeBatch::~ChangeBatch() {
+    if (--doc_->batchDepth_ > 0 || !doc_->pendingChange_) return;
+    const bool reset = doc_->pendingReset_;
+    doc_->pendingChange_ = doc_->pendingReset_ = false;
+    doc_->changed(reset);
+}
+
 void Document::changed(bool needsReset) {
+    if (batchDepth_ > 0) {  // once, when the batch ends
+        pendingChange_ = true;
+        pendingReset_ = pendingReset_ || needsReset;
+        return;
+    }
     ++revision_;
     revalidate();
     Q_EMIT graphChanged(needsReset);

@@ -56,9 +56,12 @@ public:
     // step per drag).
     void moveNodes(const std::map<std::string, QPointF>& positions, int dragId);
     // Sets a parameter. Commands with the same non-zero mergeId on the same node+param merge
-    // (one undo step per slider drag).
-    void setParam(const QString& nodeId, const QString& param, const nodes::ParamValue& value,
-                  int mergeId = 0);
+    // (one undo step per slider drag). Refuses (returns false with *reason, no undo step, graph
+    // unchanged) an unknown node or param, a value of another type than the param's, and a
+    // non-finite float, vec3 or colour (nodes::Graph::canSetParam): a preset cannot hold NaN
+    // or Inf, so saving it would write a file that does not open again.
+    bool setParam(const QString& nodeId, const QString& param, const nodes::ParamValue& value,
+                  int mergeId = 0, QString* reason = nullptr);
     void setMuted(const QStringList& ids, bool muted);
     void toggleMuted(const QStringList& ids);
     void renameGraph(const QString& name);
@@ -79,7 +82,26 @@ public:
     const std::vector<nodes::Issue>& issues() const { return issues_; }
     std::vector<nodes::Issue> issuesFor(const std::string& nodeId) const;
 
+    // How many times the graph has been validated (issues() recomputed, issuesChanged emitted).
+    // One edit validates once however many nodes and wires it touches (see ChangeBatch).
+    quint64 validationCount() const { return validations_; }
+
     // ---- Low-level mutators used by the undo commands (emit the signals) -----------------
+    // While a ChangeBatch lives (every command's redo and undo holds one), the notify* calls
+    // still emit their specific signals (nodeAdded, connectionRemoved, ...) at once, so views
+    // add and remove their items as before; but the revision bump, the revalidation
+    // (issuesChanged), graphChanged and dirtyChanged happen once, when the outermost batch
+    // ends. Until then issues() describes the graph as it was before the batch.
+    class ChangeBatch {
+    public:
+        explicit ChangeBatch(Document* doc);
+        ~ChangeBatch();
+        ChangeBatch(const ChangeBatch&) = delete;
+        ChangeBatch& operator=(const ChangeBatch&) = delete;
+
+    private:
+        Document* doc_;
+    };
     nodes::Graph& mutableGraph() { return graph_; }
     void notifyNodeAdded(const std::string& id);
     void notifyNodeRemoved(const std::string& id);
@@ -123,6 +145,11 @@ private:
     bool lastDirty_ = false;
     quint64 revision_ = 0;
     std::vector<nodes::Issue> issues_;
+    quint64 validations_ = 0;
+    // ChangeBatch state: nesting depth, and the changes deferred to the end of the batch.
+    int batchDepth_ = 0;
+    bool pendingChange_ = false;
+    bool pendingReset_ = false;
 };
 
 }  // namespace pyro::editor

@@ -1,6 +1,7 @@
 #include "pyrograph/nodes/graph.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <set>
 
@@ -98,16 +99,45 @@ void Graph::insertNode(const Node& node, std::size_t index) {
     nodes_.insert(nodes_.begin() + std::ptrdiff_t(index), node);
 }
 
-std::vector<Connection> Graph::removeNode(const std::string& id) {
+std::vector<Connection> Graph::removeNode(const std::string& id, std::vector<std::size_t>* wireIndices) {
     const std::size_t i = indexOf(id);
     if (i == std::size_t(-1)) throw GraphError("no node '" + id + "'");
+    if (wireIndices) wireIndices->clear();
     std::vector<Connection> removed;
     std::vector<Connection> kept;
-    for (const Connection& c : connections_)
-        (c.fromNode == id || c.toNode == id ? removed : kept).push_back(c);
+    for (std::size_t k = 0; k < connections_.size(); ++k) {
+        const Connection& c = connections_[k];
+        const bool touches = c.fromNode == id || c.toNode == id;
+        if (touches && wireIndices) wireIndices->push_back(k);
+        (touches ? removed : kept).push_back(c);
+    }
     connections_ = std::move(kept);
     nodes_.erase(nodes_.begin() + std::ptrdiff_t(i));
     return removed;
+}
+
+ParamCheck Graph::canSetParam(const std::string& nodeId, const std::string& param,
+                              const ParamValue& value) const {
+    const Node* n = findNode(nodeId);
+    if (!n) return {false, "no node '" + nodeId + "'"};
+    const NodeDecl* d = findNodeType(n->type);
+    if (!d) return {false, "node '" + nodeId + "': unknown node type '" + n->type + "'"};
+    const ParamDecl* p = d->param(param);
+    if (!p) return {false, "node '" + nodeId + "': unknown param '" + param + "'"};
+    const std::string where = "node '" + nodeId + "', param '" + param + "': ";
+    const bool wholeForFloat = p->type == ParamType::Float && std::holds_alternative<long long>(value);
+    if (!wholeForFloat && !valueMatches(p->type, value))
+        return {false, where + "expected a " + paramTypeName(p->type) + " value"};
+    auto finite = [](double x) { return std::isfinite(x); };
+    bool ok = true;
+    if (const double* f = std::get_if<double>(&value))
+        ok = finite(*f);
+    else if (const pyro::Vec3* v = std::get_if<pyro::Vec3>(&value))
+        ok = finite(v->x) && finite(v->y) && finite(v->z);
+    else if (const Color* c = std::get_if<Color>(&value))
+        ok = finite(c->r) && finite(c->g) && finite(c->b);
+    if (!ok) return {false, where + "value is not finite (NaN or Inf)"};
+    return {true, {}};
 }
 
 void Graph::setParam(const std::string& nodeId, const std::string& param, const ParamValue& value) {
@@ -179,7 +209,7 @@ ConnectCheck Graph::canConnect(const Connection& c) const {
     return {true, {}};
 }
 
-std::optional<Connection> Graph::connect(const Connection& c) {
+std::optional<Connection> Graph::connect(const Connection& c, std::size_t* replacedIndex) {
     ConnectCheck check = canConnect(c);
     if (!check.ok) throw GraphError(check.reason);
     std::optional<Connection> replaced;
@@ -190,6 +220,7 @@ std::optional<Connection> Graph::connect(const Connection& c) {
         });
         if (it != connections_.end()) {
             replaced = *it;
+            if (replacedIndex) *replacedIndex = std::size_t(it - connections_.begin());
             connections_.erase(it);
         }
     }
@@ -207,6 +238,11 @@ bool Graph::disconnect(const Connection& c) {
 void Graph::insertConnectionUnchecked(const Connection& c, std::size_t index) {
     if (index > connections_.size()) index = connections_.size();
     connections_.insert(connections_.begin() + std::ptrdiff_t(index), c);
+}
+
+std::size_t Graph::indexOfConnection(const Connection& c) const {
+    auto it = std::find(connections_.begin(), connections_.end(), c);
+    return it == connections_.end() ? std::size_t(-1) : std::size_t(it - connections_.begin());
 }
 
 std::vector<Connection> Graph::inputsOf(const std::string& nodeId, const std::string& port) const {

@@ -1,10 +1,13 @@
 // GUI tests of the node canvas and inspector, driving real widgets under offscreen Qt.
 #include <QApplication>
+#include <functional>
+#include <limits>
 #include <map>
 #include <QClipboard>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
 #include <QTreeWidget>
@@ -229,6 +232,119 @@ private Q_SLOTS:
         QString reason;
         QVERIFY(!doc->renameNode("logs", QString::fromStdString(doc->graph().nodes().back().id), &reason));
         QVERIFY(reason.contains("taken"));
+    }
+
+    // Law: for every command that takes wires away or puts them in, undo gives back the graph
+    // byte for byte (graphToString: node and wire order included; Output's layers input is
+    // drawn in wire order) and redo the after-state; each execution validates once (one
+    // issuesChanged); and the canvas keeps an item per node and wire, with the right badges.
+    void undoPutsEveryWireBackAtItsIndex() {
+        QUndoStack* u = doc->undoStack();
+        const QString e = doc->addNode("emitter", {0, 0});
+        const QString s = doc->addNode("solver", {300, 0});
+        const QString o = doc->addNode("output", {600, 0});
+        QStringList l;
+        for (int i = 0; i < 3; ++i) l << doc->addNode("render_layer", {300, 200.0 + 150 * i});
+        auto wire = [](const QString& a, const char* ap, const QString& b, const char* bp) {
+            return nodes::Connection{a.toStdString(), ap, b.toStdString(), bp};
+        };
+        const QString c = doc->addNode("combustion", {0, 200});
+        QVERIFY(doc->connectPorts(wire(e, "source", s, "sources")));
+        QVERIFY(doc->connectPorts(wire(c, "physics", s, "physics")));
+        QVERIFY(doc->connectPorts(wire(s, "simulation", o, "simulation")));
+        for (const QString& layer : l) QVERIFY(doc->connectPorts(wire(layer, "layer", o, "layers")));
+        doc->setParam(l[0], "species", nodes::ParamValue(std::string("flame")));
+        doc->setParam(l[1], "species", nodes::ParamValue(std::string("smoke")));
+        // Wires: e->s, c->s, s->o.simulation, l1, l2, l3 -> o.layers.
+        auto text = [&] { return nodes::graphToString(doc->graph()); };
+        auto canvasMatches = [&] {
+            if (view->nodeScene()->wireItems().size() != doc->graph().connections().size()) return false;
+            for (const auto& c : doc->graph().connections())
+                if (!view->nodeScene()->wireItem(c)) return false;
+            for (const auto& n : doc->graph().nodes()) {
+                NodeItem* item = view->nodeScene()->nodeItem(n.id);
+                if (!item || item->hasErrorBadge() != !doc->issuesFor(n.id).empty()) return false;
+            }
+            return true;
+        };
+        // After a failure the rest is skipped (a QVERIFY in a lambda only leaves the lambda).
+        auto once = [&](const char* what, const std::function<void()>& step) {
+            if (QTest::currentTestFailed()) return;
+            QSignalSpy issues(doc.get(), &Document::issuesChanged);
+            step();
+            QVERIFY2(issues.count() == 1, what);
+            QVERIFY2(canvasMatches(), what);
+        };
+        auto check = [&](const char* what, const std::function<void()>& edit) {
+            if (QTest::currentTestFailed()) return;
+            const std::string before = text();
+            const int index = u->index();
+            once(what, edit);
+            QVERIFY2(u->index() == index + 1, what);  // one undo step
+            const std::string after = text();
+            QVERIFY2(after != before, what);
+            once(what, [&] { u->undo(); });
+            QVERIFY2(text() == before, qPrintable(QStringLiteral("undo of '%1' changed the graph").arg(what)));
+            once(what, [&] { u->redo(); });
+            QVERIFY2(text() == after, qPrintable(QStringLiteral("redo of '%1' is not the edit").arg(what)));
+            once(what, [&] { u->undo(); });
+            QVERIFY2(text() == before, what);
+        };
+        const auto layerOrder = [&] {
+            std::vector<std::string> names;
+            const auto r = nodes::compile(doc->graph());
+            if (r.scene)
+                for (const auto& layer : r.scene->layers) names.push_back(layer.name);
+            return names;
+        };
+        const auto drawOrder = layerOrder();
+        QCOMPARE(drawOrder.size(), std::size_t(3));
+        check("delete the middle layer", [&] { doc->removeNodes({l[1]}); });
+        QCOMPARE(layerOrder(), drawOrder);
+        const QString s2 = doc->addNode("solver", {300, -300});
+        check("delete the middle layer's wire", [&] { QVERIFY(doc->disconnectPorts(wire(l[1], "layer", o, "layers"))); });
+        check("rename the middle layer", [&] { QVERIFY(doc->renameNode(l[1], "middle")); });
+        check("rename the solver (wires 0, 1 and 2)", [&] { QVERIFY(doc->renameNode(s, "main_solver")); });
+        check("replace the simulation wire", [&] { QVERIFY(doc->connectPorts(wire(s2, "simulation", o, "simulation"))); });
+        check("add a solver onto the simulation input", [&] {
+            QVERIFY(!doc->addNodeConnected("solver", {0, -600}, o.toStdString(), "simulation", false).isEmpty());
+        });
+        check("delete nodes and a wire together", [&] {
+            doc->removeItems({l[0], s}, {wire(l[2], "layer", o, "layers")});
+        });
+        check("delete every node", [&] { doc->removeNodes({o, l[2], e, l[1], s2, c, s, l[0]}); });
+        check("duplicate nodes with a wire", [&] { QVERIFY(!doc->duplicate({e, s, l[0]}).isEmpty()); });
+        if (QTest::currentTestFailed()) return;
+        doc->removeNodes({s2});
+        QCOMPARE(layerOrder(), drawOrder);
+    }
+
+    // NaN and Inf cannot be saved (JSON null, the file would not open again): the Document
+    // refuses them with a reason, without an undo step, leaving the graph as it was.
+    void aNonFiniteParameterIsRefusedWithAReason() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        const QString l = doc->addNode("render_layer", {0, 300});
+        const std::string before = nodes::graphToString(doc->graph());
+        const int steps = doc->undoStack()->count();
+        const float inf = std::numeric_limits<float>::infinity();
+        const std::pair<QString, std::pair<QString, nodes::ParamValue>> refused[] = {
+            {e, {"temperature", nodes::ParamValue(std::numeric_limits<double>::quiet_NaN())}},
+            {e, {"temperature", nodes::ParamValue(-std::numeric_limits<double>::infinity())}},
+            {e, {"velocity", nodes::ParamValue(pyro::Vec3{0, inf, 0})}},
+            {l, {"color", nodes::ParamValue(nodes::Color{inf, 0, 0})}},
+        };
+        for (const auto& [node, pv] : refused) {
+            QString reason;
+            QVERIFY(!doc->setParam(node, pv.first, pv.second, 0, &reason));
+            QVERIFY2(reason.contains("not finite") && reason.contains(pv.first), qPrintable(reason));
+        }
+        QString reason;
+        QVERIFY(!doc->setParam(e, "temperature", nodes::ParamValue(std::string("hot")), 0, &reason));
+        QVERIFY2(reason.contains("expected a float"), qPrintable(reason));
+        QCOMPARE(doc->undoStack()->count(), steps);
+        QCOMPARE(nodes::graphToString(doc->graph()), before);
+        QVERIFY(doc->setParam(e, "temperature", nodes::ParamValue(900.0)));
+        QCOMPARE(doc->undoStack()->count(), steps + 1);
     }
 
     void aPasteKeepsTheWiresBetweenCopiedNodes() {

@@ -61,6 +61,11 @@ struct ConnectCheck {
     std::string reason;  // why not, e.g. "type mismatch: Source output to Body input"
 };
 
+struct ParamCheck {
+    bool ok = false;
+    std::string reason;  // why not, e.g. "node 'emitter1', param 'temperature': value is not finite"
+};
+
 class Graph {
 public:
     std::string name;         // preset name, used for file names of bakes
@@ -76,20 +81,34 @@ public:
     std::string addNode(const std::string& type, const std::string& id = {}, NodeMeta meta = {});
     // Re-inserts a complete node (undo of a removal, paste). Throws if the id exists.
     void insertNode(const Node& node, std::size_t index = std::size_t(-1));
-    // Removes the node and every wire touching it. Returns the removed wires.
-    std::vector<Connection> removeNode(const std::string& id);
+    // Removes the node and every wire touching it. Returns the removed wires in their order in
+    // connections(); *wireIndices (if given) receives the index each had there (ascending), so
+    // inserting them back in that order with insertConnectionUnchecked restores the list.
+    std::vector<Connection> removeNode(const std::string& id, std::vector<std::size_t>* wireIndices = nullptr);
+    // Throws GraphError for an unknown node or param or a value of the wrong type. Any value of
+    // the right type is stored, even a non-finite one (validate() reports it); editors check
+    // canSetParam first.
     void setParam(const std::string& nodeId, const std::string& param, const ParamValue& value);
+    // Whether an edit may store `value`: the node and param exist, the value has the param's
+    // type (a whole number for a float param is taken as that float), and a float, vec3 or
+    // colour value is finite in every component (JSON cannot hold NaN or Inf: a preset with
+    // one would be saved as null and could not be opened again).
+    ParamCheck canSetParam(const std::string& nodeId, const std::string& param, const ParamValue& value) const;
     void setMeta(const std::string& nodeId, const NodeMeta& meta);
     void setMuted(const std::string& nodeId, bool muted);
 
     ConnectCheck canConnect(const Connection& c) const;
-    // Throws GraphError with canConnect's reason when refused. Connecting to a single input
-    // that already has a wire replaces it; the replaced wire is returned.
-    std::optional<Connection> connect(const Connection& c);
+    // Throws GraphError with canConnect's reason when refused. The new wire is appended.
+    // Connecting to a single input that already has a wire replaces it; the replaced wire is
+    // returned, and *replacedIndex (if given) receives the index it had in connections().
+    std::optional<Connection> connect(const Connection& c, std::size_t* replacedIndex = nullptr);
     bool disconnect(const Connection& c);
-    // Appends a wire without any check (loaders and undo). validate() reports what is wrong
+    // Inserts a wire at `index` in connections() (default: appends) without any check (loaders
+    // and undo, which put a wire back exactly where it was). validate() reports what is wrong
     // with it (dangling, duplicate, self, cycle, type mismatch).
     void insertConnectionUnchecked(const Connection& c, std::size_t index = std::size_t(-1));
+    // Index of the first wire equal to c in connections(); npos when absent.
+    std::size_t indexOfConnection(const Connection& c) const;
 
     std::string uniqueId(const std::string& type) const;
     std::size_t indexOf(const std::string& nodeId) const;  // npos when absent

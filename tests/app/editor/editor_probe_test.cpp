@@ -1,0 +1,1726 @@
+// QA probes of the editor: small, impatient-artist scenarios driven through the real widgets,
+// actions and the Document API, looking for crashes, hangs and lost work.
+//
+// Every probe is named after what it checks. The first run (twenty-third pass) found eight
+// defects, all fixed since (docs/reliability.md, findings 15-22); a probe whose comment starts
+// "DEFECT (if it fails)" guards one of them and says what went wrong. Probes that could take
+// the whole process down run in a child process (this executable re-run with
+// PYRO_PROBE_CHILD=<name>), so a crash is reported as a failed probe instead of killing the
+// suite. No probe asserts a time: a hang is ctest's timeout; durations are only printed.
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QClipboard>
+#include <QColorDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QPointer>
+#include <QProcess>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QThread>
+#include <QUndoStack>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "autosave.h"
+#include "clipboard.h"
+#include "document.h"
+#include "editor_test_util.h"
+#include "file_actions.h"
+#include "inspector.h"
+#include "main_window.h"
+#include "node_canvas.h"
+#include "presets_browser.h"
+#include "pyrograph/nodes/compile.h"
+#include "pyrograph/nodes/declaration.h"
+#include "pyrograph/nodes/preset.h"
+#include "simulation_controller.h"
+#include "viewport_widget.h"
+
+using namespace pyro;
+using namespace pyro::editor;
+
+namespace {
+
+const QString kPresets = QStringLiteral(PYROGRAPH_SOURCE_DIR "/presets");
+const QString kCandle = kPresets + "/candle.json";
+const QString kCampfire = kPresets + "/campfire.json";
+
+std::string exact(const Document& d) { return nodes::graphToString(d.graph()); }
+std::string exact(const Document* d) { return nodes::graphToString(d->graph()); }
+
+QByteArray readAll(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+bool writeAll(const QString& path, const QByteArray& bytes) {
+    QFile f(path);
+    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate)) return false;
+    return f.write(bytes) == bytes.size();
+}
+
+// The first difference between two texts, for failure messages.
+QString firstDiff(const std::string& a, const std::string& b) {
+    std::size_t i = 0;
+    while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+    const std::size_t from = i > 60 ? i - 60 : 0;
+    return QStringLiteral("differs at %1:\n--- want ...%2\n--- got  ...%3")
+        .arg(i)
+        .arg(QString::fromStdString(a.substr(from, 160)))
+        .arg(QString::fromStdString(b.substr(from, 160)));
+}
+
+// Answers every modal widget that comes up while a blocking call runs, and records it.
+// The handler returns true when it dealt with the widget; otherwise a QMessageBox gets its
+// escape/Cancel/No button (or OK) and any other dialog is rejected.
+class Responder : public QObject {
+public:
+    using Handler = std::function<bool(QWidget*)>;
+    explicit Responder(Handler h = {}) : handler_(std::move(h)) {
+        connect(&timer_, &QTimer::timeout, this, [this] { tick(); });
+        timer_.start(10);
+    }
+    QStringList log;  // "objectName|title|text|informative"
+    int count() const { return int(log.size()); }
+    bool saw(const QString& needle) const {
+        for (const auto& l : log)
+            if (l.contains(needle, Qt::CaseInsensitive)) return true;
+        return false;
+    }
+    void setHandler(Handler h) { handler_ = std::move(h); }
+
+private:
+    void tick() {
+        QWidget* w = QApplication::activeModalWidget();
+        if (!w || w == last_) return;
+        // A widget we answered may stay up for a moment: only act once per widget.
+        last_ = w;
+        QString line = w->objectName() + "|" + w->windowTitle();
+        if (auto* b = qobject_cast<QMessageBox*>(w)) line += "|" + b->text() + "|" + b->informativeText();
+        log << line;
+        QPointer<QWidget> guard(w);
+        if (handler_ && handler_(w)) return;
+        if (!guard) return;
+        if (auto* b = qobject_cast<QMessageBox*>(w)) {
+            for (auto which : {QMessageBox::Cancel, QMessageBox::No, QMessageBox::Ok}) {
+                if (QAbstractButton* btn = b->button(which)) {
+                    btn->click();
+                    return;
+                }
+            }
+            if (b->escapeButton()) {
+                b->escapeButton()->click();
+                return;
+            }
+            b->reject();
+            return;
+        }
+        if (auto* d = qobject_cast<QDialog*>(w)) d->reject();
+    }
+    Handler handler_;
+    QTimer timer_;
+    QPointer<QWidget> last_;
+};
+
+bool clickBoxButton(QWidget* w, QMessageBox::StandardButton which) {
+    auto* b = qobject_cast<QMessageBox*>(w);
+    if (!b || !b->button(which)) return false;
+    b->button(which)->click();
+    return true;
+}
+
+// A file dialog answer: select `path` and accept.
+bool answerFileDialog(QWidget* w, const QString& path) {
+    auto* fd = qobject_cast<QFileDialog*>(w);
+    if (!fd) return false;
+    if (path.isEmpty()) {
+        fd->reject();
+        return true;
+    }
+    fd->selectFile(path);
+    static_cast<QDialog*>(fd)->accept();
+    return true;
+}
+
+void pump(int ms) {
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < ms) {
+        QApplication::processEvents(QEventLoop::AllEvents, 5);
+        QTest::qWait(1);
+    }
+}
+
+QAction* actionByText(QWidget* w, const QString& text) {
+    for (QAction* a : w->findChildren<QAction*>())
+        if (a->text() == text) return a;
+    return nullptr;
+}
+
+MainWindow::Options noAutosave() {
+    MainWindow::Options o;
+    o.autosave = false;
+    return o;
+}
+
+// A campfire-like graph built with the document's own edits; returns ids.
+struct Built {
+    QString e, c, s, l1, l2, l3, o;
+};
+Built buildScene(Document& doc) {
+    Built b;
+    b.e = doc.addNode("emitter", {0, 0});
+    b.c = doc.addNode("combustion", {0, 200});
+    b.s = doc.addNode("solver", {300, 0});
+    b.l1 = doc.addNode("render_layer", {300, 250});
+    b.l2 = doc.addNode("render_layer", {300, 400});
+    b.l3 = doc.addNode("render_layer", {300, 550});
+    b.o = doc.addNode("output", {600, 0});
+    doc.connectPorts({b.e.toStdString(), "source", b.s.toStdString(), "sources"});
+    doc.connectPorts({b.c.toStdString(), "physics", b.s.toStdString(), "physics"});
+    doc.connectPorts({b.s.toStdString(), "simulation", b.o.toStdString(), "simulation"});
+    doc.connectPorts({b.l1.toStdString(), "layer", b.o.toStdString(), "layers"});
+    doc.connectPorts({b.l2.toStdString(), "layer", b.o.toStdString(), "layers"});
+    doc.connectPorts({b.l3.toStdString(), "layer", b.o.toStdString(), "layers"});
+    doc.setParam(b.l1, "species", nodes::ParamValue(std::string("flame")));
+    doc.setParam(b.l2, "species", nodes::ParamValue(std::string("smoke")));
+    return b;
+}
+
+std::vector<std::string> compiledLayerOrder(const Document& doc) {
+    std::vector<std::string> out;
+    const auto r = nodes::compile(doc.graph());
+    if (r.scene)
+        for (const auto& l : r.scene->layers) out.push_back(l.name);
+    return out;
+}
+
+// ---- child-process probes (may crash) -----------------------------------------------------
+
+QString clipboardWith(const QString& nodeFields, const QString& connections = "[]") {
+    return QStringLiteral(R"({"format": "pyrograph-clipboard", "version": 1, "nodes": [{"id": "a", "type": "emitter"%1}], "connections": %2})")
+        .arg(nodeFields, connections);
+}
+
+// Pastes args[1] into a small graph: 0 if refused cleanly (no ids, a message, graph and undo
+// stack unchanged) or pasted; 12 if refused without a message; 13 if refused but changed.
+int childPasteText(const QStringList& args) {
+    Document doc;
+    doc.addNode("solver", {0, 0});
+    const std::string before = exact(doc);
+    const int count = doc.undoStack()->count();
+    QString error;
+    const QStringList ids = doc.paste(args.value(1), {0, 0}, &error);
+    if (!ids.isEmpty()) return 0;
+    if (error.isEmpty()) return 12;
+    if (exact(doc) != before || doc.undoStack()->count() != count) return 13;
+    return 0;
+}
+
+int childCanvasCtrlVWrongTypes(const QStringList&) {
+    // The artist's path: text on the system clipboard, Ctrl+V over the canvas.
+    Document doc;
+    NodeCanvasView view(&doc);
+    view.resize(800, 600);
+    view.show();
+    if (!QTest::qWaitForWindowExposed(&view)) return 20;
+    view.setFocus();
+    QApplication::clipboard()->setText(clipboardWith(R"(, "muted": "yes")"));
+    QTest::keyClick(&view, Qt::Key_V, Qt::ControlModifier);
+    return doc.graph().nodes().empty() ? 0 : 21;
+}
+
+int childOpenFifo(const QStringList& args) {
+    // File > Open on a named pipe nobody writes to (e.g. picked by mistake in the dialog).
+    Document doc;
+    QString error;
+    QTimer::singleShot(0, [] {});
+    const bool ok = doc.load(args.value(1), &error);
+    std::fprintf(stderr, "load returned %d: %s\n", ok, qPrintable(error));
+    return ok ? 30 : 0;
+}
+
+int runChildMain(const QString& name, const QStringList& args) {
+    if (name == "pasteText") return childPasteText(args);
+    if (name == "canvasCtrlVWrongTypes") return childCanvasCtrlVWrongTypes(args);
+    if (name == "openFifo") return childOpenFifo(args);
+    return 99;
+}
+
+struct ChildResult {
+    bool started = false, finished = false, crashed = false;
+    int exitCode = -1;
+    QString output;
+};
+
+ChildResult runChild(const QString& name, const QStringList& args = {}, int timeoutMs = 30000) {
+    ChildResult r;
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("PYRO_PROBE_CHILD", name);
+    p.setProcessEnvironment(env);
+    p.setProcessChannelMode(QProcess::MergedChannels);
+    p.start(QCoreApplication::applicationFilePath(), QStringList{name} + args);
+    r.started = p.waitForStarted();
+    r.finished = p.waitForFinished(timeoutMs);
+    if (!r.finished) {
+        p.kill();
+        p.waitForFinished(5000);
+    }
+    r.crashed = p.exitStatus() == QProcess::CrashExit;
+    r.exitCode = p.exitCode();
+    r.output = QString::fromLocal8Bit(p.readAll()).right(2000);
+    return r;
+}
+
+QString describe(const ChildResult& r) {
+    if (!r.finished) return "child HUNG (killed after timeout). Output:\n" + r.output;
+    if (r.crashed) return "child CRASHED. Output:\n" + r.output;
+    return QStringLiteral("child exit code %1. Output:\n%2").arg(r.exitCode).arg(r.output);
+}
+
+}  // namespace
+
+class EditorProbes : public QObject {
+    Q_OBJECT
+    QTemporaryDir tmp;
+
+private Q_SLOTS:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QVERIFY(tmp.isValid());
+    }
+
+    // ================================ A. Undo / redo ========================================
+
+    // Undo after every kind of edit, one step at a time, back to the empty graph: each
+    // intermediate graph must be EXACTLY (byte for byte, wire order included) what it was
+    // before that edit; then redo forward again, matching every state on the way.
+    // DEFECT (if it fails): undo restores wires by appending them (Graph::connect), so the wire
+    // order - which the Output node's layers input uses as draw order - changes.
+    void a01_undoRedoOfEveryEditKindRestoresExactJson() {
+        Document doc;
+        NodeCanvasView view(&doc);
+        std::vector<std::string> states{exact(doc)};
+        std::vector<QString> what{"start"};
+        auto record = [&](const QString& w) {
+            states.push_back(exact(doc));
+            what.push_back(w);
+        };
+        const Built b = buildScene(doc);
+        record("build");  // several steps: only compare at step granularity below
+        // Undo counts per recorded state, so we can walk the stack in the same units.
+        std::vector<int> counts{0, doc.undoStack()->count()};
+        auto step = [&](const QString& w, const std::function<void()>& edit) {
+            edit();
+            record(w);
+            counts.push_back(doc.undoStack()->count());
+        };
+        step("move", [&] { doc.moveNodes({{b.e.toStdString(), QPointF(-50, 20)}}, 0); });
+        step("param", [&] { doc.setParam(b.e, "temperature", nodes::ParamValue(1234.5)); });
+        step("mute", [&] { doc.setMuted({b.c}, true); });
+        step("delete middle layer", [&] { doc.removeNodes({b.l2}); });
+        step("rename node", [&] { QVERIFY(doc.renameNode(b.s, "main_solver")); });
+        step("disconnect", [&] { QVERIFY(doc.disconnectPorts({b.e.toStdString(), "source", "main_solver", "sources"})); });
+        step("paste", [&] {
+            view.nodeScene()->selectNodes({b.e, b.l1});
+            view.copySelection();
+            QVERIFY(!doc.paste(QApplication::clipboard()->mimeData()->text(), {30, 30}).isEmpty());
+        });
+        step("duplicate", [&] { QVERIFY(!doc.duplicate({b.l3}).isEmpty()); });
+        step("rename graph", [&] { doc.renameGraph("probe fire"); });
+        step("delete node + wire together", [&] {
+            doc.removeItems({b.l1}, {{b.c.toStdString(), "physics", "main_solver", "physics"}});
+        });
+        QUndoStack* u = doc.undoStack();
+        // Walk back.
+        for (int i = int(states.size()) - 1; i > 0; --i) {
+            while (u->index() > counts[i - 1]) u->undo();
+            if (exact(doc) != states[i - 1])
+                QFAIL(qPrintable("undo of '" + what[i] + "' did not restore the graph exactly: " +
+                                 firstDiff(states[i - 1], exact(doc))));
+        }
+        // And forward again.
+        for (std::size_t i = 1; i < states.size(); ++i) {
+            while (u->index() < counts[i]) u->redo();
+            if (exact(doc) != states[i])
+                QFAIL(qPrintable("redo of '" + what[i] + "' did not give the same graph: " +
+                                 firstDiff(states[i], exact(doc))));
+        }
+    }
+
+    // The artist deletes the middle render layer by mistake and presses Ctrl+Z.
+    // DEFECT (if it fails): the layer comes back last, so it is drawn in a different order
+    // (output.layers is "drawn in wire order") and the saved file differs.
+    void a02_deleteMiddleRenderLayerThenUndoKeepsDrawOrder() {
+        Document doc;
+        const Built b = buildScene(doc);
+        const std::string before = exact(doc);
+        const auto layersBefore = compiledLayerOrder(doc);
+        QCOMPARE(layersBefore.size(), std::size_t(3));
+        NodeCanvasView view(&doc);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.nodeScene()->selectNodes({b.l2});
+        view.setFocus();
+        QTest::keyClick(&view, Qt::Key_Delete);
+        QCOMPARE(compiledLayerOrder(doc).size(), std::size_t(2));
+        QTest::keyClick(&view, Qt::Key_Z, Qt::ControlModifier);  // no action on a bare view: use the stack
+        if (doc.undoStack()->index() == doc.undoStack()->count()) doc.undoStack()->undo();
+        const auto layersAfter = compiledLayerOrder(doc);
+        QVERIFY2(layersAfter == layersBefore,
+                 qPrintable(QStringLiteral("layer draw order after undo: %1 (was %2)")
+                                .arg(QString::fromStdString(layersAfter.empty() ? "" : layersAfter[0] + "," + layersAfter[1] + "," + layersAfter[2]))
+                                .arg(QString::fromStdString(layersBefore[0] + "," + layersBefore[1] + "," + layersBefore[2]))));
+        QVERIFY2(exact(doc) == before, qPrintable(firstDiff(before, exact(doc))));
+    }
+
+    // Rename a node that has wires, undo: the file must be what it was.
+    void a03_renameNodeThenUndoRestoresExactJson() {
+        Document doc;
+        const Built b = buildScene(doc);
+        const std::string before = exact(doc);
+        QVERIFY(doc.renameNode(b.l1, "flames"));
+        doc.undoStack()->undo();
+        QVERIFY2(exact(doc) == before, qPrintable(firstDiff(before, exact(doc))));
+        doc.undoStack()->redo();
+        doc.undoStack()->undo();
+        QVERIFY2(exact(doc) == before, qPrintable(firstDiff(before, exact(doc))));
+    }
+
+    // Connecting a second solver into output.simulation (a single input) replaces the wire;
+    // undo must bring the old wire back where it was.
+    void a04_replacingASingleInputWireThenUndoRestoresExactJson() {
+        Document doc;
+        const Built b = buildScene(doc);
+        const QString s2 = doc.addNode("solver", {300, -300});
+        const std::string before = exact(doc);
+        QVERIFY(doc.connectPorts({s2.toStdString(), "simulation", b.o.toStdString(), "simulation"}));
+        QCOMPARE(doc.graph().inputsOf(b.o.toStdString(), "simulation").size(), std::size_t(1));
+        doc.undoStack()->undo();
+        QVERIFY2(exact(doc) == before, qPrintable(firstDiff(before, exact(doc))));
+        // The same through "drop a wire on empty canvas, add a node": addNodeConnected.
+        const QString s3 = doc.addNodeConnected("solver", {0, -600}, b.o.toStdString(), "simulation", false);
+        QVERIFY(!s3.isEmpty());
+        doc.undoStack()->undo();
+        QVERIFY2(exact(doc) == before, qPrintable(firstDiff(before, exact(doc))));
+    }
+
+    void a05_undoPastTheSavePointMarksTheDocumentModified() {
+        MainWindow w(noAutosave());
+        Document* doc = w.document();
+        buildScene(*doc);
+        const QString path = tmp.filePath("a05.json");
+        QString error;
+        QVERIFY2(doc->save(path, &error), qPrintable(error));
+        QVERIFY(!doc->isDirty());
+        QVERIFY(!w.isWindowModified());
+        QVERIFY(w.windowTitle().contains("[*]"));  // Qt shows its modified mark there
+        doc->setParam(QString::fromStdString(doc->graph().nodes().front().id), "fuel", nodes::ParamValue(0.3));
+        QVERIFY(doc->isDirty());
+        QVERIFY(w.isWindowModified());
+        doc->undoStack()->undo();  // back at the save point
+        QVERIFY(!doc->isDirty());
+        QVERIFY(!w.isWindowModified());
+        doc->undoStack()->undo();  // past it
+        QVERIFY(doc->isDirty());
+        QVERIFY2(w.isWindowModified(), qPrintable(w.windowTitle()));
+        doc->undoStack()->redo();
+        QVERIFY(!doc->isDirty());
+        // A rename of the graph alone also marks it modified and shows in the title.
+        doc->renameGraph("renamed");
+        QVERIFY(doc->isDirty());
+        QVERIFY(w.isWindowModified());
+        doc->undoStack()->setClean();
+    }
+
+    void a06_redoAfterANewEditIsRefused() {
+        MainWindow w(noAutosave());
+        Document* doc = w.document();
+        const QString e = doc->addNode("emitter", {0, 0});
+        doc->setParam(e, "fuel", nodes::ParamValue(0.1));
+        doc->undoStack()->undo();
+        QVERIFY(doc->undoStack()->canRedo());
+        doc->setParam(e, "fuel", nodes::ParamValue(0.9));
+        QVERIFY(!doc->undoStack()->canRedo());
+        QAction* redo = actionByText(&w, doc->undoStack()->redoText().isEmpty() ? "&Redo" : "&Redo");
+        for (QAction* a : w.findChildren<QAction*>())
+            if (a->text().startsWith("&Redo")) redo = a;
+        QVERIFY(redo);
+        QVERIFY(!redo->isEnabled());
+        const std::string before = exact(doc);
+        redo->trigger();
+        QCOMPARE(exact(doc), before);
+        QCOMPARE(doc->graph().findNode(e.toStdString())->getFloat("fuel"), 0.9);
+        doc->undoStack()->setClean();
+    }
+
+    // Ctrl+Z in the middle of a node drag, then keep dragging and release; undo everything.
+    void a07_undoInTheMiddleOfANodeDrag() {
+        Document doc;
+        NodeCanvasView view(&doc);
+        view.resize(1000, 700);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resetTransform();
+        view.centerOn(QPointF(200, 100));
+        const QString e = doc.addNode("emitter", {0, 0});
+        const std::string start = exact(doc);
+        NodeItem* item = view.nodeScene()->nodeItem(e.toStdString());
+        const QPointF grip = item->scenePos() + QPointF(60, 10);
+        testutil::drag(&view, grip, grip + QPointF(100, 50), 5, false);
+        doc.undoStack()->undo();  // the drag so far
+        testutil::drag(&view, grip + QPointF(100, 50), grip + QPointF(200, 80), 5, true);
+        while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
+        QVERIFY(doc.graph().nodes().empty());
+        while (doc.undoStack()->canRedo()) doc.undoStack()->redo();
+        QVERIFY(doc.graph().findNode(e.toStdString()));
+        Q_UNUSED(start);
+    }
+
+    // A wire is being dragged from the emitter's output; meanwhile its node disappears (undo of
+    // the add). Releasing over the solver must neither crash nor connect anything.
+    void a08_wireDragWhileItsSourceNodeIsUndoneAway() {
+        Document doc;
+        NodeCanvasView view(&doc);
+        view.resize(1200, 800);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resetTransform();
+        view.centerOn(QPointF(300, 100));
+        const QString s = doc.addNode("solver", {400, 0});
+        const QString e = doc.addNode("emitter", {0, 0});
+        PortItem* from = view.nodeScene()->nodeItem(e.toStdString())->port("source", true);
+        const QPointF to = view.nodeScene()->nodeItem(s.toStdString())->port("sources", false)->anchor();
+        testutil::drag(&view, from->anchor(), to + QPointF(0, 30), 4, false);
+        QVERIFY(view.nodeScene()->isDraggingWire());
+        doc.undoStack()->undo();  // removes the emitter (and its PortItem)
+        QVERIFY(!doc.graph().findNode(e.toStdString()));
+        testutil::release(&view, to);
+        QVERIFY(doc.graph().connections().empty());
+        QVERIFY(!view.nodeScene()->isDraggingWire());
+    }
+
+    // ============================ B. Connections ===========================================
+
+    void b01_everyIllegalConnectionIsRefusedWithAReasonAndNoUndoStep() {
+        Document doc;
+        const Built b = buildScene(doc);
+        const QString m1 = doc.addNode("merge", {-300, 0});
+        const QString m2 = doc.addNode("merge", {-300, 200});
+        QVERIFY(doc.connectPorts({m1.toStdString(), "out", m2.toStdString(), "in"}));
+        const std::string before = exact(doc);
+        const int count = doc.undoStack()->count();
+        const std::vector<std::pair<const char*, nodes::Connection>> bad = {
+            {"type mismatch", {b.e.toStdString(), "source", b.s.toStdString(), "bodies"}},
+            {"cycle", {m2.toStdString(), "out", m1.toStdString(), "in"}},
+            {"self", {m1.toStdString(), "out", m1.toStdString(), "in"}},
+            {"deleted node", {"emitter99", "source", b.s.toStdString(), "sources"}},
+            {"duplicate", {m1.toStdString(), "out", m2.toStdString(), "in"}},
+            {"unknown port", {b.e.toStdString(), "nope", b.s.toStdString(), "sources"}},
+            {"output to output", {b.e.toStdString(), "source", b.s.toStdString(), "simulation"}},
+            {"input to input", {b.s.toStdString(), "sources", m1.toStdString(), "in"}},
+            {"empty", {"", "", "", ""}},
+        };
+        for (const auto& [what, c] : bad) {
+            QString reason;
+            QVERIFY2(!doc.connectPorts(c, &reason), what);
+            QVERIFY2(!reason.isEmpty(), what);
+        }
+        QCOMPARE(doc.undoStack()->count(), count);
+        QCOMPARE(exact(doc), before);
+        // Disconnecting a wire that does not exist is refused too.
+        QVERIFY(!doc.disconnectPorts({b.e.toStdString(), "source", m1.toStdString(), "in"}));
+        QCOMPARE(doc.undoStack()->count(), count);
+    }
+
+    // Connect to a node, delete that node, then undo the delete and redo the connect chain.
+    void b02_connectThenDeleteTargetThenUndoRedoChain() {
+        Document doc;
+        const QString e = doc.addNode("emitter", {0, 0});
+        const QString s = doc.addNode("solver", {300, 0});
+        QVERIFY(doc.connectPorts({e.toStdString(), "source", s.toStdString(), "sources"}));
+        doc.removeNodes({s});
+        const std::string afterDelete = exact(doc);
+        for (int i = 0; i < 5; ++i) {
+            doc.undoStack()->undo();
+            QCOMPARE(doc.graph().connections().size(), std::size_t(1));
+            doc.undoStack()->redo();
+            QCOMPARE(exact(doc), afterDelete);
+        }
+        while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
+        QVERIFY(doc.graph().nodes().empty());
+        while (doc.undoStack()->canRedo()) doc.undoStack()->redo();
+        QCOMPARE(exact(doc), afterDelete);
+    }
+
+    // ============================ C. Inspector ==============================================
+
+    // Select a node so the inspector shows it; delete it from the canvas with the inspector
+    // open; then poke the stale widgets, undo, redo.
+    void c01_deleteNodeWhileItsInspectorIsOpen() {
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        Document* doc = w.document();
+        const QString e = doc->addNode("emitter", {0, 0});
+        w.canvas()->nodeScene()->selectNodes({e});
+        QCOMPARE(w.inspector()->nodeId(), e);
+        QPointer<QDoubleSpinBox> spin = w.inspector()->findChild<QDoubleSpinBox*>("param_temperature");
+        QPointer<QSlider> slider = w.inspector()->findChild<QSlider*>("slider_temperature");
+        QVERIFY(spin && slider);
+        w.canvas()->setFocus();
+        QTest::keyClick(w.canvas(), Qt::Key_Delete);
+        QVERIFY(!doc->graph().findNode(e.toStdString()));
+        QVERIFY(w.inspector()->nodeId().isEmpty());
+        // Before the deferred delete runs, the old widgets still exist: editing them must be a no-op.
+        const int count = doc->undoStack()->count();
+        if (spin) spin->setValue(999.0);
+        if (slider) slider->setValue(10);
+        QCOMPARE(doc->undoStack()->count(), count);
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+        QVERIFY(!spin);
+        doc->undoStack()->undo();
+        QVERIFY(doc->graph().findNode(e.toStdString()));
+        w.canvas()->nodeScene()->selectNodes({e});
+        QCOMPARE(w.inspector()->nodeId(), e);
+        doc->undoStack()->redo();
+        QVERIFY(w.inspector()->nodeId().isEmpty());
+        doc->undoStack()->setClean();
+    }
+
+    // Typing NaN, inf, huge and negative numbers into a float parameter's spin box.
+    void c02_typingNonFiniteOrOutOfRangeIntoASpinBoxKeepsTheParameterValid() {
+        Document doc;
+        const QString e = doc.addNode("emitter", {0, 0});
+        Inspector insp(&doc);
+        insp.show();
+        insp.setNode(e);
+        auto* spin = insp.findChild<QDoubleSpinBox*>("param_temperature");
+        QVERIFY(spin);
+        const nodes::ParamDecl* d = nodes::findNodeType("emitter")->param("temperature");
+        for (const char* text : {"nan", "inf", "-inf", "1e999", "-1e30", "99999999999", "-5", "", "abc", "1,5e3"}) {
+            QLineEdit* le = spin->findChild<QLineEdit*>();
+            le->selectAll();
+            QTest::keyClicks(le, text);
+            QTest::keyClick(le, Qt::Key_Return);
+            const double v = doc.graph().findNode(e.toStdString())->getFloat("temperature");
+            QVERIFY2(std::isfinite(v) && v >= d->min && v <= d->max,
+                     qPrintable(QStringLiteral("after typing '%1' the model holds %2").arg(text).arg(v)));
+        }
+        // Vec3 component spin boxes too.
+        auto* vx = insp.findChild<QDoubleSpinBox*>("param_velocity_0");
+        QVERIFY(vx);
+        vx->setValue(std::numeric_limits<double>::quiet_NaN());
+        const Vec3 v = doc.graph().findNode(e.toStdString())->getVec3("velocity");
+        QVERIFY2(std::isfinite(v.x), "NaN reached a Vec3 parameter through its spin box");
+    }
+
+    // An integer parameter whose declared range is beyond int (solver seed: 0..2^53-1) holding a
+    // large valid value. The inspector's QSpinBox is int-only.
+    // DEFECT (if it fails): the spin box cannot show the value (int(x) overflow); the shown value
+    // is wrong, and one click on the spin box arrow overwrites the user's seed.
+    void c03_inspectorShowsALargeValidIntegerParameter() {
+        Document doc;
+        const QString s = doc.addNode("solver", {0, 0});
+        const long long big = 5000000000LL;  // within the declared 0..9007199254740991
+        doc.setParam(s, "seed", nodes::ParamValue(big));
+        QCOMPARE(doc.graph().findNode(s.toStdString())->getInt("seed"), big);
+        Inspector insp(&doc);
+        insp.show();
+        insp.setNode(s);
+        auto* spin = insp.findChild<QAbstractSpinBox*>("param_seed");
+        QVERIFY(spin);
+        const QString shown = spin->text();
+        // Stepping once should give big+1 (or at least keep the magnitude), never reset it.
+        spin->stepUp();
+        const long long after = doc.graph().findNode(s.toStdString())->getInt("seed");
+        QVERIFY2(shown.contains("5000000000") && (after == big || after == big + 1),
+                 qPrintable(QStringLiteral("model %1, inspector shows '%2'; one step up made the seed %3")
+                                .arg(big).arg(shown).arg(after)));
+    }
+
+    // The colour picker is open on a render layer; meanwhile the layer is deleted (undo of its
+    // add, e.g. by the autosave timer firing a queued edit or a second window). Picking a colour
+    // afterwards must not crash or edit another node.
+    void c04_colourDialogOpenWhileTheNodeIsDeleted() {
+        Document doc;
+        const QString keep = doc.addNode("render_layer", {0, 200});
+        const QString l = doc.addNode("render_layer", {0, 0});
+        Inspector insp(&doc);
+        insp.show();
+        insp.setNode(l);
+        auto* swatch = insp.findChild<QPushButton*>("swatch_color");
+        QVERIFY(swatch);
+        const std::string keepBefore = nodes::graphToString([&] {
+            nodes::Graph g;
+            g.insertNode(*doc.graph().findNode(keep.toStdString()));
+            return g;
+        }());
+        bool sawDialog = false;
+        Responder r([&](QWidget* w) {
+            auto* cd = qobject_cast<QColorDialog*>(w);
+            if (!cd) return false;
+            sawDialog = true;
+            doc.undoStack()->undo();  // the layer goes away while the dialog is up
+            pump(20);
+            cd->setCurrentColor(Qt::green);
+            cd->accept();
+            return true;
+        });
+        swatch->click();
+        QVERIFY(sawDialog);
+        QVERIFY(!doc.graph().findNode(l.toStdString()));
+        nodes::Graph g;
+        g.insertNode(*doc.graph().findNode(keep.toStdString()));
+        QCOMPARE(nodes::graphToString(g), keepBefore);
+        pump(20);
+    }
+
+    // The Document API accepts any double: a script or a future widget passes NaN / inf.
+    // DEFECT (if it fails): the value is stored; Save then writes a file that cannot be opened
+    // again (and the autosave copy cannot be recovered) - the work is lost.
+    void c05_nonFiniteParameterViaTheApiCannotMakeAnUnloadableFile() {
+        QStringList lost;
+        for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+            Document doc;
+            buildScene(doc);
+            const QString e = QString::fromStdString(doc.graph().nodes().front().id);
+            doc.setParam(e, "temperature", nodes::ParamValue(bad));
+            const QString path = tmp.filePath("c05.json");
+            QString error;
+            const bool saved = doc.save(path, &error);
+            if (!saved) continue;  // refusing to save is acceptable (the work is still on screen)
+            Document again;
+            if (!again.load(path, &error))
+                lost << QStringLiteral("setParam(%1) was accepted, Save reported success, but the saved file "
+                                       "cannot be opened: %2").arg(bad).arg(error);
+        }
+        QVERIFY2(lost.isEmpty(), qPrintable(lost.join("\n")));
+    }
+
+    // Renaming through the inspector's name field with bad names keeps the node and says why.
+    void c06_renamingToBadNamesViaTheInspectorIsRefused() {
+        Document doc;
+        const QString e = doc.addNode("emitter", {0, 0});
+        const QString s = doc.addNode("solver", {300, 0});
+        QVERIFY(doc.connectPorts({e.toStdString(), "source", s.toStdString(), "sources"}));
+        Inspector insp(&doc);
+        insp.show();
+        insp.setNode(e);
+        const std::string before = exact(doc);
+        for (const QString& name : {QString(""), QString("   "), QString("a b"), s, QString("fläme"),
+                                    QString("x/y"), QString("a.b")}) {
+            auto* edit = insp.findChild<QLineEdit*>("nodeName");
+            QVERIFY(edit);
+            edit->setText(name);
+            Q_EMIT edit->editingFinished();
+            pump(5);
+            QVERIFY2(exact(doc) == before, qPrintable("renamed to '" + name + "'"));
+            QCOMPARE(insp.nodeId(), e);
+        }
+        // A very long valid name works and can be undone.
+        auto* edit = insp.findChild<QLineEdit*>("nodeName");
+        edit->setText(QString(5000, 'n'));
+        Q_EMIT edit->editingFinished();
+        pump(5);
+        QVERIFY(doc.graph().findNode(std::string(5000, 'n')));
+        doc.undoStack()->undo();
+        QCOMPARE(exact(doc), before);
+    }
+
+    // ============================ D. Clipboard ==============================================
+
+    void d01_pastingGarbageIsRefusedAndKeepsTheGraph() {
+        Document doc;
+        buildScene(doc);
+        const std::string before = exact(doc);
+        const int count = doc.undoStack()->count();
+        const QStringList garbage = {
+            "", " ", "null", "[]", "{}", "42", "\"text\"", "{\"format\": 1}",
+            QString::fromLatin1(QByteArray("\xff\xfe\x00\x01garbage", 12)),
+            R"({"format": "pyrograph-clipboard", "nodes": {}})",
+            R"({"format": "pyrograph-clipboard", "nodes": [1, 2]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [{"id": "a"}]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [{"id": "a", "type": "dragon"}]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [{"id": "a", "type": "emitter"}, {"id": "a", "type": "emitter"}]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [{"id": "a", "type": "emitter", "params": {"temperature": "hot"}}]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [{"id": "a", "type": "emitter", "params": {"velocity": [1, 2]}}]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [{"id": "a", "type": "solver", "params": {"max_vortons": 1.5}}]})",
+            R"({"format": "pyrograph-clipboard", "nodes": [], "connections": 7})",
+            R"({"format": "pyrograph-preset", "version": 5, "nodes": []})",
+            R"({"format": "pyrograph-clipboard", "nodes": [)",
+            QString(100000, '[') + QString(100000, ']'),
+        };
+        // Each in a child process first: a paste that throws something other than a
+        // ClipboardError terminates the editor.
+        QStringList crashed;
+        for (const QString& t : garbage) {
+            if (t.size() > 1000) continue;  // too long for a command line; checked in-process below
+            const ChildResult r = runChild("pasteText", {t});
+            if (!r.finished || r.crashed || r.exitCode != 0)
+                crashed << QStringLiteral("'%1' -> %2").arg(t.left(80), describe(r).left(300));
+        }
+        QVERIFY2(crashed.isEmpty(), qPrintable("pasting these crashed or misbehaved:\n" + crashed.join("\n")));
+        for (const QString& t : garbage) {
+            QString error;
+            const QStringList ids = doc.paste(t, {0, 0}, &error);
+            QVERIFY2(ids.isEmpty(), qPrintable("pasted: " + t.left(80)));
+            QVERIFY2(!error.isEmpty(), qPrintable("no message for: " + t.left(80)));
+            QCOMPARE(exact(doc), before);
+            QCOMPARE(doc.undoStack()->count(), count);
+        }
+    }
+
+    // A clipboard whose fields have the wrong JSON type (a hand-edited or foreign snippet).
+    // DEFECT (if it fails): nlohmann::json::value() throws type_error, which is not a
+    // ClipboardError, escapes Document::paste and terminates the editor.
+    void d02_pastingWrongJsonTypesDoesNotCrash() {
+        const QStringList texts = {
+            clipboardWith(R"(, "muted": "yes")"),
+            clipboardWith(R"(, "muted": 1)"),
+            clipboardWith(R"(, "x": "left")"),
+            clipboardWith(R"(, "y": [1, 2])"),
+            clipboardWith(R"(, "id": 5)"),
+            clipboardWith(R"(, "params": {"temperature": null})"),
+            clipboardWith("", R"([{"from": 1, "fromPort": "source", "to": "a", "toPort": "x"}])"),
+            clipboardWith("", R"([{"from": "a", "fromPort": null, "to": "a", "toPort": "x"}])"),
+            R"({"format": ["pyrograph-clipboard"], "nodes": []})",
+        };
+        QStringList bad;
+        for (const QString& t : texts) {
+            const ChildResult r = runChild("pasteText", {t});
+            if (!r.finished || r.crashed || r.exitCode != 0) bad << QStringLiteral("%1\n   -> %2").arg(t, describe(r).left(400));
+        }
+        QVERIFY2(bad.isEmpty(), qPrintable(QStringLiteral("%1 of %2 wrong-typed clipboards crashed or misbehaved:\n")
+                                               .arg(bad.size()).arg(texts.size()) + bad.join("\n")));
+    }
+
+    // The same through the canvas: the text is on the system clipboard, Ctrl+V.
+    void d03_ctrlVOfWrongTypedTextOnTheCanvasDoesNotCrash() {
+        const ChildResult r = runChild("canvasCtrlVWrongTypes");
+        QVERIFY(r.started);
+        QVERIFY2(r.finished && !r.crashed && r.exitCode == 0, qPrintable(describe(r)));
+    }
+
+    // Values a preset could never hold, pasted: huge colour (overflows float), huge position,
+    // unknown enum option, NaN-like strings. Whatever the paste does, the result must still
+    // save and load (no lost work).
+    // DEFECT (if it fails): the paste accepts values that the preset loader refuses (enum
+    // options, non-finite floats), so Save writes a file that cannot be opened again.
+    void d04_pastedValuesTheLoaderRefusesCannotMakeAnUnloadableFile() {
+        const QStringList snippets = {
+            clipboardWith(R"(, "params": {"shape": "hexagon"})"),
+            clipboardWith(R"(, "params": {"velocity": [1e300, 0, 0]})"),
+            clipboardWith(R"(, "params": {"temperature": 1e308})"),
+            clipboardWith(R"(, "x": 1e308, "y": -1e308)"),
+        };
+        QStringList lost;
+        for (const QString& t : snippets) {
+            Document doc;
+            buildScene(doc);
+            QString error;
+            const QStringList ids = doc.paste(t, {0, 0}, &error);
+            if (ids.isEmpty()) continue;  // refused: fine
+            const QString path = tmp.filePath("d04.json");
+            if (!doc.save(path, &error)) continue;  // refused to save: the work is still on screen
+            Document again;
+            if (!again.load(path, &error)) lost << t + "\n   -> saved fine, but the file cannot be opened: " + error;
+        }
+        QVERIFY2(lost.isEmpty(), qPrintable(lost.join("\n")));
+    }
+
+    // Paste the same nodes twice into a graph that already uses their ids; wires among them kept.
+    void d05_pastingCollidingIdsGivesFreshIdsAndKeepsTheirWires() {
+        Document doc;
+        const Built b = buildScene(doc);
+        const QString json = bundleToJson(bundleFromGraph(doc.graph(), {b.e.toStdString(), b.s.toStdString()}));
+        const std::size_t wires = doc.graph().connections().size();
+        const QStringList a = doc.paste(json, {10, 10});
+        const QStringList c = doc.paste(json, {20, 20});
+        QCOMPARE(a.size(), 2);
+        QCOMPARE(c.size(), 2);
+        QSet<QString> all;
+        for (const auto& n : doc.graph().nodes()) all.insert(QString::fromStdString(n.id));
+        QCOMPARE(all.size(), int(doc.graph().nodes().size()));
+        QCOMPARE(doc.graph().connections().size(), wires + 2);
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QCOMPARE(doc.graph().connections().size(), wires);
+    }
+
+    // A big paste (2,000 nodes with wires) and its undo must not freeze the editor. The law,
+    // stated without any clock: one edit validates the graph ONCE and emits issuesChanged and
+    // graphChanged ONCE, however many nodes it inserts or removes (paste, undo, redo), and the
+    // views still end up right (an item and a correct badge per node, an item per wire).
+    // DEFECT (if it fails): every inserted node and wire re-validated the whole graph and
+    // refreshed every canvas badge and the inspector's problem list (quadratic: 11 s for the
+    // paste and 11 s for its undo), so the window hung.
+    void d06_aBigPasteAndItsUndoStayResponsive() {
+        Document doc;
+        NodeCanvasView view(&doc);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        constexpr int kPairs = 1000;
+        QString nodesText, wiresText;
+        for (int i = 0; i < kPairs; ++i) {
+            nodesText += QStringLiteral(R"(%1{"id": "e%2", "type": "emitter", "x": %3, "y": 0}, {"id": "m%2", "type": "merge", "x": %3, "y": 200})")
+                             .arg(i ? "," : "").arg(i).arg(i * 10);
+            wiresText += QStringLiteral(R"(%1{"from": "e%2", "fromPort": "source", "to": "m%2", "toPort": "in"})")
+                             .arg(i ? "," : "").arg(i);
+        }
+        const QString text = QStringLiteral(R"({"format": "pyrograph-clipboard", "version": 1, "nodes": [%1], "connections": [%2]})")
+                                 .arg(nodesText, wiresText);
+        NodeScene* scene = view.nodeScene();
+        // The canvas shows exactly the graph: one item per node with the badge its issues
+        // call for, one item per wire.
+        auto canvasMatches = [&]() -> QString {
+            if (scene->wireItems().size() != doc.graph().connections().size())
+                return QStringLiteral("%1 wire items for %2 wires").arg(scene->wireItems().size()).arg(doc.graph().connections().size());
+            int items = 0;
+            for (QGraphicsItem* it : scene->items())
+                if (dynamic_cast<NodeItem*>(it)) ++items;
+            if (std::size_t(items) != doc.graph().nodes().size())
+                return QStringLiteral("%1 node items for %2 nodes").arg(items).arg(doc.graph().nodes().size());
+            for (const auto& n : doc.graph().nodes()) {
+                NodeItem* item = scene->nodeItem(n.id);
+                if (!item) return "no item for " + QString::fromStdString(n.id);
+                if (item->hasErrorBadge() != !doc.issuesFor(n.id).empty())
+                    return "stale badge on " + QString::fromStdString(n.id);
+            }
+            return {};
+        };
+        // One edit = one validation, one issuesChanged, one graphChanged.
+        // After a failure the rest is skipped (a QCOMPARE in a lambda only leaves the lambda).
+        auto once = [&](const char* what, const std::function<void()>& edit) {
+            if (QTest::currentTestFailed()) return;
+            QSignalSpy issues(&doc, &Document::issuesChanged), changes(&doc, &Document::graphChanged);
+            const quint64 validations = doc.validationCount();
+            QElapsedTimer t;  // reported, never asserted
+            t.start();
+            edit();
+            qInfo("%s of %d nodes: %lld ms", what, 2 * kPairs, t.elapsed());
+            QCOMPARE(doc.validationCount() - validations, quint64(1));
+            QCOMPARE(issues.count(), 1);
+            QCOMPARE(changes.count(), 1);
+            // ... and the issues are the current graph's.
+            QStringList cached, fresh;
+            for (const auto& i : doc.issues()) cached << QString::fromStdString(i.toString());
+            for (const auto& i : nodes::validate(doc.graph())) fresh << QString::fromStdString(i.toString());
+            QCOMPARE(cached, fresh);
+            const QString mismatch = canvasMatches();
+            QVERIFY2(mismatch.isEmpty(), qPrintable(QStringLiteral("%1: canvas %2").arg(what, mismatch)));
+        };
+        const std::string before = exact(doc);
+        QStringList ids;
+        once("paste", [&] {
+            QString error;
+            ids = doc.paste(text, {0, 0}, &error);
+        });
+        QCOMPARE(ids.size(), 2 * kPairs);
+        QCOMPARE(doc.graph().nodes().size(), std::size_t(2 * kPairs));
+        QCOMPARE(doc.graph().connections().size(), std::size_t(kPairs));
+        QCOMPARE(doc.undoStack()->count(), 1);
+        const std::string after = exact(doc);
+        once("undo", [&] { doc.undoStack()->undo(); });
+        QVERIFY(doc.graph().nodes().empty());
+        QCOMPARE(exact(doc), before);
+        once("redo", [&] { doc.undoStack()->redo(); });
+        QCOMPARE(exact(doc), after);
+        // Deleting them all is one edit too, and its undo gives the same JSON back.
+        once("delete", [&] { doc.removeNodes(ids); });
+        QVERIFY(doc.graph().nodes().empty());
+        once("undo of delete", [&] { doc.undoStack()->undo(); });
+        QCOMPARE(exact(doc), after);
+        if (QTest::currentTestFailed()) return;
+        // A whole main window (inspector on its graph page, which rebuilds its problem list on
+        // every issuesChanged): 500 nodes, one issuesChanged.
+        {
+            MainWindow w(noAutosave());
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            QString small = text;
+            const QString cut = QStringLiteral(R"({"id": "e250")");
+            const int at = small.indexOf(cut);
+            QVERIFY(at > 0);
+            small = small.left(at - 1) + "], \"connections\": []}";  // 500 nodes, no wires
+            QSignalSpy issues(w.document(), &Document::issuesChanged);
+            QElapsedTimer t;
+            t.start();
+            QCOMPARE(w.document()->paste(small, {0, 0}).size(), 500);
+            qInfo("  main window: paste of 500 nodes %lld ms", t.elapsed());
+            QCOMPARE(issues.count(), 1);
+            QCOMPARE(w.document()->graph().nodes().size(), std::size_t(500));
+            w.document()->undoStack()->setClean();
+        }
+    }
+
+    // Two wires into the same single input in one paste, and a duplicate wire.
+    void d07_pastedWireConflictsAreResolvedAndUndoable() {
+        Document doc;
+        const std::string before = exact(doc);
+        const QString text = R"({"format": "pyrograph-clipboard", "version": 1, "nodes": [
+            {"id": "s1", "type": "solver"}, {"id": "s2", "type": "solver"}, {"id": "o", "type": "output"},
+            {"id": "e", "type": "emitter"}],
+          "connections": [
+            {"from": "s1", "fromPort": "simulation", "to": "o", "toPort": "simulation"},
+            {"from": "s2", "fromPort": "simulation", "to": "o", "toPort": "simulation"},
+            {"from": "e", "fromPort": "source", "to": "s1", "toPort": "sources"},
+            {"from": "e", "fromPort": "source", "to": "s1", "toPort": "sources"},
+            {"from": "e", "fromPort": "source", "to": "o", "toPort": "layers"},
+            {"from": "o", "fromPort": "simulation", "to": "s1", "toPort": "sources"}]})";
+        QString error;
+        const QStringList ids = doc.paste(text, {0, 0}, &error);
+        QCOMPARE(ids.size(), 4);
+        const std::string after = exact(doc);
+        QCOMPARE(doc.graph().connections().size(), std::size_t(2));
+        QVERIFY(nodes::validate(doc.graph()).size() < 100);
+        doc.undoStack()->undo();
+        QCOMPARE(exact(doc), before);
+        doc.undoStack()->redo();
+        QCOMPARE(exact(doc), after);
+    }
+
+    // ============================ E. Files ==================================================
+
+    // File > Open on every kind of bad path, from a saved, unmodified document: the graph, its
+    // path and its clean state stay as they were, and a box names the file.
+    void e01_openingBadPathsKeepsTheGraphItsPathAndItsCleanState() {
+        MainWindow w(noAutosave());
+        QVERIFY(w.openFile(kCandle));
+        Document* doc = w.document();
+        const std::string before = exact(doc);
+        QVERIFY(!doc->isDirty());
+        QStringList bad;
+        bad << tmp.filePath("missing.json") << tmp.path() << "" << "/" << "/dev/null" << "/proc/self/status";
+        if (::geteuid() != 0) {  // root reads anything: the permission case needs a normal user
+            const QString unreadable = tmp.filePath("unreadable.json");
+            QVERIFY(QFile::copy(kCandle, unreadable));
+            QFile(unreadable).setPermissions(QFileDevice::Permissions());
+            bad << unreadable;
+        }
+        const QString huge = tmp.filePath("huge.json");
+        {
+            QFile f(huge);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            QByteArray chunk(1024 * 1024, ' ');
+            f.write("{\"format\": \"pyrograph-preset\", \"version\": 5, \"nodes\": [");
+            for (int i = 0; i < 20; ++i) f.write(chunk);
+            f.write("]}");
+        }
+        bad << huge;
+        const QString bin = tmp.filePath("binary.json");
+        writeAll(bin, QByteArray("\x00\x01\x02\xff\xfe", 5));
+        bad << bin;
+        const QString many = tmp.filePath("many-nodes.json");
+        {
+            QByteArray t = "{\"format\": \"pyrograph-preset\", \"version\": 5, \"nodes\": [";
+            for (int i = 0; i < 10001; ++i)
+                t += (i ? "," : "") + QByteArray("{\"id\": \"e") + QByteArray::number(i) + "\", \"type\": \"emitter\"}";
+            t += "], \"connections\": []}";
+            writeAll(many, t);
+        }
+        bad << many;
+        for (const QString& path : bad) {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Ok); });
+            QElapsedTimer t;
+            t.start();
+            const bool ok = w.openFile(path);
+            QVERIFY2(!ok, qPrintable("opened: " + path));
+            QVERIFY2(r.saw("openErrorBox"), qPrintable("no error box for: " + path));
+            QCOMPARE(exact(doc), before);
+            QCOMPARE(doc->filePath(), kCandle);
+            QVERIFY2(!doc->isDirty(), qPrintable(path));
+            qInfo("%s: %lld ms", qPrintable(path), qlonglong(t.elapsed()));  // a hang is ctest's timeout, not a timing assertion
+        }
+    }
+
+    // File > Open on a named pipe: must not hang the editor.
+    // DEFECT (if it fails): reading blocks forever in open() of the FIFO.
+    void e02_openingANamedPipeDoesNotHang() {
+        const QString fifo = tmp.filePath("pipe.json");
+        QFile::remove(fifo);
+        QCOMPARE(::mkfifo(fifo.toLocal8Bit().constData(), 0600), 0);
+        const ChildResult r = runChild("openFifo", {fifo}, 8000);
+        QVERIFY2(r.finished && !r.crashed && r.exitCode == 0, qPrintable(describe(r)));
+    }
+
+    void e03_savingToAnUnwritablePlaceKeepsTheWorkModifiedAndThePathUnchanged() {
+        Document doc;
+        buildScene(doc);
+        const QString good = tmp.filePath("e03.json");
+        QVERIFY(doc.save(good, nullptr));
+        doc.renameGraph("edited after save");
+        const QByteArray goodBytes = readAll(good);
+        const QString roDir = tmp.filePath("readonly");
+        QDir().mkpath(roDir);
+        QFile(roDir).setPermissions(QFileDevice::ReadOwner | QFileDevice::ExeOwner);
+        const QString dirTarget = tmp.filePath("a-directory.json");
+        QDir().mkpath(dirTarget);
+        QStringList targets = {dirTarget, "/dev/full", tmp.filePath("no/such/dir/x.json"), "", good + "/child.json",
+                               "/proc/version", "/sys/x.json"};
+        if (::geteuid() != 0) targets << roDir + "/x.json";  // root writes anywhere
+        for (const QString& t : targets) {
+            QString error;
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Ok); });
+            const bool ok = saveFileReportingErrors(doc, t, nullptr);
+            QVERIFY2(!ok, qPrintable("saved to " + t));
+            QVERIFY2(r.saw("saveErrorBox"), qPrintable(t));
+            QVERIFY(doc.isDirty());
+            QCOMPARE(doc.filePath(), good);
+            QCOMPARE(readAll(good), goodBytes);
+            QVERIFY2(QFileInfo(dirTarget).isDir(), "save replaced a directory with a file");
+        }
+        QFile(roDir).setPermissions(QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+        doc.undoStack()->setClean();
+    }
+
+    // Every factory preset: open, save, reopen, save again: byte-identical, and equal graphs.
+    void e04_saveReloadSaveIsByteIdenticalForEveryPreset() {
+        for (const QFileInfo& fi : QDir(kPresets).entryInfoList({"*.json"}, QDir::Files)) {
+            Document a;
+            QString error;
+            QVERIFY2(a.load(fi.absoluteFilePath(), &error), qPrintable(error));
+            const QString p1 = tmp.filePath("e04-1-" + fi.fileName()), p2 = tmp.filePath("e04-2-" + fi.fileName());
+            QVERIFY(a.save(p1, &error));
+            Document b;
+            QVERIFY(b.load(p1, &error));
+            QVERIFY2(b.graph() == a.graph(), qPrintable(fi.fileName()));
+            QVERIFY(b.save(p2, &error));
+            QVERIFY2(readAll(p1) == readAll(p2), qPrintable(fi.fileName()));
+        }
+    }
+
+    // Ctrl+S on a factory preset goes to Save As (read-only); cancelling leaves it modified.
+    // Saving into the factory folder through Save As is refused.
+    void e05_saveOnAFactoryPresetAsksForANewPlaceAndCancelKeepsTheWork() {
+        MainWindow w(noAutosave());
+        QVERIFY(w.openFile(kCandle));
+        Document* doc = w.document();
+        doc->renameGraph("edited candle");
+        const QByteArray factory = readAll(kCandle);
+        QAction* save = actionByText(&w, "&Save");
+        QVERIFY(save);
+        {
+            bool sawFileDialog = false;
+            Responder r([&](QWidget* m) {
+                if (qobject_cast<QFileDialog*>(m)) sawFileDialog = true;
+                return answerFileDialog(m, QString());
+            });
+            save->trigger();
+            QVERIFY(sawFileDialog);
+        }
+        QVERIFY(doc->isDirty());
+        QCOMPARE(readAll(kCandle), factory);
+        {
+            Responder r([&](QWidget* m) {
+                if (answerFileDialog(m, kPresets + "/mine.json")) return true;
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            save->trigger();
+            QVERIFY2(r.saw("read-only"), qPrintable(r.log.join("\n")));
+        }
+        QVERIFY(!QFileInfo::exists(kPresets + "/mine.json"));
+        QVERIFY(doc->isDirty());
+        doc->undoStack()->setClean();
+    }
+
+    // Closing a modified window: Cancel keeps it open with the work; Save on an untitled graph
+    // whose Save As is cancelled also keeps it open.
+    void e06_closingAModifiedWindowNeverLosesWorkSilently() {
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        Document* doc = w.document();
+        buildScene(*doc);
+        const std::string work = exact(doc);
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Cancel); });
+            QVERIFY(!w.close());
+        }
+        QVERIFY(w.isVisible());
+        QCOMPARE(exact(doc), work);
+        {
+            Responder r([](QWidget* m) {
+                if (clickBoxButton(m, QMessageBox::Save)) return true;
+                return answerFileDialog(m, QString());
+            });
+            QVERIFY(!w.close());
+            QVERIFY2(r.count() >= 2, qPrintable(r.log.join("\n")));
+        }
+        QCOMPARE(exact(doc), work);
+        QVERIFY(doc->isDirty());
+        // File > New and a presets-browser open ask too.
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Cancel); });
+            actionByText(&w, "&New")->trigger();
+        }
+        QCOMPARE(exact(doc), work);
+        doc->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // ============================ F. Autosave / recovery ====================================
+
+    // Leaves a dead session in `root` with the given autosave and meta contents.
+    static QString makeStaleSession(const QString& root, const QString& name, const QByteArray* graph,
+                                    const QByteArray* meta) {
+        const QString dir = QDir(root).filePath(name);
+        QDir().mkpath(dir);
+        if (graph) writeAll(dir + "/autosave.json", *graph);
+        if (meta) writeAll(dir + "/autosave.meta.json", *meta);
+        return dir;
+    }
+
+    // A crash left a truncated recovery copy. Starting the editor must not crash, must say
+    // the copy is damaged, and must open the user's file as it is on disk.
+    void f01_aTruncatedRecoveryCopyIsReportedAndTheUsersFileStillOpens() {
+        const QString root = tmp.filePath("f01-recovery");
+        QDir(root).removeRecursively();
+        const QString user = tmp.filePath("f01 user.json");
+        QFile::remove(user);
+        QVERIFY(QFile::copy(kCandle, user));
+        QFile(user).setPermissions(QFileDevice::ReadOwner | QFileDevice::WriteOwner);
+        const QByteArray full = readAll(kCandle);
+        const QByteArray truncated = full.left(full.size() / 2);
+        const QByteArray meta = "{\"originalPath\": \"" + user.toUtf8() + "\"}";
+        const QString dir = makeStaleSession(root, "dead-1", &truncated, &meta);
+        MainWindow::Options o;
+        o.autosave = true;
+        o.autosaveSeconds = 3600;
+        o.recoveryRoot = root;
+        MainWindow w(o);
+        Responder r([](QWidget* m) {
+            if (m->objectName() == "recoveryBox") {
+                m->findChild<QPushButton*>("recoverButton")->click();
+                return true;
+            }
+            return clickBoxButton(m, QMessageBox::Ok);
+        });
+        const bool recovered = w.startSession(user, true);
+        QVERIFY(!recovered);
+        QVERIFY2(r.saw("recoveryBox") && r.saw("Recovery failed"), qPrintable(r.log.join("\n")));
+        QCOMPARE(w.document()->filePath(), user);
+        QCOMPARE(exact(w.document()), nodes::graphToString(nodes::loadPresetFile(user.toStdString())));
+        // The damaged copy is kept (it may be repaired by hand), not silently deleted.
+        QVERIFY(QFileInfo::exists(dir + "/autosave.json"));
+        w.autosave()->finishCleanly();
+    }
+
+    // Recovery copies with an empty file, a directory in its place, garbage metadata, no
+    // metadata, and metadata naming a file that no longer exists.
+    void f02_damagedRecoverySessionsNeverCrashTheStart() {
+        const QString root = tmp.filePath("f02-recovery");
+        QDir(root).removeRecursively();
+        const QByteArray good = readAll(kCandle);
+        const QByteArray empty;
+        const QByteArray garbageMeta = "\x01\x02not json";
+        const QByteArray arrayMeta = "[1,2,3]";
+        const QByteArray goneMeta = "{\"originalPath\": \"/no/such/file.json\", \"savedAt\": \"yesterday\"}";
+        makeStaleSession(root, "s-empty", &empty, nullptr);
+        makeStaleSession(root, "s-garbage-meta", &good, &garbageMeta);
+        makeStaleSession(root, "s-array-meta", &good, &arrayMeta);
+        makeStaleSession(root, "s-gone-meta", &good, &goneMeta);
+        makeStaleSession(root, "s-no-meta", &good, nullptr);
+        QDir().mkpath(root + "/s-dir/autosave.json");  // a directory named like the copy
+        writeAll(root + "/not-a-session", "a file in the root");
+        MainWindow::Options o;
+        o.autosave = true;
+        o.autosaveSeconds = 3600;
+        o.recoveryRoot = root;
+        int offers = 0;
+        for (int round = 0; round < 2; ++round) {
+            MainWindow w(o);
+            Responder r([&](QWidget* m) {
+                if (m->objectName() == "recoveryBox") {
+                    ++offers;
+                    m->findChild<QPushButton*>("laterButton")->click();
+                    return true;
+                }
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            QVERIFY(!w.startSession(QString(), true));
+            w.autosave()->finishCleanly();
+        }
+        QVERIFY(offers >= 4);
+        // Now recover the one that names a vanished file: the graph comes back untitled-ish,
+        // modified, and saving asks for a place (no crash on the missing original).
+        MainWindow w(o);
+        Responder r([&](QWidget* m) {
+            if (m->objectName() == "recoveryBox") {
+                auto* box = qobject_cast<QMessageBox*>(m);
+                if (box->informativeText().contains("/no/such/file.json"))
+                    m->findChild<QPushButton*>("recoverButton")->click();
+                else
+                    m->findChild<QPushButton*>("laterButton")->click();
+                return true;
+            }
+            return clickBoxButton(m, QMessageBox::Ok);
+        });
+        QVERIFY(w.startSession(QString(), true));
+        QVERIFY(w.document()->isDirty());
+        QCOMPARE(w.document()->filePath(), QStringLiteral("/no/such/file.json"));
+        w.document()->setForcedDirty(false);
+        w.autosave()->finishCleanly();
+    }
+
+    // An autosave of a graph holding a non-finite value must be recoverable.
+    // DEFECT (if it fails): the recovery copy is written with null for the value and the
+    // recovery then fails to load it: the crash loses the work the autosave was meant to keep.
+    void f03_theAutosaveOfAnyGraphTheDocumentAcceptsIsRecoverable() {
+        const QString root = tmp.filePath("f03-recovery");
+        QDir(root).removeRecursively();
+        Document doc;
+        buildScene(doc);
+        doc.setParam(QString::fromStdString(doc.graph().nodes().front().id), "temperature",
+                     nodes::ParamValue(std::numeric_limits<double>::infinity()));
+        Autosave a(&doc, root);
+        QVERIFY(a.saveNow());
+        QString error;
+        Document back;
+        QVERIFY2(back.load(a.recoveryFile(), &error), qPrintable("recovery copy unreadable: " + error));
+        a.finishCleanly();
+    }
+
+    // The recovery root is not writable (a file stands where the folder should be).
+    void f04_anUnwritableRecoveryRootReportsAutosaveFailureWithoutCrashing() {
+        const QString root = tmp.filePath("f04-root-is-a-file");
+        writeAll(root, "file");
+        Document doc;
+        buildScene(doc);
+        Autosave a(&doc, root);
+        QSignalSpy failed(&a, &Autosave::autosaveFailed);
+        QVERIFY(!a.saveNow());
+        QCOMPARE(failed.size(), 1);
+        a.finishCleanly();
+        QVERIFY(QFileInfo(root).isFile());
+    }
+
+    // The autosave must follow the document to its new name after Save As, so a crash after
+    // editing a saved-as file recovers into the right file.
+    void f05_theRecoveryCopyNamesTheFileAfterSaveAs() {
+        const QString root = tmp.filePath("f05-recovery");
+        QDir(root).removeRecursively();
+        Document doc;
+        buildScene(doc);
+        Autosave a(&doc, root);
+        QVERIFY(a.saveNow());
+        const QString path = tmp.filePath("f05 saved.json");
+        QVERIFY(doc.save(path, nullptr));
+        QVERIFY(!QFileInfo::exists(a.recoveryFile()));
+        doc.renameGraph("after save as");
+        QVERIFY(a.saveNow());
+        QFile mf(a.sessionDir() + "/autosave.meta.json");
+        QVERIFY(mf.open(QIODevice::ReadOnly));
+        QVERIFY2(mf.readAll().contains(QFileInfo(path).fileName().toUtf8()), "meta does not name the saved-as file");
+        a.finishCleanly();
+    }
+
+    // ============================ G. Simulation =============================================
+
+    // Reset / Play / Step hammered through the real actions while frames arrive.
+    void g01_hammeringPlayStepResetNeitherCrashesNorWedgesTheSimulation() {
+        MainWindow w(noAutosave());
+        QVERIFY(w.openFile(kCandle));
+        w.pushSceneNow(true);
+        QAction* play = actionByText(&w, "Play");
+        QAction* step = actionByText(&w, "Step");
+        QAction* reset = actionByText(&w, "Reset");
+        QVERIFY(play && step && reset);
+        for (int i = 0; i < 300; ++i) {
+            switch (i % 5) {
+            case 0: play->trigger(); break;
+            case 1: step->trigger(); break;
+            case 2: reset->trigger(); break;
+            case 3: play->trigger(); play->trigger(); break;
+            case 4: w.pushSceneNow(i % 2); break;
+            }
+            if (i % 10 == 0) QApplication::processEvents();
+        }
+        w.controller()->pause();
+        QElapsedTimer t;
+        t.start();
+        QVERIFY2(w.controller()->runFramesBlocking(3, 60000), "the simulation no longer steps");
+        qInfo("%lld ms", qlonglong(t.elapsed()));  // reported; a hang is ctest's timeout
+        QVERIFY(w.close());
+    }
+
+    // Edits while the simulation plays: params, delete the solver (graph invalid), undo it,
+    // paste, new graph, open another preset.
+    void g02_editingTheGraphWhilePlaying() {
+        MainWindow w(noAutosave());
+        QVERIFY(w.openFile(kCandle));
+        Document* doc = w.document();
+        w.controller()->play();
+        pump(100);
+        std::string solver, emitter;
+        for (const auto& n : doc->graph().nodes()) {
+            if (n.type == "solver") solver = n.id;
+            if (n.type == "emitter") emitter = n.id;
+        }
+        QVERIFY(!solver.empty() && !emitter.empty());
+        for (int i = 0; i < 40; ++i) {
+            doc->setParam(QString::fromStdString(emitter), "temperature", nodes::ParamValue(500.0 + 20 * i));
+            if (i % 7 == 0) doc->setParam(QString::fromStdString(solver), "grid_resolution", nodes::ParamValue(8LL + i));
+            if (i % 5 == 0) doc->removeNodes({QString::fromStdString(solver)});
+            pump(5);
+            if (i % 5 == 0) doc->undoStack()->undo();
+            pump(5);
+        }
+        while (doc->undoStack()->canUndo()) {
+            doc->undoStack()->undo();
+            QApplication::processEvents();
+        }
+        // Order-insensitive here: the wire-order defect of undo is probed by a01-a04.
+        QCOMPARE(testutil::canonical(doc->graph()), testutil::canonical(nodes::loadPresetFile(kCandle.toStdString())));
+        doc->newGraph();
+        pump(50);
+        QVERIFY(w.openFile(kCampfire));
+        pump(100);
+        w.controller()->pause();
+        pump(20);
+        QVERIFY(w.controller()->runFramesBlocking(2, 60000));
+        QVERIFY(w.close());
+    }
+
+    // Close (and destroy) the window while the simulation thread is running flat out.
+    void g03_closingTheWindowWhileTheSimulationRuns() {
+        for (int i = 0; i < 3; ++i) {
+            auto w = std::make_unique<MainWindow>(noAutosave());
+            w->show();
+            QVERIFY(w->openFile(kCampfire));
+            w->pushSceneNow(true);
+            w->controller()->play();
+            pump(150);
+            QElapsedTimer t;
+            t.start();
+            QVERIFY(w->close());
+            w.reset();
+            qInfo("closing: %lld ms", qlonglong(t.elapsed()));  // reported; a hang is ctest's timeout
+        }
+    }
+
+    // Switch presets in the presets browser while playing, with a modified graph: the unsaved
+    // box comes up; Cancel keeps the work; Discard switches.
+    void g04_switchingPresetsInTheBrowserMidSimulation() {
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openFile(kCandle));
+        w.controller()->play();
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QVERIFY(browser);
+        QListWidget* list = browser->list();
+        // The list is rebuilt whenever a thumbnail is taken (after 120 frames of play), so look
+        // items up by path each time rather than keeping pointers.
+        QStringList paths;
+        for (int i = 0; i < list->count(); ++i)
+            if (!list->item(i)->data(Qt::UserRole + 1).toString().isEmpty()) paths << list->item(i)->data(Qt::UserRole + 1).toString();
+        QVERIFY(paths.size() >= 3);
+        auto itemFor = [&](const QString& path) -> QListWidgetItem* {
+            for (int i = 0; i < list->count(); ++i)
+                if (list->item(i)->data(Qt::UserRole + 1).toString() == path) return list->item(i);
+            return nullptr;
+        };
+        Document* doc = w.document();
+        doc->renameGraph("unsaved work");
+        const std::string work = exact(doc);
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Cancel); });
+            Q_EMIT list->itemActivated(itemFor(paths[1]));
+            QVERIFY(r.count() >= 1);
+        }
+        QCOMPARE(exact(doc), work);
+        for (int round = 0; round < 2; ++round)
+            for (const QString& path : paths) {
+                Responder r([](QWidget* m) {
+                    if (clickBoxButton(m, QMessageBox::Discard)) return true;
+                    return clickBoxButton(m, QMessageBox::Ok);
+                });
+                QListWidgetItem* it = itemFor(path);
+                QVERIFY(it);
+                Q_EMIT list->itemActivated(it);
+                QCOMPARE(doc->filePath(), path);
+                doc->renameGraph("dirty again");
+                pump(30);
+            }
+        w.controller()->pause();
+        doc->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // Parameters at the top of their declared ranges (the inspector allows them), then Step.
+    // The simulation may refuse, but the editor must stay alive and responsive.
+    void g05_extremeButDeclaredSolverSettingsDoNotTakeTheEditorDown() {
+        MainWindow w(noAutosave());
+        QVERIFY(w.openFile(kCandle));
+        Document* doc = w.document();
+        std::string solver;
+        for (const auto& n : doc->graph().nodes())
+            if (n.type == "solver") solver = n.id;
+        const QString s = QString::fromStdString(solver);
+        doc->setParam(s, "grid_resolution", nodes::ParamValue(512LL));
+        doc->setParam(s, "max_vortons", nodes::ParamValue(4000000LL));
+        doc->setParam(s, "max_tracers", nodes::ParamValue(50000000LL));
+        doc->setParam(s, "time_step", nodes::ParamValue(1.0));
+        doc->setParam(s, "max_substeps", nodes::ParamValue(256LL));
+        doc->setParam(s, "substeps", nodes::ParamValue(64LL));
+        const auto compiled = nodes::compile(doc->graph());
+        if (!compiled.scene) {
+            QString why;
+            for (const auto& i : compiled.issues)
+                if (i.severity == nodes::Severity::Error) why += QString::fromStdString(i.toString()) + "\n";
+            QFAIL(qPrintable("the declared maxima do not compile:\n" + why));
+        }
+        QSignalSpy errors(w.controller(), &app::SimulationController::simulationError);
+        w.pushSceneNow(true);
+        QElapsedTimer t;
+        t.start();
+        const bool stepped = w.controller()->runFramesBlocking(1, 120000);
+        qInfo("one step at the declared maxima: %s after %lld ms, %lld error(s)", stepped ? "done" : "refused",
+              t.elapsed(), qlonglong(errors.size()));
+        doc->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // runFramesBlocking right after setScene on a fresh controller (what the flipbook export,
+    // --screenshot and renderScreenshot do). A scene that takes a moment to build (a larger
+    // grid) widens the window between the worker taking the pending scene and publishing
+    // simulationExists.
+    // DEFECT (if it fails): runFramesBlocking sees neither a pending scene nor a simulation in
+    // that window and returns false at once ("The simulation failed during the warm-up").
+    void g06_runFramesBlockingRightAfterSetSceneDoesNotFailSpuriously() {
+        nodes::Graph g = nodes::loadPresetFile(kCampfire.toStdString());
+        for (const auto& n : g.nodes())
+            if (n.type == "solver") {
+                g.setParam(n.id, "grid_resolution", nodes::ParamValue(128LL));
+                g.setParam(n.id, "max_tracers", nodes::ParamValue(2000000LL));
+            }
+        const auto r = nodes::compile(g);
+        QVERIFY(r.scene);
+        int spurious = 0;
+        QString detail;
+        constexpr int kRuns = 20;
+        for (int i = 0; i < kRuns; ++i) {
+            app::SimulationController c;
+            c.setScene(*r.scene, true);
+            QThread::msleep(i % 3);  // let the worker pick the scene up (or not)
+            QElapsedTimer t;
+            t.start();
+            const bool ok = c.runFramesBlocking(1, 120000);
+            if (!ok) {
+                ++spurious;
+                detail += QStringLiteral(" run %1: false after %2 ms (hasSimulation later: ").arg(i).arg(t.elapsed());
+                QThread::msleep(2000);
+                detail += c.hasSimulation() ? "yes)" : "no)";
+            }
+        }
+        QVERIFY2(spurious == 0, qPrintable(QStringLiteral("%1 of %2 runFramesBlocking calls failed:").arg(spurious).arg(kRuns) + detail));
+    }
+
+    // ============================ H. Bake / flipbook ========================================
+
+    // While the flipbook renders, the progress dialog (with its Cancel) must be up and the main
+    // window blocked (the export loop calls processEvents, so an unblocked window takes edits,
+    // Play, Open, Close and a second export in the middle of the first).
+    // DEFECT (if it fails): QProgressDialog only starts its show timer on a setValue(minimum);
+    // the export's first setValue is 10, so the dialog never appears: no Cancel, no modality.
+    void h03_theFlipbookProgressDialogShowsAndBlocksTheWindow() {
+        MainWindow w(noAutosave());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openFile(kCandle));
+        pump(200);
+        if (!w.viewport()->context() || !w.viewport()->stats().glOk) QSKIP("no OpenGL 3.3 context (needs xvfb-run + xcb)");
+        const QString target = tmp.filePath("h03.png");
+        bool visible = false, modalUp = false;
+        int polls = 0;
+        Responder r([&](QWidget* m) {
+            if (m->objectName() == "flipbookProgress") return true;  // the dialog under test: leave it up
+            if (m->objectName() != "flipbookDialog") return false;
+            m->findChild<QLineEdit*>("flipbookFile")->setText(target);
+            m->findChild<QSpinBox*>("flipbookWarmup")->setValue(3000);
+            m->findChild<QSpinBox*>("flipbookRows")->setValue(1);
+            m->findChild<QSpinBox*>("flipbookColumns")->setValue(1);
+            m->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok)->click();
+            return true;
+        });
+        QElapsedTimer clock;
+        QTimer probe;
+        QObject::connect(&probe, &QTimer::timeout, [&] {
+            auto* pd = w.findChild<QProgressDialog*>("flipbookProgress");
+            if (!pd) return;
+            if (!clock.isValid()) clock.start();
+            ++polls;
+            visible = visible || pd->isVisible();
+            modalUp = modalUp || QApplication::activeModalWidget() == pd;
+            if (clock.elapsed() > 2500) pd->cancel();  // end it either way
+        });
+        probe.start(20);
+        w.findChild<QAction*>("flipbookAction")->trigger();
+        QVERIFY(polls > 0);
+        QVERIFY2(visible && modalUp,
+                 qPrintable(QStringLiteral("during %1 ms of rendering the progress dialog was %2visible and %3the "
+                                           "active modal widget")
+                                .arg(clock.elapsed()).arg(visible ? "" : "never ").arg(modalUp ? "" : "never ")));
+        QVERIFY(!QFileInfo::exists(target));
+        QVERIFY(w.close());
+    }
+
+
+    // Bake into a folder that cannot be created (a file is in the way), and cancel another.
+    void h01_bakeIntoAnImpossibleFolderFailsCleanly() {
+#ifndef PYROGRAPH_HAVE_BAKE
+        QSKIP("no bake library");
+#else
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(w.openFile(kCandle));
+        const QString blocker = tmp.filePath("h01-file");
+        writeAll(blocker, "x");
+        QString result;
+        Responder r([&](QWidget* m) {
+            if (m->objectName() == "bakeDialog") {
+                auto* dir = m->findChild<QLineEdit*>("bakeFolder");
+                dir->setText(blocker + "/sub");
+                m->findChild<QSpinBox*>("bakeLastFrame")->setValue(2);
+                m->findChild<QSpinBox*>("bakeFirstFrame")->setValue(1);
+                m->findChild<QDialogButtonBox*>("bakeButtons")->button(QDialogButtonBox::Ok)->click();
+                return true;
+            }
+            if (m->objectName() == "bakeResult") {
+                result = qobject_cast<QMessageBox*>(m)->windowTitle() + ": " + qobject_cast<QMessageBox*>(m)->text();
+                qobject_cast<QMessageBox*>(m)->accept();
+                return true;
+            }
+            return false;
+        });
+        w.findChild<QAction*>("bakeAction")->trigger();
+        QVERIFY2(result.contains("failed", Qt::CaseInsensitive), qPrintable(result + "\n" + r.log.join("\n")));
+        QVERIFY(QFileInfo(blocker).isFile());
+        // Last frame before the first: refused with a box, nothing baked.
+        r.setHandler([&](QWidget* m) {
+            if (m->objectName() == "bakeDialog") {
+                m->findChild<QLineEdit*>("bakeFolder")->setText(tmp.filePath("h01-never"));
+                m->findChild<QSpinBox*>("bakeFirstFrame")->setValue(50);
+                m->findChild<QSpinBox*>("bakeLastFrame")->setValue(10);
+                m->findChild<QDialogButtonBox*>("bakeButtons")->button(QDialogButtonBox::Ok)->click();
+                return true;
+            }
+            return clickBoxButton(m, QMessageBox::Ok);
+        });
+        w.findChild<QAction*>("bakeAction")->trigger();
+        QVERIFY(!QFileInfo::exists(tmp.filePath("h01-never")));
+        QVERIFY(w.close());
+#endif
+    }
+
+    void h02_flipbookWithBadPathsAndCancel() {
+        MainWindow w(noAutosave());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openFile(kCandle));
+        pump(200);
+        QAction* flip = w.findChild<QAction*>("flipbookAction");
+        QVERIFY(flip);
+        if (!w.viewport()->context() || !w.viewport()->stats().glOk) {
+            // Without GL the action must explain itself, not crash.
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Ok); });
+            flip->trigger();
+            QVERIFY(r.count() >= 1);
+            QSKIP("no OpenGL 3.3 context here (run under xvfb-run with QT_QPA_PLATFORM=xcb for the rest)");
+        }
+        auto fill = [&](QWidget* m, const QString& path, int cell) {
+            m->findChild<QLineEdit*>("flipbookFile")->setText(path);
+            m->findChild<QSpinBox*>("flipbookRows")->setValue(2);
+            m->findChild<QSpinBox*>("flipbookColumns")->setValue(2);
+            m->findChild<QSpinBox*>("flipbookCellSize")->setValue(cell);
+            m->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(1);
+            m->findChild<QSpinBox*>("flipbookWarmup")->setValue(2);
+            m->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok)->click();
+        };
+        const QString dirAsFile = tmp.filePath("h02-dir.png");
+        QDir().mkpath(dirAsFile);
+        for (const QString& bad : {tmp.filePath("no/such/dir/sheet.png"), dirAsFile, QString("/proc/sheet.png"), QString("   ")}) {
+            Responder r([&](QWidget* m) {
+                if (m->objectName() == "flipbookDialog") {
+                    fill(m, bad, 32);
+                    return true;
+                }
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            flip->trigger();
+            QVERIFY2(r.count() >= 2, qPrintable(bad + ": " + r.log.join("\n")));  // the dialog and an error box
+            QVERIFY(QFileInfo(dirAsFile).isDir());
+        }
+        // Cancel in the middle of the rendering: nothing is written.
+        const QString target = tmp.filePath("h02-cancelled.png");
+        {
+            Responder r([&](QWidget* m) {
+                if (m->objectName() == "flipbookDialog") {
+                    m->findChild<QLineEdit*>("flipbookFile")->setText(target);
+                    m->findChild<QSpinBox*>("flipbookWarmup")->setValue(10000);
+                    m->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok)->click();
+                    return true;
+                }
+                return false;
+            });
+            int cancels = 0;
+            QTimer cancel;
+            QObject::connect(&cancel, &QTimer::timeout, [&] {
+                auto* pd = w.findChild<QProgressDialog*>("flipbookProgress");
+                if (!pd || pd->value() < 20 || cancels) return;
+                qInfo("progress dialog: visible %d, value %d", pd->isVisible(), pd->value());
+                ++cancels;
+                // The artist's path: the dialog's Cancel button.
+                for (QPushButton* b : pd->findChildren<QPushButton*>())
+                    if (b->text().contains("Cancel")) b->click();
+                if (!pd->wasCanceled()) pd->cancel();
+            });
+            cancel.start(50);
+            QElapsedTimer t;
+            t.start();
+            flip->trigger();
+            qInfo("flipbook with cancel: %lld ms, %d cancel(s) sent, status '%s'", t.elapsed(), cancels,
+                  qPrintable(w.statusBar()->currentMessage()));
+        }
+        QVERIFY2(!QFileInfo::exists(target), qPrintable("written despite Cancel; status: " + w.statusBar()->currentMessage()));
+        QVERIFY(w.close());
+    }
+};
+
+int main(int argc, char** argv) {
+    QApplication app(argc, argv);
+    QStandardPaths::setTestModeEnabled(true);
+    if (qEnvironmentVariableIsSet("PYRO_PROBE_CHILD"))
+        return runChildMain(qEnvironmentVariable("PYRO_PROBE_CHILD"), app.arguments().mid(1));
+    EditorProbes t;
+    return QTest::qExec(&t, argc, argv);
+}
+
+#include "editor_probe_test.moc"
