@@ -14,6 +14,7 @@ set(PYRO_EDITOR_SOURCES
   flipbook.cpp
   presets_browser.cpp
   timeline.cpp
+  help.cpp
   main_window.cpp
   app_paths.cpp
 )
@@ -31,7 +32,9 @@ if(TARGET pyrograph_bake)
   target_compile_definitions(pyrograph_editor PUBLIC PYROGRAPH_HAVE_BAKE=1)
 endif()
 target_compile_definitions(pyrograph_editor PUBLIC
-  PYROGRAPH_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets")
+  PYROGRAPH_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets"
+  PYROGRAPH_SOURCE_DOCS="${PROJECT_SOURCE_DIR}/docs"
+  PYROGRAPH_VERSION="${PROJECT_VERSION}")
 target_compile_options(pyrograph_editor PRIVATE ${PYROGRAPH_WARNINGS})
 
 add_executable(pyrograph main.cpp)

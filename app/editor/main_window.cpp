@@ -40,6 +40,7 @@
 #include "document.h"
 #include "file_actions.h"
 #include "flipbook.h"
+#include "help.h"
 #include "inspector.h"
 #include "node_canvas.h"
 #include "presets_browser.h"
@@ -368,6 +369,24 @@ void MainWindow::buildMenus() {
         controller_->cache().setBudget(std::size_t(mb) << 20);
         QSettings().setValue("cacheMegabytes", mb);
     });
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    QAction* guide = help->addAction(tr("&User Guide"), this, [this] { showUserGuide(this); });
+    guide->setObjectName("userGuideAction");
+    guide->setShortcut(QKeySequence::HelpContents);
+    QAction* keys = help->addAction(tr("&Keyboard Shortcuts"), this, [this] {
+        QList<QAction*> all;  // in menu order
+        for (QAction* m : menuBar()->actions())
+            if (m->menu())
+                for (QAction* a : m->menu()->actions()) {
+                    if (a->menu()) all += a->menu()->actions();
+                    else all << a;
+                }
+        showShortcuts(this, all);
+    });
+    keys->setObjectName("shortcutsAction");
+    QAction* about = help->addAction(tr("&About Pyrograph"), this, [this] { showAbout(this); });
+    about->setObjectName("aboutAction");
 
     QToolBar* tb = addToolBar(tr("Transport"));
     tb->setObjectName("transport");

@@ -130,6 +130,8 @@ typename GridT::Ptr makeGrid(const char* name, const openvdb::math::Transform::P
 
 }  // namespace
 
+std::string openVdbVersion() { return OPENVDB_LIBRARY_VERSION_STRING; }
+
 BakeSettings settingsFrom(const nodes::OutputSettings& output) {
     BakeSettings s;
     s.voxelSize = output.voxelSize;

@@ -18,6 +18,12 @@ pyrograph_add_test(NAME editor_timeline
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/timeline_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
+# The Help menu's windows (user guide, shortcuts, About).
+pyrograph_add_test(NAME editor_help
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/help_tests.cpp
+  LIBS pyrograph_editor
+  LABELS gui editor)
+target_compile_definitions(editor_help PRIVATE PYROGRAPH_EXPECTED_VERSION="${PROJECT_VERSION}")
 # Crash recovery: the test re-runs itself as an editor that is killed after its autosave.
 pyrograph_add_test(NAME editor_recovery
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/recovery_tests.cpp

@@ -48,6 +48,9 @@ struct BakeSettings {
     std::uint64_t maxVoxelsPerFrame = 512ull * 1024 * 1024;
 };
 
+// The version of the OpenVDB library the bake writes with, e.g. "10.0.1" (for About boxes).
+std::string openVdbVersion();
+
 // Settings from a compiled scene's Output node (voxel size, half, compression).
 BakeSettings settingsFrom(const nodes::OutputSettings& output);
 
