@@ -192,6 +192,8 @@ MainWindow::~MainWindow() {
     // Children die in creation order; keep the half-destroyed views from talking to each other.
     canvas_->nodeScene()->blockSignals(true);
     doc_->blockSignals(true);
+    timeline_->pause();
+    timeline_->blockSignals(true);
     controller_->pause();
 }
 
@@ -250,8 +252,7 @@ void MainWindow::buildActions() {
     stepBackAct_->setObjectName("stepBackAction");
     resetAct_ = make(tr("Reset"), QKeySequence(tr("Ctrl+R")), [this] {
         if (timeline_->isScrubbed()) timeline_->pause();  // stop the cache's playback; the reset's frame 0 shows live
-        controller_->reset();
-        frameLabel_->setText(tr("Frame 0"));
+        controller_->reset();  // its frame 0 reaches the timeline, which shows it and says so
     });
     resetAct_->setObjectName("resetAction");
 }
@@ -367,6 +368,7 @@ void MainWindow::buildMenus() {
                                             int(controller_->cache().budget() >> 20), 64, 1 << 20, 256, &ok);
         if (!ok) return;
         controller_->cache().setBudget(std::size_t(mb) << 20);
+        timeline_->cacheChanged();
         QSettings().setValue("cacheMegabytes", mb);
     });
 
@@ -828,7 +830,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
         e->ignore();
         return;
     }
-    controller_->pause();
+    timeline_->pause();  // the cache's playback too, which would start the simulation at its end
     if (options_.autosave) QSettings().setValue("windowGeometry", saveGeometry());
     if (autosave_) autosave_->finishCleanly();
     e->accept();

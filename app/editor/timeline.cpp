@@ -37,6 +37,12 @@ Timeline::Timeline(app::SimulationController* controller, app::ViewportWidget* v
         showFrame(std::uint64_t(std::max(v, 0)));
         if (wasPlaying) Q_EMIT playingChanged(controller_->isPlaying());
     });
+    // Holding the handle holds the frame: the cache's playback stops under the mouse.
+    connect(slider_, &QSlider::sliderPressed, this, [this] {
+        if (!playback_.isActive()) return;
+        playback_.stop();
+        Q_EMIT playingChanged(controller_->isPlaying());
+    });
     connect(controller_, &app::SimulationController::frameReady, this, &Timeline::liveFrameArrived);
     connect(controller_, &app::SimulationController::playingChanged, this,
             [this](bool playing) { Q_EMIT playingChanged(playing || playback_.isActive()); });
@@ -48,31 +54,43 @@ void Timeline::setFramePeriodMs(int ms) { playback_.setInterval(std::max(ms, 1))
 void Timeline::liveFrameArrived(quint64 frame) {
     // The viewport has taken the live frame already (it listens to the same signal, and was
     // connected first).
-    auto latest = controller_->latest();
-    if (scrubbed_) {
-        // Frames the worker published before the pause, or a step that was in flight, arrive
-        // after the scrub: signals are queued. Those keep the scrub (the cache grows by the
-        // next frame); a new run (reset) or the newest frame published again (a live edit)
-        // brings the view back.
-        const bool stale = latest == knownLatest_;
-        const bool continues = latest && latest->frame == knownLast_ + 1;
-        if (stale || continues) {
-            knownLatest_ = latest;
-            if (latest) knownLast_ = latest->frame;
-            if (auto shown = controller_->cache().at(shown_)) viewport_->setSnapshot(std::move(shown));
-            updateRange();
-            return;
-        }
+    const auto latest = controller_->latest();
+    const std::uint64_t revision = latest ? latest->sceneRevision : knownRevision_;
+    if (scrubbed_ && revision == knownRevision_) {
+        // The same scene and run: frames published before the pause (signals are queued), a
+        // step that was in flight, or the newest frame again with its velocity grid. The scrub
+        // (and the cache's playback) stays; only a reset or an edit, which raise the scene
+        // revision, bring the view back.
+        holdShownFrame();
+        return;
     }
     const bool wasPlaying = playback_.isActive();
     playback_.stop();
     scrubbed_ = false;
     shown_ = frame;
-    knownLatest_ = latest;
-    knownLast_ = latest ? latest->frame : frame;
+    knownRevision_ = revision;
     updateRange();
     Q_EMIT frameShown(frame, false);
     if (wasPlaying) Q_EMIT playingChanged(controller_->isPlaying());
+}
+
+void Timeline::holdShownFrame() {
+    const app::FrameCache::Range r = controller_->cache().range();
+    auto shown = controller_->cache().at(shown_);
+    if (!shown && !r.empty) {
+        // The cache dropped the frame on screen (its budget): the oldest frame left takes its place.
+        shown_ = r.first;
+        shown = controller_->cache().at(shown_);
+        scrubbed_ = shown_ < r.last;
+        Q_EMIT frameShown(shown_, scrubbed_);
+    }
+    if (shown && viewport_->snapshot() != shown) viewport_->setSnapshot(std::move(shown));
+    updateRange();
+}
+
+void Timeline::cacheChanged() {
+    if (scrubbed_) holdShownFrame();
+    else updateRange();
 }
 
 void Timeline::updateRange() {
@@ -100,8 +118,8 @@ void Timeline::showFrame(std::uint64_t frame) {
     auto snapshot = controller_->cache().at(frame);
     if (!snapshot) return;
     controller_->pause();
-    knownLatest_ = controller_->latest();
-    knownLast_ = knownLatest_ ? knownLatest_->frame : r.last;
+    controller_->cancelQueuedSteps();  // Step pressed ahead must not go on behind the scrub
+    if (const auto latest = controller_->latest()) knownRevision_ = latest->sceneRevision;
     viewport_->setSnapshot(std::move(snapshot));
     shown_ = frame;
     scrubbed_ = frame < r.last;  // the newest cached frame is the live one

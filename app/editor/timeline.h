@@ -5,21 +5,20 @@
 // The simulation itself only runs forward. While a cached frame is shown ("scrubbed") the live
 // simulation is paused and the viewport draws that frame; Play plays the cache from there at the
 // preview's frame rate and, at the newest cached frame, goes on simulating live. Step shows the
-// next cached frame (simulating one more at the newest), Step Back the previous one. A frame the
-// simulation publishes while a cached frame is shown (a reset, a live edit) brings the view back
-// to the live frame.
+// next cached frame (simulating one more at the newest), Step Back the previous one; showing a
+// cached frame drops the steps still queued. A frame of a new scene revision (a reset, a live
+// edit: FrameSnapshot::sceneRevision) brings the view back to the live frame; frames of the same
+// run arriving late, or the newest one re-published with its velocity grid, do not.
 #pragma once
 
 #include <QTimer>
 #include <QWidget>
 #include <cstdint>
-#include <memory>
 
 class QLabel;
 class QSlider;
 
 namespace pyro::app {
-struct FrameSnapshot;
 class SimulationController;
 class ViewportWidget;
 }  // namespace pyro::app
@@ -42,6 +41,9 @@ public:
     void showFrame(std::uint64_t frame);
     // Back to the newest frame, the live one (playback paused).
     void goLive();
+    // The cache changed outside the simulation's frames (its budget): the range and, if the
+    // shown frame was dropped, the frame follow.
+    void cacheChanged();
 
     bool isScrubbed() const { return scrubbed_; }
     std::uint64_t shownFrame() const { return shown_; }
@@ -56,6 +58,8 @@ Q_SIGNALS:
 
 private:
     void liveFrameArrived(quint64 frame);
+    // Keeps the shown cached frame on screen; if the cache dropped it, its oldest frame.
+    void holdShownFrame();
     void updateRange();
     void playbackTick();
 
@@ -66,9 +70,8 @@ private:
     QTimer playback_;
     bool scrubbed_ = false;
     std::uint64_t shown_ = 0;
-    // The newest published frame the timeline has seen, and its number (liveFrameArrived).
-    std::shared_ptr<const app::FrameSnapshot> knownLatest_;
-    std::uint64_t knownLast_ = 0;
+    // The scene revision (FrameSnapshot::sceneRevision) of the run the timeline shows.
+    std::uint64_t knownRevision_ = 0;
 };
 
 }  // namespace pyro::editor

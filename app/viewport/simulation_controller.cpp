@@ -36,6 +36,8 @@ struct SimulationController::Worker {
     bool threadsChanged = false;
     std::uint64_t stepsDone = 0;   // steps completed since the controller was made
     std::uint64_t failures = 0;    // scene or step errors since the controller was made
+    std::uint64_t cancels = 0;     // cancelQueuedSteps calls (runFramesBlocking gives up)
+    std::uint64_t sceneRevision = 0;  // raised for each scene taken and each reset (worker)
     bool simulationExists = false;
     bool sceneInFlight = false;   // the worker has taken a pending scene and is building it
     bool velocityWanted = false;  // copy the velocity grid into snapshots (velocity-slice view)
@@ -79,7 +81,7 @@ void SimulationController::Worker::fail(const QString& message, bool stopPlaying
 }
 
 void SimulationController::Worker::publish(bool withVelocity) {
-    auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity);
+    auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity, sceneRevision);
     frame.store(snap->frame);
     cache.add(snap);
     {
@@ -148,6 +150,7 @@ void SimulationController::Worker::run() {
                     sim->updateDescription(scene->simulation);
                 }
                 changed = true;
+                ++sceneRevision;
             } catch (const std::exception& e) {
                 fail(QStringLiteral("The scene was not accepted: %1").arg(QString::fromUtf8(e.what())), !sim);
             }
@@ -159,6 +162,7 @@ void SimulationController::Worker::run() {
             try {
                 sim->reset();
                 changed = true;
+                ++sceneRevision;
             } catch (const std::exception& e) {
                 fail(QStringLiteral("Reset failed: %1").arg(QString::fromUtf8(e.what())), true);
             }
@@ -275,6 +279,15 @@ void SimulationController::stepOnce() {
     w_->wake.notify_all();
 }
 
+void SimulationController::cancelQueuedSteps() {
+    {
+        std::lock_guard lk(w_->m);
+        w_->stepRequests = 0;
+        ++w_->cancels;
+    }
+    w_->progress.notify_all();
+}
+
 void SimulationController::reset() {
     {
         std::lock_guard lk(w_->m);
@@ -308,11 +321,11 @@ bool SimulationController::runFramesBlocking(int frames, int timeoutMs) {
     // A scene that is pending, or that the worker is building, will step once it exists.
     if (!w_->simulationExists && !w_->pendingScene && !w_->sceneInFlight) return false;
     const std::uint64_t target = w_->stepsDone + std::uint64_t(frames);
-    const std::uint64_t failuresBefore = w_->failures;
+    const std::uint64_t failuresBefore = w_->failures, cancelsBefore = w_->cancels;
     w_->stepRequests += frames;
     w_->wake.notify_all();
     const bool ok = w_->progress.wait_for(lk, std::chrono::milliseconds(std::max(0, timeoutMs)), [&] {
-        return w_->stepsDone >= target || w_->failures != failuresBefore || w_->quit;
+        return w_->stepsDone >= target || w_->failures != failuresBefore || w_->cancels != cancelsBefore || w_->quit;
     });
     const bool reached = ok && w_->stepsDone >= target;
     if (!reached) w_->stepRequests = 0;  // do not keep stepping after a timeout or failure
@@ -346,8 +359,9 @@ void SimulationController::setVelocityWanted(bool wanted) {
 
 std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
     const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers, double simMs,
-    bool withVelocity) {
+    bool withVelocity, std::uint64_t sceneRevision) {
     auto s = std::make_shared<FrameSnapshot>();
+    s->sceneRevision = sceneRevision;
     const pyro::Diagnostics& d = sim.diagnostics();
     s->diagnostics = d;
     s->frame = d.frame;

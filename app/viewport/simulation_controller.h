@@ -17,6 +17,10 @@ namespace pyro::app {
 // What the viewport draws, copied out of the simulation after each frame.
 struct FrameSnapshot {
     std::uint64_t frame = 0;
+    // Counts the scenes the controller has been given and its resets: two snapshots with the
+    // same revision are frames of one run under one scene (a live edit or a reset raises it;
+    // publishing a frame again with its velocity grid does not).
+    std::uint64_t sceneRevision = 0;
     pyro::Diagnostics diagnostics;
     // Tracers, structure of arrays (positions m, fractions, temperature K).
     std::vector<pyro::Vec3> tracerPosition;
@@ -39,6 +43,9 @@ public:
     void play();
     void pause();
     void stepOnce();
+    // Drops the steps requested and not yet started (stepOnce, runFramesBlocking, which then
+    // returns false); the one running finishes and is published.
+    void cancelQueuedSteps();
     void reset();
     bool isPlaying() const;
     void setThreads(int threads);
@@ -68,7 +75,8 @@ public:
     // Builds a snapshot of `sim` (worker-side copy; also used by tools that step on their own).
     static std::shared_ptr<const FrameSnapshot> makeSnapshot(const pyro::Simulation& sim,
                                                              const std::vector<pyro::nodes::RenderLayer>& layers,
-                                                             double simMs, bool withVelocity = true);
+                                                             double simMs, bool withVelocity = true,
+                                                             std::uint64_t sceneRevision = 0);
 
 Q_SIGNALS:
     void frameReady(quint64 frame);

@@ -57,6 +57,7 @@
 #include "pyrograph/nodes/declaration.h"
 #include "pyrograph/nodes/preset.h"
 #include "simulation_controller.h"
+#include "timeline.h"  // section I
 #include "viewport_widget.h"
 
 using namespace pyro;
@@ -1712,6 +1713,888 @@ private Q_SLOTS:
         QVERIFY2(!QFileInfo::exists(target), qPrintable("written despite Cancel; status: " + w.statusBar()->currentMessage()));
         QVERIFY(w.close());
     }
+
+    // ============================ I. Timeline and frame cache ================================
+    // The timeline under the viewport (Timeline, FrameCache): scrubbing, stepping and replaying
+    // the preview's cached frames while the artist keeps working. Whatever happens, the frame
+    // label, the Play action, the slider and the viewport's snapshot must agree with what the
+    // timeline says it shows (iDisagreement).
+
+private:
+    static QAction* iAction(MainWindow& w, const char* name) { return w.findChild<QAction*>(QLatin1String(name)); }
+    static QString iLabel(MainWindow& w) { return w.findChild<QWidget*>("frameLabel")->property("text").toString(); }
+    static QString iEmitter(MainWindow& w) {
+        for (const auto& n : w.document()->graph().nodes())
+            if (n.type == "emitter") return QString::fromStdString(n.id);
+        return {};
+    }
+
+    // Opens `preset` and simulates `frames` frames, paused, until the timeline shows the last.
+    static bool iRunTo(MainWindow& w, const QString& preset, int frames) {
+        if (!w.openFile(preset)) return false;
+        w.pushSceneNow(true);
+        if (!w.controller()->runFramesBlocking(frames)) return false;
+        return QTest::qWaitFor([&] {
+            return w.timeline()->shownFrame() == std::uint64_t(frames) && w.viewport()->snapshot() == w.controller()->latest();
+        }, 30000);
+    }
+
+    // Pumps events until no frame has been published for `quietMs` (at most a minute).
+    static void iSettle(MainWindow& w, int quietMs = 300) {
+        auto latest = w.controller()->latest();
+        QElapsedTimer quiet, total;
+        quiet.start();
+        total.start();
+        while (total.elapsed() < 60000) {
+            pump(20);
+            auto now = w.controller()->latest();
+            if (now != latest) {
+                latest = now;
+                quiet.restart();
+            } else if (quiet.elapsed() >= quietMs) {
+                break;
+            }
+        }
+        QApplication::processEvents();
+    }
+
+    // Empty when the label, the Play action, the slider and the viewport agree with the timeline.
+    // While the live simulation plays, frames keep arriving: only what cannot race is checked.
+    static QString iDisagreement(MainWindow& w) {
+        Timeline* t = w.timeline();
+        app::SimulationController* c = w.controller();
+        QStringList bad;
+        const bool live = c->isPlaying();
+        const app::FrameCache::Range r = c->cache().range();
+        const std::uint64_t shown = t->shownFrame();
+        const bool scrubbed = t->isScrubbed();
+        const QString label = iLabel(w);
+        const QString want = scrubbed ? QStringLiteral("Frame %1 (cached)").arg(shown) : QStringLiteral("Frame %1").arg(shown);
+        if (!live && label != want) bad << QStringLiteral("the label says '%1', the timeline '%2'").arg(label, want);
+        QSlider* s = t->slider();
+        if (!live && !r.empty && (s->minimum() != int(r.first) || s->maximum() != int(r.last)))
+            bad << QStringLiteral("slider range %1-%2, cache %3-%4").arg(s->minimum()).arg(s->maximum()).arg(r.first).arg(r.last);
+        if (!live && !r.empty && s->value() != int(shown))
+            bad << QStringLiteral("slider at %1, timeline shows %2").arg(s->value()).arg(shown);
+        const auto snap = w.viewport()->snapshot();
+        const QString drawn = snap ? QString::number(snap->frame) : QStringLiteral("nothing");
+        if (scrubbed) {
+            const auto cached = c->cache().at(shown);
+            if (!cached) bad << QStringLiteral("scrubbed to frame %1, which is not in the cache (%2-%3); the viewport draws %4")
+                                    .arg(shown).arg(r.first).arg(r.last).arg(drawn);
+            else if (snap != cached) bad << QStringLiteral("scrubbed to %1 but the viewport draws %2 (not the cached snapshot)").arg(shown).arg(drawn);
+            if (!r.empty && shown >= r.last) bad << QStringLiteral("scrubbed at %1, not before the newest %2").arg(shown).arg(r.last);
+            if (live) bad << "the live simulation plays while a cached frame is shown";
+        } else if (!live) {
+            const auto latest = c->latest();
+            if (snap != latest) bad << QStringLiteral("live, but the viewport draws %1 and the latest is %2").arg(drawn).arg(latest ? latest->frame : 0);
+            if (latest && shown != latest->frame) bad << QStringLiteral("live at %1, the latest frame is %2").arg(shown).arg(latest->frame);
+            if (!r.empty && latest && (r.last != latest->frame || c->cache().at(r.last) != latest))
+                bad << "the newest cached frame is not the latest";
+        }
+        QAction* play = iAction(w, "playAction");
+        const bool playing = t->isPlaying();
+        if (play->isChecked() != playing)
+            bad << QStringLiteral("Play is %1checked while the timeline is %2playing").arg(play->isChecked() ? "" : "un", playing ? "" : "not ");
+        if (play->text() != (playing ? QStringLiteral("Pause") : QStringLiteral("Play")))
+            bad << QStringLiteral("Play reads '%1' while %2playing").arg(play->text(), playing ? "" : "not ");
+        return bad.join("; ");
+    }
+#define I_AGREE(w) do { const QString why_ = iDisagreement(w); QVERIFY2(why_.isEmpty(), qPrintable(why_)); } while (0)
+
+    // Simulation > Cache Budget… answered with `mb` (clamped by the dialog to its range).
+    static int iBudgetDialog(MainWindow& w, int mb) {
+        Responder r([mb](QWidget* m) {
+            auto* d = qobject_cast<QInputDialog*>(m);
+            if (!d) return false;
+            d->setIntValue(std::max(mb, d->intMinimum()));
+            d->accept();
+            return true;
+        });
+        iAction(w, "cacheBudgetAction")->trigger();
+        return r.count();
+    }
+
+    // Puts the Cache Budget setting back to the default when it goes (a failed probe included).
+    struct IBudgetRestorer {
+        MainWindow& w;
+        ~IBudgetRestorer() { iBudgetDialog(w, int(app::FrameCache::kDefaultBudgetBytes >> 20)); }
+    };
+
+    // Plays the cache from `from` and waits until the timeline has shown `atLeast`.
+    static bool iPlayCacheFrom(MainWindow& w, std::uint64_t from, std::uint64_t atLeast) {
+        w.timeline()->showFrame(from);
+        if (!w.timeline()->isScrubbed()) return false;
+        iAction(w, "playAction")->trigger();
+        return QTest::qWaitFor([&] { return w.timeline()->shownFrame() >= atLeast; }, 30000) && w.timeline()->isScrubbed();
+    }
+
+    // Runs this very probe in a child process (PYRO_PROBE_I_CHILD set): a crash fails the probe
+    // instead of taking the suite down. Returns true in the child (run the body), false in the
+    // parent after checking the child's verdict.
+    static bool iInChild(const char* probe) {
+        if (qEnvironmentVariableIsSet("PYRO_PROBE_I_CHILD")) return true;
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("PYRO_PROBE_I_CHILD", "1");
+        p.setProcessEnvironment(env);
+        p.setProcessChannelMode(QProcess::MergedChannels);
+        p.start(QCoreApplication::applicationFilePath(), {QString::fromLatin1(probe)});
+        const bool finished = p.waitForStarted() && p.waitForFinished(240000);
+        if (!finished) p.kill();
+        p.waitForFinished(5000);
+        const QString out = QString::fromLocal8Bit(p.readAll()).right(2500);
+        if (!finished) qWarning("child HUNG:\n%s", qPrintable(out));
+        else if (p.exitStatus() == QProcess::CrashExit) qWarning("child CRASHED:\n%s", qPrintable(out));
+        else if (p.exitCode() != 0) qWarning("child failed (%d):\n%s", p.exitCode(), qPrintable(out));
+        [&] { QVERIFY2(finished && p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, "the child failed, see above"); }();
+        return false;
+    }
+
+private Q_SLOTS:
+    // Scrubbing with the slider's keys while the fire plays live: the simulation pauses, the
+    // frames still in flight only grow the cache, and view, label, slider and Play agree.
+    void i01_scrubbingWhileTheFirePlaysLiveAgrees() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 10));
+        iAction(w, "playAction")->trigger();
+        QVERIFY(w.timeline()->isPlaying());
+        QCOMPARE(iAction(w, "playAction")->text(), QStringLiteral("Pause"));
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->frame() >= 16, 60000);
+        QSlider* s = w.timeline()->slider();
+        QTest::keyClick(s, Qt::Key_Home);
+        for (int i = 0; i < 3; ++i) QTest::keyClick(s, Qt::Key_Right);
+        QVERIFY(w.timeline()->isScrubbed());
+        QVERIFY(!w.controller()->isPlaying());
+        const std::uint64_t shown = w.timeline()->shownFrame();
+        QCOMPARE(shown, w.controller()->cache().range().first + 3);
+        iSettle(w);
+        QVERIFY(w.timeline()->isScrubbed());
+        QCOMPARE(w.timeline()->shownFrame(), shown);
+        I_AGREE(w);
+        // Scrub again, with the fire playing from a cached frame's "live" end.
+        QTest::keyClick(s, Qt::Key_End);
+        QVERIFY(!w.timeline()->isScrubbed());
+        iAction(w, "playAction")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(w.timeline()->shownFrame() >= shown + 20, 60000);
+        QTest::keyClick(s, Qt::Key_PageDown);
+        iSettle(w);
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Arrow keys on the slider while the cache plays: playback stops on the frame they land on.
+    void i02_keysOnTheSliderDuringCachePlaybackStopItWhereTheyLand() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 40));
+        QVERIFY(iPlayCacheFrom(w, 2, 6));
+        QVERIFY(iAction(w, "playAction")->isChecked());
+        QTest::keyClick(w.timeline()->slider(), Qt::Key_Left);
+        QVERIFY(!w.timeline()->isPlaying());
+        QVERIFY(w.timeline()->isScrubbed());
+        const std::uint64_t shown = w.timeline()->shownFrame();
+        I_AGREE(w);
+        pump(400);
+        QCOMPARE(w.timeline()->shownFrame(), shown);
+        QCOMPARE(w.controller()->frame(), std::uint64_t(40));  // nothing simulated
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Dragging the handle during cache playback (what QSlider does for a mouse drag): every
+    // position shows that frame, playback stops, and nothing is simulated.
+    void i03_draggingTheSliderDuringCachePlayback() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 40));
+        QVERIFY(iPlayCacheFrom(w, 2, 5));
+        QSlider* s = w.timeline()->slider();
+        s->setSliderDown(true);
+        for (int v : {20, 7, 33, 3, 39, 40, 12}) {
+            s->setSliderPosition(v);
+            pump(30);
+            QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(v));
+            QVERIFY(!w.timeline()->isPlaying());
+            I_AGREE(w);
+        }
+        s->setSliderDown(false);
+        pump(300);
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(12));
+        QCOMPARE(w.controller()->frame(), std::uint64_t(40));
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Grabbing the handle during cache playback, before the mouse moves.
+    // DEFECT (if it fails): only valueChanged stops the cache's playback, so while the artist
+    // holds the handle the frames keep advancing and the handle runs away from under the mouse
+    // (Timeline: nothing listens to QSlider::sliderPressed).
+    void i04_grabbingTheHandleDuringCachePlaybackHoldsTheFrame() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 60));
+        QVERIFY(iPlayCacheFrom(w, 2, 4));
+        QSlider* s = w.timeline()->slider();
+        s->setSliderDown(true);  // mouse press on the handle
+        const std::uint64_t grabbed = w.timeline()->shownFrame();
+        pump(300);
+        const std::uint64_t held = w.timeline()->shownFrame();
+        s->setSliderDown(false);
+        w.timeline()->pause();
+        QVERIFY2(held == grabbed, qPrintable(QStringLiteral("grabbed at %1, after 300 ms of holding the handle still the "
+                                                            "timeline shows %2").arg(grabbed).arg(held)));
+        QVERIFY(w.close());
+    }
+
+    // Live tuning (a parameter that does not restart) while scrubbed: the newest frame is
+    // published again, the view goes back to it, the history stays, nothing is stepped.
+    void i05_liveTuningWhileScrubbed() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 20));
+        w.timeline()->showFrame(5);
+        const auto before = w.controller()->latest();
+        QVERIFY(w.document()->setParam(iEmitter(w), "temperature", nodes::ParamValue(1234.0)));
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->latest() != before, 30000);
+        iSettle(w);
+        qInfo("after the edit: scrubbed %d, shown %llu, cache %llu-%llu", w.timeline()->isScrubbed(),
+              qulonglong(w.timeline()->shownFrame()), qulonglong(w.controller()->cache().range().first),
+              qulonglong(w.controller()->cache().range().last));
+        I_AGREE(w);
+        QCOMPARE(w.controller()->frame(), std::uint64_t(20));
+        QCOMPARE(w.controller()->cache().range().first, std::uint64_t(0));
+        QVERIFY(!w.timeline()->isPlaying());
+        w.document()->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // Live tuning while the cache plays.
+    void i06_liveTuningDuringCachePlayback() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 60));
+        QVERIFY(iPlayCacheFrom(w, 2, 5));
+        const auto before = w.controller()->latest();
+        QVERIFY(w.document()->setParam(iEmitter(w), "temperature", nodes::ParamValue(1234.0)));
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->latest() != before, 30000);
+        pump(100);
+        qInfo("after the edit: scrubbed %d, playing %d (live %d), shown %llu", w.timeline()->isScrubbed(),
+              w.timeline()->isPlaying(), w.controller()->isPlaying(), qulonglong(w.timeline()->shownFrame()));
+        I_AGREE(w);
+        w.timeline()->pause();
+        iSettle(w);
+        I_AGREE(w);
+        w.document()->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // Undo and redo (a live parameter, then a structural edit) while scrubbed.
+    void i07_undoRedoWhileScrubbed() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 5));
+        QVERIFY(w.document()->setParam(iEmitter(w), "temperature", nodes::ParamValue(1111.0)));
+        iSettle(w);
+        QVERIFY(w.controller()->runFramesBlocking(15));
+        iSettle(w);
+        QUndoStack* undo = w.document()->undoStack();
+        for (int round = 0; round < 2; ++round) {
+            w.timeline()->showFrame(4 + round);
+            QVERIFY(w.timeline()->isScrubbed());
+            undo->undo();
+            iSettle(w);
+            I_AGREE(w);
+            w.timeline()->showFrame(3);
+            undo->redo();
+            iSettle(w);
+            I_AGREE(w);
+        }
+        // A structural edit (removing a render layer), undone while scrubbed.
+        std::string layer;
+        for (const auto& n : w.document()->graph().nodes())
+            if (n.type == "render_layer") layer = n.id;
+        QVERIFY(!layer.empty());
+        QVERIFY(w.controller()->runFramesBlocking(10));
+        iSettle(w);
+        w.timeline()->showFrame(2);
+        w.document()->removeNodes({QString::fromStdString(layer)});
+        iSettle(w);
+        I_AGREE(w);
+        QVERIFY(w.controller()->runFramesBlocking(6));
+        iSettle(w);
+        w.timeline()->showFrame(1);
+        undo->undo();
+        iSettle(w);
+        I_AGREE(w);
+        undo->setClean();
+        QVERIFY(w.close());
+    }
+
+    // Reset during cache playback: a new run from frame 0, shown live; everything agrees.
+    void i08_resetDuringCachePlayback() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 40));
+        QVERIFY(iPlayCacheFrom(w, 2, 5));
+        iAction(w, "resetAction")->trigger();
+        iSettle(w);
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(0));
+        QVERIFY(!w.timeline()->isScrubbed());
+        QCOMPARE(w.controller()->cache().range().last, std::uint64_t(0));
+        I_AGREE(w);
+        // And Reset while the cache plays, twice in a row without events in between.
+        QVERIFY(w.controller()->runFramesBlocking(20));
+        iSettle(w);
+        QVERIFY(iPlayCacheFrom(w, 1, 3));
+        iAction(w, "resetAction")->trigger();
+        iAction(w, "resetAction")->trigger();
+        iSettle(w);
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Another preset opened, and File > New, while scrubbed (and while the cache plays).
+    void i09_openingAnotherPresetOrNewWhileScrubbed() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 15));
+        w.timeline()->showFrame(3);
+        QVERIFY(w.openFile(kCandle));
+        iSettle(w);
+        QVERIFY(!w.timeline()->isScrubbed());
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(0));
+        QCOMPARE(w.controller()->cache().range().last, std::uint64_t(0));
+        I_AGREE(w);
+        QVERIFY(w.controller()->runFramesBlocking(30));
+        iSettle(w);
+        QVERIFY(iPlayCacheFrom(w, 1, 3));
+        QVERIFY(w.openFile(kCampfire));
+        iSettle(w);
+        I_AGREE(w);
+        QCOMPARE(w.controller()->cache().range().last, std::uint64_t(0));
+        QVERIFY(w.controller()->runFramesBlocking(10));
+        iSettle(w);
+        w.timeline()->showFrame(2);
+        QAction* newAct = actionByText(&w, "&New");
+        QVERIFY(newAct);
+        newAct->trigger();
+        iSettle(w);
+        qInfo("after File > New: %zu nodes, scrubbed %d at %llu, cache %llu-%llu", w.document()->graph().nodes().size(),
+              w.timeline()->isScrubbed(), qulonglong(w.timeline()->shownFrame()),
+              qulonglong(w.controller()->cache().range().first), qulonglong(w.controller()->cache().range().last));
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // View > Debug: Velocity Slice while scrubbed. The controller publishes the current (newest)
+    // frame again with its velocity grid; that is not a new frame of the run.
+    // DEFECT (if it fails): Timeline::liveFrameArrived takes the republished newest frame for a
+    // live edit and drops the scrub: switching a debug view jumps the timeline to the newest frame.
+    void i10_velocitySliceWhileScrubbedKeepsTheScrub() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 20));
+        w.timeline()->showFrame(5);
+        const auto before = w.controller()->latest();
+        QAction* slice = actionByText(&w, "Debug: Velocity Slice");
+        QVERIFY(slice);
+        slice->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->latest() != before, 30000);
+        iSettle(w);
+        QCOMPARE(w.controller()->frame(), std::uint64_t(20));
+        I_AGREE(w);
+        QVERIFY2(w.timeline()->isScrubbed() && w.timeline()->shownFrame() == 5,
+                 qPrintable(QStringLiteral("after switching to the velocity slice the timeline shows frame %1 (%2)")
+                                .arg(w.timeline()->shownFrame()).arg(w.timeline()->isScrubbed() ? "cached" : "live")));
+        QVERIFY(w.close());
+    }
+
+    // The same during cache playback: it should go on playing the cache.
+    // DEFECT (if it fails): as i10; the republished frame stops the cache's playback and jumps live.
+    void i11_velocitySliceDuringCachePlaybackKeepsPlaying() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 90));
+        QVERIFY(iPlayCacheFrom(w, 2, 4));
+        const auto before = w.controller()->latest();
+        actionByText(&w, "Debug: Velocity Slice")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->latest() != before, 30000);
+        pump(50);
+        const bool stillPlaying = w.timeline()->isPlaying() && w.timeline()->isScrubbed();
+        const QString state = QStringLiteral("playing %1, scrubbed %2, shown %3").arg(w.timeline()->isPlaying())
+                                  .arg(w.timeline()->isScrubbed()).arg(w.timeline()->shownFrame());
+        I_AGREE(w);
+        w.timeline()->pause();
+        QVERIFY2(stillPlaying, qPrintable("after switching to the velocity slice mid-playback: " + state));
+        QVERIFY(w.close());
+    }
+
+    // Simulation > Cache Budget… lowered (to its 64 MB minimum) below the frame shown while
+    // scrubbed: the cache drops the oldest frames at once.
+    // DEFECT (if it fails): the budget action never tells the timeline: the slider keeps the old
+    // range, the label the old numbers, and the timeline stays on a frame the cache has dropped
+    // (MainWindow::buildMenus, cacheBudgetAction; Timeline has no way to be told).
+    void i12_lowerTheBudgetBelowTheShownFrameWhileScrubbed() {
+        MainWindow w(noAutosave());
+        IBudgetRestorer restore{w};
+        iBudgetDialog(w, int(app::FrameCache::kDefaultBudgetBytes >> 20));  // whatever an earlier run left
+        QVERIFY(w.openFile(kCampfire));
+        w.pushSceneNow(true);
+        // Enough frames to pass 64 MB (the dialog's minimum) by a good margin.
+        int frames = 0;
+        while (w.controller()->cache().range().bytes < (std::size_t(96) << 20) && frames < 1500) {
+            QVERIFY(w.controller()->runFramesBlocking(20));
+            frames += 20;
+        }
+        iSettle(w);
+        const app::FrameCache::Range full = w.controller()->cache().range();
+        qInfo("%d frames, %.1f MB cached, %.2f MB a frame", frames, double(full.bytes) / 1048576.0,
+              double(full.bytes) / 1048576.0 / double(full.last - full.first + 1));
+        if (full.bytes < (std::size_t(96) << 20)) QSKIP("frames too small to pass the budget's minimum");
+        w.timeline()->showFrame(full.first + 2);
+        QVERIFY(w.timeline()->isScrubbed());
+        const std::uint64_t shown = w.timeline()->shownFrame();
+        QVERIFY(iBudgetDialog(w, 64) >= 1);
+        pump(100);
+        const app::FrameCache::Range r = w.controller()->cache().range();
+        QCOMPARE(w.controller()->cache().budget(), std::size_t(64) << 20);
+        QVERIFY(r.bytes <= w.controller()->cache().budget());
+        QVERIFY(r.first > shown);  // the shown frame was dropped
+        I_AGREE(w);
+        // Stepping from there walks the remaining cache.
+        iAction(w, "stepBackAction")->trigger();
+        I_AGREE(w);
+        iAction(w, "stepAction")->trigger();
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // The budget down to its minimum (via the dialog) while the cache plays: playback goes on
+    // through what is left, then live, and the cache stays within the budget.
+    void i13_budgetToItsMinimumDuringCachePlayback() {
+        MainWindow w(noAutosave());
+        IBudgetRestorer restore{w};
+        iBudgetDialog(w, int(app::FrameCache::kDefaultBudgetBytes >> 20));  // whatever an earlier run left
+        QVERIFY(w.openFile(kCampfire));
+        w.pushSceneNow(true);
+        int frames = 0;
+        while (w.controller()->cache().range().bytes < (std::size_t(96) << 20) && frames < 1500) {
+            QVERIFY(w.controller()->runFramesBlocking(20));
+            frames += 20;
+        }
+        iSettle(w);
+        if (w.controller()->cache().range().bytes < (std::size_t(96) << 20)) QSKIP("frames too small");
+        QVERIFY(iPlayCacheFrom(w, w.controller()->cache().range().first + 1, w.controller()->cache().range().first + 3));
+        QVERIFY(iBudgetDialog(w, 0) >= 1);  // the dialog's minimum
+        QCOMPARE(w.controller()->cache().budget(), std::size_t(64) << 20);
+        // Not asserted in time: wait until the playback has run into the live simulation.
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->isPlaying() || !w.timeline()->isPlaying(), 120000);
+        const app::FrameCache::Range c = w.controller()->cache().range();
+        QVERIFY(c.bytes <= w.controller()->cache().budget() || c.first == c.last);
+        I_AGREE(w);
+        w.timeline()->pause();
+        iSettle(w);
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // A step in flight (Step at the newest frame) while the artist jumps to the first cached
+    // frame of a full cache: the stepped frame arrives, the cache drops its oldest frame, which
+    // is the one on screen.
+    // DEFECT (if it fails): Timeline::liveFrameArrived keeps the scrub on a frame the cache has
+    // dropped (cache().at(shown_) is null, so the viewport keeps the live frame its own handler
+    // took) while the label says "Frame N (cached)" and the slider cannot show N.
+    void i14_aStepInFlightEvictingTheShownFrame() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 12));
+        const std::size_t one = app::FrameCache::bytesOf(*w.controller()->latest());
+        w.controller()->cache().setBudget(one * 4 + one / 2);
+        QVERIFY(w.controller()->runFramesBlocking(4));
+        iSettle(w);
+        QStringList failures;
+        for (int round = 0; round < 6; ++round) {
+            iAction(w, "stepAction")->trigger();  // at the newest: simulates one more
+            QTest::keyClick(w.timeline()->slider(), Qt::Key_Home);
+            iSettle(w);
+            const QString why = iDisagreement(w);
+            if (!why.isEmpty()) failures << QStringLiteral("round %1: %2").arg(round).arg(why);
+            QTest::keyClick(w.timeline()->slider(), Qt::Key_End);
+        }
+        QVERIFY2(failures.isEmpty(), qPrintable(failures.join("\n")));
+        QVERIFY(w.close());
+    }
+
+    // Step hammered at the newest frame: every step is simulated and shown, live.
+    void i15_stepHammeredAtTheNewestFrame() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 5));
+        for (int i = 0; i < 25; ++i) iAction(w, "stepAction")->trigger();
+        iSettle(w, 600);
+        QCOMPARE(w.controller()->frame(), std::uint64_t(30));
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(30));
+        QCOMPARE(w.controller()->cache().range().first, std::uint64_t(0));
+        I_AGREE(w);
+        // And with Step pressed faster than the GUI takes the frames (the GUI busy meanwhile).
+        for (int i = 0; i < 10; ++i) iAction(w, "stepAction")->trigger();
+        QThread::msleep(500);
+        iSettle(w, 600);
+        QCOMPARE(w.controller()->frame(), std::uint64_t(40));
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Step Back while hammered steps are still queued: Step Back shows a cached frame and
+    // pauses; the simulation should not go on stepping behind the scrub.
+    // DEFECT (if it fails): Timeline::stepBack (pause) leaves the controller's queued step
+    // requests in place: the worker keeps simulating while a cached frame is shown, and when two
+    // of those frames reach the GUI together the newer is not "latest + 1" in
+    // Timeline::liveFrameArrived, which drops the scrub and jumps to the live frame.
+    void i16_stepBackWhileStepsAreStillQueued() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 5));
+        for (int i = 0; i < 25; ++i) iAction(w, "stepAction")->trigger();
+        iAction(w, "stepBackAction")->trigger();
+        const std::uint64_t atStepBack = w.controller()->frame();
+        const bool scrubbedAtOnce = w.timeline()->isScrubbed();
+        QThread::msleep(400);  // the GUI busy for a moment (a big repaint, a slow edit)
+        iSettle(w, 600);
+        const std::uint64_t after = w.controller()->frame();
+        const QString state = QStringLiteral("Step Back at simulated frame %1 (scrubbed %2); afterwards frame %3 was "
+                                             "simulated and the timeline shows %4 (%5)")
+                                  .arg(atStepBack).arg(scrubbedAtOnce).arg(after).arg(w.timeline()->shownFrame())
+                                  .arg(w.timeline()->isScrubbed() ? "cached" : "live");
+        I_AGREE(w);
+        QVERIFY2(w.timeline()->isScrubbed(), qPrintable(state));
+        QVERIFY2(after <= atStepBack + 1, qPrintable(state));
+        QVERIFY(w.close());
+    }
+
+    // Step Back at the first cached frame (also with the first frames dropped by the budget)
+    // stays there without simulating; Step from there walks forward.
+    void i17_stepBackAtTheFirstCachedFrame() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 10));
+        w.timeline()->showFrame(0);
+        for (int i = 0; i < 10; ++i) iAction(w, "stepBackAction")->trigger();
+        QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(0));
+        QVERIFY(w.timeline()->isScrubbed());
+        I_AGREE(w);
+        const std::size_t one = app::FrameCache::bytesOf(*w.controller()->latest());
+        w.controller()->cache().setBudget(one * 3 + one / 2);
+        w.timeline()->showFrame(0);  // clamped to the first frame left
+        QCOMPARE(w.timeline()->shownFrame(), w.controller()->cache().range().first);
+        for (int i = 0; i < 5; ++i) iAction(w, "stepBackAction")->trigger();
+        QCOMPARE(w.timeline()->shownFrame(), w.controller()->cache().range().first);
+        I_AGREE(w);
+        const std::uint64_t firstLeft = w.controller()->cache().range().first;
+        for (int i = 0; i < 5; ++i) iAction(w, "stepAction")->trigger();
+        iSettle(w);
+        // Up the cache to frame 10, then the rest simulated.
+        QCOMPARE(w.controller()->frame(), std::uint64_t(10 + std::max<int>(0, 5 - int(10 - firstLeft))));
+        I_AGREE(w);
+        // Step Back with a single cached frame (just after a reset).
+        iAction(w, "resetAction")->trigger();
+        iSettle(w);
+        iAction(w, "stepBackAction")->trigger();
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Export Flipbook while scrubbed and while the cache plays: the sheet is the frames the
+    // export simulated (its cell equals a render of the cached frame of that number), and the
+    // timeline is sane afterwards.
+    void i18_flipbookWhileScrubbedOrDuringCachePlayback() {
+        MainWindow w(noAutosave());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(iRunTo(w, kCandle, 9));
+        pump(200);
+        if (!w.viewport()->context() || !w.viewport()->stats().glOk) QSKIP("no OpenGL 3.3 context (needs xvfb-run + xcb)");
+        for (int round = 0; round < 2; ++round) {
+            const QString target = tmp.filePath(QStringLiteral("i18-%1.png").arg(round));
+            // Round 0: scrubbed with the newest cached frame 9 and a warm-up of 10 (so the export's
+            // first frames look like the continuation of the scrubbed run); round 1: mid-playback.
+            if (round == 0) w.timeline()->showFrame(3);
+            else QVERIFY(iPlayCacheFrom(w, 2, 4));
+            const int warm = 10;
+            Responder r([&](QWidget* m) {
+                if (m->objectName() == "flipbookProgress") return true;
+                if (m->objectName() != "flipbookDialog") return false;
+                m->findChild<QLineEdit*>("flipbookFile")->setText(target);
+                m->findChild<QSpinBox*>("flipbookRows")->setValue(1);
+                m->findChild<QSpinBox*>("flipbookColumns")->setValue(1);
+                m->findChild<QSpinBox*>("flipbookCellSize")->setValue(96);
+                m->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(1);
+                m->findChild<QSpinBox*>("flipbookWarmup")->setValue(warm);
+                m->findChild<QCheckBox*>("flipbookTransparent")->setChecked(false);
+                m->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok)->click();
+                return true;
+            });
+            w.findChild<QAction*>("flipbookAction")->trigger();
+            QVERIFY2(QFileInfo::exists(target), qPrintable(r.log.join("\n") + " / " + w.statusBar()->currentMessage()));
+            iSettle(w);
+            qInfo("round %d after the flipbook: scrubbed %d, shown %llu, playing %d, cache %llu-%llu", round,
+                  w.timeline()->isScrubbed(), qulonglong(w.timeline()->shownFrame()), w.timeline()->isPlaying(),
+                  qulonglong(w.controller()->cache().range().first), qulonglong(w.controller()->cache().range().last));
+            I_AGREE(w);
+            QVERIFY(!w.timeline()->isPlaying());
+            // The cell is frame warm + 1 of the export's run.
+            const auto rendered = w.controller()->cache().at(std::uint64_t(warm + 1));
+            QVERIFY(rendered);
+            const auto onScreen = w.viewport()->snapshot();
+            w.viewport()->setSnapshot(rendered);
+            const QImage again = w.viewport()->renderImage(QSize(96, 96), false).convertToFormat(QImage::Format_ARGB32);
+            w.viewport()->setSnapshot(onScreen);
+            const QImage sheet = QImage(target).convertToFormat(QImage::Format_ARGB32);
+            QCOMPARE(sheet.size(), QSize(96, 96));
+            int differ = 0;
+            for (int y = 0; y < 96; ++y)
+                for (int x = 0; x < 96; ++x) {
+                    const QRgb a = sheet.pixel(x, y), b = again.pixel(x, y);
+                    if (std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) + std::abs(qBlue(a) - qBlue(b)) > 24) ++differ;
+                }
+            QVERIFY2(differ < 96 * 96 / 50, qPrintable(QStringLiteral("round %1: %2 of %3 pixels of the sheet differ from "
+                                                                      "frame %4 rendered again").arg(round).arg(differ).arg(96 * 96).arg(warm + 1)));
+            pump(100);
+            I_AGREE(w);
+        }
+        QVERIFY(w.close());
+    }
+
+    // Bake VDB while scrubbed and while the cache plays: the bake runs its own simulation; the
+    // scrub stays where it was, the preview is not stepped.
+    void i19_bakeWhileScrubbedOrDuringCachePlayback() {
+#ifndef PYROGRAPH_HAVE_BAKE
+        QSKIP("no bake library");
+#else
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCandle, 30));
+        for (int round = 0; round < 2; ++round) {
+            if (round == 0) w.timeline()->showFrame(7);
+            else QVERIFY(iPlayCacheFrom(w, 2, 4));
+            const std::uint64_t shown = w.timeline()->shownFrame();
+            QString result;
+            Responder r([&](QWidget* m) {
+                if (m->objectName() == "bakeDialog") {
+                    m->findChild<QLineEdit*>("bakeFolder")->setText(tmp.filePath(QStringLiteral("i19-%1").arg(round)));
+                    m->findChild<QSpinBox*>("bakeFirstFrame")->setValue(1);
+                    m->findChild<QSpinBox*>("bakeLastFrame")->setValue(2);
+                    m->findChild<QDialogButtonBox*>("bakeButtons")->button(QDialogButtonBox::Ok)->click();
+                    return true;
+                }
+                if (m->objectName() == "bakeResult") {
+                    result = qobject_cast<QMessageBox*>(m)->windowTitle();
+                    qobject_cast<QMessageBox*>(m)->accept();
+                    return true;
+                }
+                return false;
+            });
+            w.findChild<QAction*>("bakeAction")->trigger();
+            qInfo("bake %d: %s", round, qPrintable(result));
+            pump(200);
+            const std::uint64_t afterBake = w.timeline()->shownFrame();
+            QVERIFY(!w.timeline()->isPlaying());
+            QVERIFY(w.timeline()->isScrubbed());
+            QVERIFY(afterBake >= shown);  // playback may have moved on before the dialog came up
+            pump(300);
+            QCOMPARE(w.timeline()->shownFrame(), afterBake);
+            QCOMPARE(w.controller()->frame(), std::uint64_t(30));
+            I_AGREE(w);
+        }
+        QVERIFY(w.close());
+#endif
+    }
+
+    // Closing the window while the cache plays: the preview stops, and does not come back to life.
+    // DEFECT (if it fails): MainWindow::closeEvent pauses the controller but not the timeline's
+    // cache playback, whose timer goes on and, at the newest cached frame, starts the live
+    // simulation again (Timeline::playbackTick -> controller_->play()) behind a closed window.
+    void i20_closingTheWindowDuringCachePlaybackStopsIt() {
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(iRunTo(w, kCandle, 40));
+        QVERIFY(iPlayCacheFrom(w, 30, 32));
+        QVERIFY(w.close());
+        QVERIFY(!w.isVisible());
+        // Not timed: wait for the cache's playback to end one way or the other.
+        const bool ended = QTest::qWaitFor([&] { return w.controller()->isPlaying() || !w.timeline()->isPlaying(); }, 20000);
+        qInfo("the cache playback %s", ended ? "ended" : "still runs");
+        const bool simulating = w.controller()->isPlaying(), cachePlaying = w.timeline()->isPlaying();
+        w.timeline()->pause();
+        QVERIFY2(!simulating && !cachePlaying,
+                 qPrintable(QStringLiteral("after the window closed: live simulation %1, timeline playing %2")
+                                .arg(simulating).arg(cachePlaying)));
+    }
+
+    // Destroying the window (the app quitting) in the middle of cache playback, in a child process.
+    void i21_destroyingTheWindowDuringCachePlayback() {
+        if (!iInChild("i21_destroyingTheWindowDuringCachePlayback")) return;
+        for (int i = 0; i < 3; ++i) {
+            auto w = std::make_unique<MainWindow>(noAutosave());
+            w->show();
+            QVERIFY(iRunTo(*w, kCampfire, 30));
+            QVERIFY(iPlayCacheFrom(*w, 2 + i, 4 + i));
+            if (i == 1) QVERIFY(w->close());
+            if (i == 2) {
+                iAction(*w, "resetAction")->trigger();  // a reset queued behind the playback
+            }
+            w.reset();
+            pump(50);
+        }
+    }
+
+    // Memory: with a small budget, while the fire plays, the cache never holds more than its
+    // budget except for a single newest frame, and dropped frames are freed (nobody keeps them).
+    void i22_aSmallBudgetHoldsWhileTheFirePlays() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 3));
+        std::weak_ptr<const app::FrameSnapshot> first = w.controller()->cache().at(0);
+        const std::size_t one = app::FrameCache::bytesOf(*w.controller()->latest());
+        const std::size_t budget = one * 3 + one / 2;
+        w.controller()->cache().setBudget(budget);
+        std::atomic<int> over{0}, checks{0};
+        std::atomic<std::size_t> worst{0};
+        // On the worker, right after each publish.
+        auto conn = QObject::connect(w.controller(), &app::SimulationController::frameReady, w.controller(), [&] {
+            const app::FrameCache::Range r = w.controller()->cache().range();
+            ++checks;
+            if (r.bytes > budget && r.first != r.last) ++over;
+            if (r.bytes > worst) worst = r.bytes;
+        }, Qt::DirectConnection);
+        iAction(w, "playAction")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->frame() >= 30, 120000);
+        // The velocity slice makes every frame heavier.
+        actionByText(&w, "Debug: Velocity Slice")->trigger();
+        const std::uint64_t at = w.controller()->frame();
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->frame() >= at + 10, 120000);
+        iAction(w, "playAction")->trigger();
+        iSettle(w);
+        QObject::disconnect(conn);
+        qInfo("%d checks, worst %.2f MB for a budget of %.2f MB", int(checks), double(worst) / 1048576.0, double(budget) / 1048576.0);
+        QCOMPARE(int(over), 0);
+        const app::FrameCache::Range r = w.controller()->cache().range();
+        QVERIFY(r.bytes <= budget || r.first == r.last);
+        QVERIFY2(first.expired(), "frame 0, long dropped from the cache, is still held");
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // Play's checked state and text through every transition: live, scrubbed, cache playback,
+    // its hand-over to the live simulation, Step, Step Back, Pause.
+    void i23_thePlayActionFollowsEveryTransition() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCandle, 20));
+        QAction* play = iAction(w, "playAction");
+        auto check = [&](const char* where, bool wantPlaying) {
+            const bool ok = play->isChecked() == wantPlaying && w.timeline()->isPlaying() == wantPlaying &&
+                            play->text() == (wantPlaying ? QStringLiteral("Pause") : QStringLiteral("Play"));
+            if (!ok) qWarning("%s: Play checked %d, text '%s', timeline playing %d, want %d", where, play->isChecked(),
+                              qPrintable(play->text()), w.timeline()->isPlaying(), wantPlaying);
+            return ok;
+        };
+        play->trigger();
+        QVERIFY(check("live", true));
+        pump(100);
+        QTest::keyClick(w.timeline()->slider(), Qt::Key_Left);
+        QVERIFY(check("scrubbed", false));
+        iSettle(w);
+        QVERIFY(check("scrubbed, settled", false));
+        play->trigger();
+        QVERIFY(check("cache playback", true));
+        QTRY_VERIFY_WITH_TIMEOUT(w.controller()->isPlaying(), 30000);  // handed over to the live simulation
+        QVERIFY(check("live after the cache", true));
+        QVERIFY(!w.timeline()->isScrubbed());
+        iAction(w, "stepBackAction")->trigger();
+        QVERIFY(check("step back from live", false));
+        iSettle(w);
+        play->trigger();
+        QVERIFY(check("cache playback again", true));
+        iAction(w, "stepAction")->trigger();
+        QVERIFY(check("step during cache playback", false));
+        play->trigger();
+        QVERIFY(check("cache playback once more", true));
+        play->trigger();
+        QVERIFY(check("paused", false));
+        iSettle(w);
+        I_AGREE(w);
+        // Space (the artist's key) from the slider.
+        w.timeline()->showFrame(3);
+        play->trigger();
+        QTest::keyClick(w.timeline()->slider(), Qt::Key_Right);
+        QVERIFY(check("arrow during cache playback", false));
+        I_AGREE(w);
+        QVERIFY(w.close());
+    }
+
+    // A random artist: slider keys, Play, Step, Step Back, Reset, live edits and the budget
+    // mixed without waiting; afterwards everything must agree and the simulation still step.
+    void i24_anImpatientArtistMixesEverything() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCandle, 30));
+        QSlider* s = w.timeline()->slider();
+        const QString emitter = iEmitter(w);
+        std::uint32_t seed = 12345;
+        auto rnd = [&](int n) {
+            seed = seed * 1664525u + 1013904223u;
+            return int((seed >> 8) % std::uint32_t(n));
+        };
+        for (int i = 0; i < 400; ++i) {
+            switch (rnd(12)) {
+            case 0: iAction(w, "playAction")->trigger(); break;
+            case 1: iAction(w, "stepAction")->trigger(); break;
+            case 2: iAction(w, "stepBackAction")->trigger(); break;
+            case 3: if (rnd(8) == 0) iAction(w, "resetAction")->trigger(); break;
+            case 4: QTest::keyClick(s, Qt::Key_Home); break;
+            case 5: QTest::keyClick(s, Qt::Key_Left); break;
+            case 6: QTest::keyClick(s, Qt::Key_Right); break;
+            case 7: QTest::keyClick(s, Qt::Key_End); break;
+            case 8: w.document()->setParam(emitter, "temperature", nodes::ParamValue(900.0 + rnd(500))); break;
+            case 9: pump(5); break;  // (the budget is probed by i12-i14)
+            case 10: w.timeline()->showFrame(std::uint64_t(rnd(60))); break;
+            case 11: pump(rnd(40)); break;
+            }
+            if (i % 7 == 0) QApplication::processEvents();
+        }
+        w.timeline()->pause();
+        iSettle(w, 600);
+        const QString why = iDisagreement(w);
+        qInfo("end: scrubbed %d shown %llu cache %llu-%llu", w.timeline()->isScrubbed(), qulonglong(w.timeline()->shownFrame()),
+              qulonglong(w.controller()->cache().range().first), qulonglong(w.controller()->cache().range().last));
+        QVERIFY(w.controller()->runFramesBlocking(3, 60000));
+        iSettle(w);
+        I_AGREE(w);
+        QVERIFY2(why.isEmpty(), qPrintable("before the last steps: " + why));
+        w.document()->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // A reset followed by frames the GUI only sees together (what the flipbook export does:
+    // setScene with a reset, then a warm-up with runFramesBlocking), while scrubbed. The first
+    // frame the timeline sees is then numbered "newest + 1" by chance (here: newest cached 9,
+    // a warm-up of 10).
+    // DEFECT (if it fails): Timeline::liveFrameArrived tells a continuation from a new run by
+    // the frame number alone, so it keeps the scrub across the reset: the label still says
+    // "Frame 3 (cached)" while the viewport's snapshot has silently become frame 3 of another run
+    // (i18's first round shows the same after an Export Flipbook with 10 warm-up frames).
+    void i25_aResetSeenOnlyWithItsLaterFramesEndsTheScrub() {
+        MainWindow w(noAutosave());
+        QVERIFY(iRunTo(w, kCampfire, 4));
+        // Live tuning makes this run differ from a fresh one.
+        QVERIFY(w.document()->setParam(iEmitter(w), "temperature", nodes::ParamValue(1500.0)));
+        iSettle(w);
+        QVERIFY(w.controller()->runFramesBlocking(5));
+        iSettle(w);
+        QCOMPARE(w.controller()->cache().range().last, std::uint64_t(9));
+        w.timeline()->showFrame(3);
+        const auto before = w.viewport()->snapshot();
+        iAction(w, "resetAction")->trigger();
+        QVERIFY(w.controller()->runFramesBlocking(10));  // the GUI waits, as in the flipbook's warm-up
+        iSettle(w);
+        const QString state = QStringLiteral("after the reset and 10 frames: %1 at %2, the snapshot on screen is %3 the one "
+                                             "scrubbed to, cache %4-%5")
+                                  .arg(w.timeline()->isScrubbed() ? "scrubbed" : "live").arg(w.timeline()->shownFrame())
+                                  .arg(w.viewport()->snapshot() == before ? "still" : "no longer")
+                                  .arg(w.controller()->cache().range().first).arg(w.controller()->cache().range().last);
+        qInfo("%s", qPrintable(state));
+        I_AGREE(w);
+        QVERIFY2(!w.timeline()->isScrubbed() && w.timeline()->shownFrame() == 10, qPrintable(state));
+        w.document()->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+#undef I_AGREE
 };
 
 int main(int argc, char** argv) {
