@@ -359,6 +359,17 @@ void MainWindow::buildMenus() {
     sim->addAction(stepBackAct_);
     sim->addAction(resetAct_);
     sim->addSeparator();
+    QAction* loop = sim->addAction(tr("Loop Cache Playback"));
+    loop->setObjectName("loopAction");
+    loop->setCheckable(true);
+    loop->setToolTip(tr("Play from a cached frame starts again at the first cached frame after the newest, "
+                        "instead of going on simulating"));
+    loop->setChecked(QSettings().value("loopCachePlayback", false).toBool());
+    timeline_->setLoop(loop->isChecked());
+    connect(loop, &QAction::toggled, this, [this](bool on) {
+        timeline_->setLoop(on);
+        QSettings().setValue("loopCachePlayback", on);
+    });
     QAction* budget = sim->addAction(tr("Cache Budget…"));
     budget->setObjectName("cacheBudgetAction");
     connect(budget, &QAction::triggered, this, [this] {

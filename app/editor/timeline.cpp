@@ -122,7 +122,9 @@ void Timeline::showFrame(std::uint64_t frame) {
     if (const auto latest = controller_->latest()) knownRevision_ = latest->sceneRevision;
     viewport_->setSnapshot(std::move(snapshot));
     shown_ = frame;
-    scrubbed_ = frame < r.last;  // the newest cached frame is the live one
+    // The newest cached frame is the live one, except to a looping playback, which stays on the
+    // cache.
+    scrubbed_ = frame < r.last || (loop_ && playback_.isActive() && r.first < r.last);
     updateRange();
     Q_EMIT frameShown(frame, scrubbed_);
 }
@@ -158,6 +160,10 @@ void Timeline::playbackTick() {
         Q_EMIT playingChanged(controller_->isPlaying());
         return;
     }
+    if (loop_) {
+        showFrame(shown_ >= r.last ? r.first : shown_ + 1);
+        return;
+    }
     showFrame(shown_ + 1);
     if (!scrubbed_) {
         // The newest cached frame: from here the simulation goes on, live.
@@ -168,10 +174,12 @@ void Timeline::playbackTick() {
 
 void Timeline::step() {
     if (playback_.isActive()) pause();
-    if (scrubbed_) {
+    const app::FrameCache::Range r = controller_->cache().range();
+    if (scrubbed_ && !r.empty && shown_ < r.last) {
         showFrame(shown_ + 1);
         return;
     }
+    scrubbed_ = false;  // at the newest frame: the next one is simulated
     controller_->stepOnce();
 }
 

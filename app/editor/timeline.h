@@ -49,6 +49,10 @@ public:
     std::uint64_t shownFrame() const { return shown_; }
     // The cache is played at this many milliseconds a frame (the Output node's preview rate).
     void setFramePeriodMs(int ms);
+    // Looping: the cache's playback starts again at its first frame after its newest, instead
+    // of going on live (to judge a looping effect, or a move, over and over).
+    void setLoop(bool loop) { loop_ = loop; }
+    bool loop() const { return loop_; }
     QSlider* slider() const { return slider_; }
 
 Q_SIGNALS:
@@ -69,6 +73,7 @@ private:
     QLabel* label_;
     QTimer playback_;
     bool scrubbed_ = false;
+    bool loop_ = false;
     std::uint64_t shown_ = 0;
     // The scene revision (FrameSnapshot::sceneRevision) of the run the timeline shows.
     std::uint64_t knownRevision_ = 0;

@@ -4,6 +4,7 @@
 // the newest cached frame.
 #include <QAction>
 #include <QLabel>
+#include <QSettings>
 #include <QSlider>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -42,7 +43,9 @@ private Q_SLOTS:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
         QVERIFY(recovery.isValid());
+        QSettings().remove("loopCachePlayback");
     }
+    void cleanupTestCase() { QSettings().remove("loopCachePlayback"); }
 
     // Home on the slider goes to the first cached frame while the fire plays: the simulation
     // pauses, the viewport draws that very cached snapshot, and the frame counter says so.
@@ -118,6 +121,33 @@ private Q_SLOTS:
             QCOMPARE(shown[i].second, 5 + i < 12);     // cached up to the newest, then live
         }
         QCOMPARE(w.controller()->cache().range().first, std::uint64_t(0));  // the same run
+    }
+
+    // With Loop Cache Playback on, Play on a cached frame plays to the newest and starts again
+    // at the first, every frame from the cache: nothing is simulated, and the choice is kept.
+    void withLoopOnTheCachePlaysRoundAndNothingIsSimulated() {
+        MainWindow w(options());
+        QVERIFY(runTo(w, 8));
+        QAction* loop = action(w, "loopAction");
+        QVERIFY(loop && loop->isCheckable() && !loop->isChecked());
+        loop->trigger();
+        QVERIFY(w.timeline()->loop());
+        w.timeline()->showFrame(5);
+        std::vector<std::pair<quint64, bool>> shown;
+        connect(w.timeline(), &Timeline::frameShown, this,
+                [&](quint64 f, bool cached) { shown.emplace_back(f, cached); });
+        action(w, "playAction")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(shown.size() >= 14, 30000);  // 6, 7, 8, 0, ... 8, 0
+        action(w, "playAction")->trigger();
+        QVERIFY(!w.timeline()->isPlaying());
+        for (std::size_t i = 0; i < shown.size(); ++i) {
+            QCOMPARE(shown[i].first, quint64((6 + i) % 9));
+            QVERIFY(shown[i].second);  // the newest frame too: the loop stays on the cache
+        }
+        QCOMPARE(w.controller()->frame(), std::uint64_t(8));
+        QVERIFY(QSettings().value("loopCachePlayback").toBool());
+        loop->trigger();
+        QVERIFY(!QSettings().value("loopCachePlayback").toBool());
     }
 
     // Reset while scrubbed: the cache starts a new run at frame 0, shown live.
