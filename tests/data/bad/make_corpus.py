@@ -289,6 +289,10 @@ case("huge-number.json", "1e300: finite but far outside the declared range",
 case("float-overflow.json", "1e39: a double but above float's range",
      [["emitter1"], ["vorton_rate"], ["outside the allowed range", "not finite"]],
      base_text.replace("200.0", "1e39", 1))
+case("vec3-beyond-float.json",
+     "a velocity component beyond a 32-bit float (it would load as infinity and save as null)",
+     [["/nodes/0/params/velocity/0"], ["out of range for a 32-bit float"]],
+     dump(mutated(lambda d: d["nodes"][E]["params"].__setitem__("velocity", [1e300, 0.8, 0.0]))))
 case("huge-integer.json", "an integer too large for 64 bits (parses as a double)",
      [[f"/nodes/{S}/params/max_vortons"], ["expected an integer"]],
      base_text.replace('"max_vortons": 1024', '"max_vortons": 123456789012345678901234567890', 1))
