@@ -154,7 +154,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
         if (!thumbnailTaken_ && frame >= 120 && !doc_->filePath().isEmpty() && isVisible() &&
             !presets_->hasThumbnail(doc_->filePath())) {
             thumbnailTaken_ = true;
-            QTimer::singleShot(0, this, &MainWindow::captureThumbnail);
+            QTimer::singleShot(0, this, [this] { captureThumbnail(false); });
         }
     });
     connect(controller_, &app::SimulationController::simulationError, this,
@@ -168,7 +168,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
         if (maybeSave()) openFile(p);
     });
     connect(presets_, &PresetsBrowser::saveAsUserPresetRequested, this, &MainWindow::saveAsUserPreset);
-    connect(presets_, &PresetsBrowser::refreshThumbnailRequested, this, &MainWindow::captureThumbnail);
+    connect(presets_, &PresetsBrowser::refreshThumbnailRequested, this, [this] { captureThumbnail(true); });
 
     if (options_.autosave) {
         autosave_ = new Autosave(doc_, options_.recoveryRoot.isEmpty() ? recoveryRoot() : options_.recoveryRoot, this);
@@ -492,7 +492,15 @@ bool MainWindow::saveAs(const QString& suggestedDir) {
     QString path = QFileDialog::getSaveFileName(this, tr("Save preset"), QDir(dir).filePath(base + ".json"),
                                                 tr("Pyrograph presets (*.json)"));
     if (path.isEmpty()) return false;
-    if (!path.endsWith(".json", Qt::CaseInsensitive)) path += ".json";
+    if (!path.endsWith(".json", Qt::CaseInsensitive)) {
+        // The dialog asked about replacing the name as typed; the file is the one with ".json".
+        path += ".json";
+        if (QFileInfo::exists(path) &&
+            QMessageBox::question(this, tr("Save preset"),
+                                  tr("%1 already exists.\nDo you want to replace it?").arg(QFileInfo(path).fileName()),
+                                  QMessageBox::Yes | QMessageBox::No, QMessageBox::No) != QMessageBox::Yes)
+            return false;
+    }
     if (QFileInfo(QFileInfo(path).absolutePath()).canonicalFilePath() == QFileInfo(factoryPresetsDir()).canonicalFilePath()) {
         QMessageBox::warning(this, tr("Read-only"), tr("Factory presets are read-only. Save your copy elsewhere, "
                                                        "for example in your user presets folder."));
@@ -506,14 +514,20 @@ bool MainWindow::saveAs(const QString& suggestedDir) {
 }
 
 void MainWindow::saveAsUserPreset() {
-    if (saveAs(userPresetsDir())) captureThumbnail();
+    if (saveAs(userPresetsDir())) captureThumbnail(true);
 }
 
-void MainWindow::captureThumbnail() {
+void MainWindow::captureThumbnail(bool report) {
+    auto say = [&](const QString& why) {
+        if (report) statusBar()->showMessage(tr("No thumbnail: %1").arg(why), 8000);
+    };
     const QString path = doc_->filePath();
-    if (path.isEmpty() || !viewport_->isVisible()) return;
+    if (path.isEmpty()) return say(tr("save the graph as a preset first"));
+    if (!viewport_->isVisible()) return say(tr("the viewport is hidden"));
     const QImage img = viewport_->renderImage(QSize(192, 192), false);
-    if (!img.isNull()) presets_->setThumbnail(path, img);
+    if (img.isNull()) return say(tr("the viewport could not render (no OpenGL?)"));
+    const QString error = presets_->setThumbnail(path, img);
+    if (!error.isEmpty()) say(error);
 }
 
 void MainWindow::newFile() {

@@ -81,7 +81,9 @@ private:
     void bakeVdb();
     void exportFlipbook();
     void saveAsUserPreset();
-    void captureThumbnail();
+    // The viewport's picture becomes the open preset's browser thumbnail; with `report`, the
+    // status bar says why when there is none.
+    void captureThumbnail(bool report);
     void schedulePush(bool reset);
     std::optional<nodes::CompiledScene> compileOrExplain(const QString& what);
 

@@ -4,8 +4,11 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QHBoxLayout>
+#include <QImage>
+#include <QImageReader>
 #include <QListWidget>
 #include <QPainter>
+#include <QPixmap>
 #include <QPushButton>
 #include <QVBoxLayout>
 
@@ -72,17 +75,25 @@ QString PresetsBrowser::thumbnailPath(const QString& presetPath) {
     const QFileInfo fi(presetPath);
     const QByteArray key = (fi.absoluteFilePath() + "|" + QString::number(fi.lastModified().toSecsSinceEpoch())).toUtf8();
     const QString hash = QString::fromLatin1(QCryptographicHash::hash(key, QCryptographicHash::Sha1).toHex().left(16));
-    return thumbnailCacheDir() + "/" + fi.completeBaseName() + "-" + hash + ".png";
+    // The name keeps at most 64 characters: with the hash and ".png" a long preset name would
+    // pass the file system's 255 bytes.
+    return thumbnailCacheDir() + "/" + fi.completeBaseName().left(64) + "-" + hash + ".png";
 }
 
 bool PresetsBrowser::hasThumbnail(const QString& presetPath) const {
-    return QFileInfo::exists(thumbnailPath(presetPath));
+    const QString file = thumbnailPath(presetPath);
+    return QFileInfo(file).isFile() && QImageReader(file).canRead();  // a damaged one is none
 }
 
-void PresetsBrowser::setThumbnail(const QString& presetPath, const QImage& image) {
-    if (image.isNull() || presetPath.isEmpty()) return;
-    image.scaled(kThumb * 2, Qt::KeepAspectRatio, Qt::SmoothTransformation).save(thumbnailPath(presetPath));
+QString PresetsBrowser::setThumbnail(const QString& presetPath, const QImage& image) {
+    if (image.isNull() || presetPath.isEmpty()) return tr("no picture");
+    const QString file = thumbnailPath(presetPath);
+    if (QFileInfo(file).isDir() && !QDir(file).removeRecursively())
+        return tr("a folder is in the way at %1").arg(QDir::toNativeSeparators(file));
+    if (!image.scaled(kThumb * 2, Qt::KeepAspectRatio, Qt::SmoothTransformation).save(file))
+        return tr("cannot write %1").arg(QDir::toNativeSeparators(file));
     refresh();
+    return {};
 }
 
 void PresetsBrowser::addSection(const QString& title, const QString& dir, bool factory) {
@@ -96,7 +107,9 @@ void PresetsBrowser::addSection(const QString& title, const QString& dir, bool f
         auto* it = new QListWidgetItem(fi.completeBaseName(), list_);
         it->setData(kPathRole, fi.absoluteFilePath());
         const QString thumb = thumbnailPath(fi.absoluteFilePath());
-        it->setIcon(QFileInfo::exists(thumb) ? QIcon(thumb) : placeholderIcon(fi.completeBaseName()));
+        // A thumbnail that does not load (damaged, not a file) shows as the placeholder.
+        const QImage picture = QFileInfo(thumb).isFile() ? QImage(thumb) : QImage();
+        it->setIcon(picture.isNull() ? placeholderIcon(fi.completeBaseName()) : QIcon(QPixmap::fromImage(picture)));
         it->setToolTip(QStringLiteral("%1\n%2").arg(fi.absoluteFilePath(),
                                                    factory ? tr("Factory preset (read-only: Save As makes a copy)")
                                                            : tr("User preset")));

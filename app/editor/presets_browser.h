@@ -17,7 +17,8 @@ public:
 
     void refresh();
     // Stores a thumbnail for the preset file in the cache and shows it.
-    void setThumbnail(const QString& presetPath, const QImage& image);
+    // Stores the preset's thumbnail; returns why not (empty on success).
+    QString setThumbnail(const QString& presetPath, const QImage& image);
     bool hasThumbnail(const QString& presetPath) const;
     static QString thumbnailPath(const QString& presetPath);
     QListWidget* list() const { return list_; }

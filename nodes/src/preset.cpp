@@ -569,12 +569,24 @@ void writeFileAtomically(const std::filesystem::path& requested, const std::stri
     removeStaleTemporaries(path);
 }
 
+namespace {
+// ".NAME.tmp-": the start of every temporary of the file NAME. A name longer than 230 bytes keeps
+// its first 230 there, so that the temporary (with the pid and the counter, at most 24 more
+// bytes) stays within the file system's 255 whenever NAME does. Bake frame names (at most about
+// 210 bytes) are never cut.
+std::string temporaryPrefix(const std::filesystem::path& path) {
+    constexpr std::size_t kMaxKept = 230;
+    std::string name = path.filename().string();
+    if (name.size() > kMaxKept) name.resize(kMaxKept);
+    return "." + name + ".tmp-";
+}
+}  // namespace
+
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path) {
     namespace fs = std::filesystem;
     static std::atomic<unsigned> counter{0};
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-    return dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                  std::to_string(counter++));
+    return dir / (temporaryPrefix(path) + std::to_string(::getpid()) + "-" + std::to_string(counter++));
 }
 
 std::size_t removeStaleTemporaries(const std::filesystem::path& path) {
@@ -582,7 +594,7 @@ std::size_t removeStaleTemporaries(const std::filesystem::path& path) {
     // ".NAME.tmp-PID-N": left behind only by a process killed inside a save. A PID that no
     // longer exists cannot finish its rename, so its temporaries are garbage.
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-    const std::string prefix = "." + path.filename().string() + ".tmp-";
+    const std::string prefix = temporaryPrefix(path);
     std::size_t removed = 0;
     std::error_code ec;
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {

@@ -2,7 +2,8 @@
 // actions and the Document API, looking for crashes, hangs and lost work.
 //
 // Every probe is named after what it checks. The first run (twenty-third pass) found eight
-// defects, all fixed since (docs/reliability.md, findings 15-22); a probe whose comment starts
+// defects, all fixed since (docs/reliability.md, findings 15-22; later sections i and j, the
+// timeline and the presets browser, found more); a probe whose comment starts
 // "DEFECT (if it fails)" guards one of them and says what went wrong. Probes that could take
 // the whole process down run in a child process (this executable re-run with
 // PYRO_PROBE_CHILD=<name>), so a crash is reported as a failed probe instead of killing the
@@ -2595,6 +2596,535 @@ private Q_SLOTS:
         QVERIFY(w.close());
     }
 #undef I_AGREE
+
+    // ============================ J. Presets browser / user presets ==========================
+    // (thirty-first pass: saving, opening and thumbnails of the user's own presets.)
+
+    static QString jUserDir() {
+        return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/presets";
+    }
+    static void jCleanUserDir() {
+        QDir(jUserDir()).removeRecursively();
+        QFile::remove(jUserDir());
+        QDir().mkpath(jUserDir());
+    }
+    // Types `name` into the save dialog's file name box and presses Save (later, outside the
+    // Responder's tick, so that a question the dialog asks is answered too); a dialog still up
+    // a little later (it refused the name) is cancelled. `accepted` says the dialog accepted it.
+    static bool jTypeName(QWidget* m, const QString& name, QStringList* notes = nullptr) {
+        auto* fd = qobject_cast<QFileDialog*>(m);
+        if (!fd) return false;
+        QTimer::singleShot(0, fd, [fd, name] {
+            if (auto* e = fd->findChild<QLineEdit*>("fileNameEdit")) e->setText(name);
+            else fd->selectFile(name);
+            static_cast<QDialog*>(fd)->accept();
+        });
+        QTimer::singleShot(600, fd, [fd, name, notes] {
+            if (fd->isVisible()) {
+                if (notes) *notes << "dialog stayed open for '" + name.left(40) + "' (refused silently), cancelled";
+                fd->reject();
+            }
+        });
+        return true;
+    }
+    static QListWidgetItem* jItemFor(PresetsBrowser* b, const QString& path) {
+        for (int i = 0; i < b->list()->count(); ++i)
+            if (QFileInfo(b->list()->item(i)->data(Qt::UserRole + 1).toString()) == QFileInfo(path)) return b->list()->item(i);
+        return nullptr;
+    }
+    static QAction* jSaveUserAct(MainWindow& w) { return actionByText(&w, QObject::tr("Save as &User Preset…")); }
+
+    // Save as User Preset with the names an impatient artist types. Each either saves into the
+    // user presets folder (the document then clean and named after it, the browser showing it)
+    // or is refused with a message, keeping the work modified and its path.
+    // DEFECT (if it fails): a legal 245-character name (250 bytes with ".json", under NAME_MAX)
+    // cannot be saved: writeFileAtomically's temporary ".<name>.tmp-<pid>-<n>" is longer than
+    // 255 bytes (nodes/src/preset.cpp temporaryPathFor).
+    void j01_saveAsUserPresetWithAwkwardNames() {
+        jCleanUserDir();
+        MainWindow w(noAutosave());
+        Document* doc = w.document();
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QVERIFY(browser);
+        QAction* act = jSaveUserAct(w);
+        QVERIFY(act);
+        struct Case { QString typed, expectFile; bool mustSave; };
+        const QString u = jUserDir();
+        const QList<Case> cases = {
+            {"", "", false},
+            {"a/b", u + "/a/b.json", false},
+            {"..", "", false},
+            {"x/../plain", "", false},  // through a folder that does not exist: the OS refuses
+            {QString(300, 'x'), "", false},
+            {QString::fromUtf8("feu de camp \xF0\x9F\x94\xA5 \xE7\x81\xAB"), u + QString::fromUtf8("/feu de camp \xF0\x9F\x94\xA5 \xE7\x81\xAB.json"), true},
+            {QString(245, 'y'), u + "/" + QString(245, 'y') + ".json", true},
+            {QString(100, QChar(0x706B)), "", false},  // 300 bytes in UTF-8: over NAME_MAX
+            {"   ", "", false},
+        };
+        QStringList report;
+        for (const Case& c : cases) {
+            buildScene(*doc);
+            doc->renameGraph("work");
+            const std::string work = exact(doc);
+            const QString pathBefore = doc->filePath();
+            QStringList notes;
+            Responder r([&](QWidget* m) {
+                if (jTypeName(m, c.typed, &notes)) return true;
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            act->trigger();
+            pump(50);
+            const bool saved = !doc->isDirty();
+            const QString line = QStringLiteral("'%1' (%2 chars): %3, path now %4, boxes [%5] %6")
+                                     .arg(c.typed.left(30)).arg(c.typed.size()).arg(saved ? "SAVED" : "not saved")
+                                     .arg(doc->filePath().right(60)).arg(r.log.join(" ; ")).arg(notes.join(" "));
+            qInfo("%s", qPrintable(line));
+            report << line;
+            QCOMPARE(exact(doc), work);  // never loses the graph
+            if (saved) {
+                QVERIFY2(QFileInfo(doc->filePath()).isFile(), qPrintable(line));
+                Document back;
+                QString err;
+                QVERIFY2(back.load(doc->filePath(), &err), qPrintable(err));
+                if (QFileInfo(doc->filePath()).absolutePath() == QFileInfo(u).absoluteFilePath())
+                    QVERIFY2(jItemFor(browser, doc->filePath()), qPrintable("saved but not in the browser: " + line));
+            } else {
+                QCOMPARE(doc->filePath(), pathBefore);
+                // Accepted by the dialog but not saved: must have said why.
+                if (notes.isEmpty()) QVERIFY2(r.saw("saveErrorBox"), qPrintable("refused without a message: " + line));
+            }
+            if (c.mustSave) QVERIFY2(saved && QFileInfo(doc->filePath()) == QFileInfo(c.expectFile), qPrintable(line));
+            doc->newGraph();
+        }
+        doc->undoStack()->setClean();
+    }
+
+    // Saving over an existing user preset asks first; No keeps the old file, Yes replaces it.
+    // Saving under a factory preset's name into the user folder makes a user copy and leaves
+    // the factory file alone.
+    void j02_saveOverAnExistingUserPresetAsksAndFactoryNamesMakeACopy() {
+        jCleanUserDir();
+        MainWindow w(noAutosave());
+        Document* doc = w.document();
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QAction* act = jSaveUserAct(w);
+        buildScene(*doc);
+        doc->renameGraph("first");
+        {
+            Responder r([&](QWidget* m) { return jTypeName(m, "mine"); });
+            act->trigger();
+        }
+        const QString mine = jUserDir() + "/mine.json";
+        QVERIFY(QFileInfo::exists(mine));
+        const QByteArray first = readAll(mine);
+        doc->renameGraph("second");
+        for (const QString& typed : {QStringLiteral("mine.json"), QStringLiteral("mine")}) {
+            Responder r([&](QWidget* m) {
+                if (jTypeName(m, typed)) return true;
+                return clickBoxButton(m, QMessageBox::No);
+            });
+            act->trigger();
+            pump(50);
+            qInfo("overwrite typing '%s', answering No: %s; file %s", qPrintable(typed), qPrintable(r.log.join(" ; ")),
+                  readAll(mine) == first ? "kept" : "REPLACED");
+            // DEFECT (if it fails): typed without ".json" (as the dialog suggests names), the
+            // existing user preset is replaced without a question: MainWindow::saveAs appends
+            // ".json" after QFileDialog::getSaveFileName checked the name without it (no
+            // setDefaultSuffix), so the dialog's overwrite confirmation never sees the file.
+            QVERIFY2(r.count() >= 2, qPrintable("no question before replacing an existing user preset, typed '" + typed + "'"));
+            QCOMPARE(readAll(mine), first);
+        }
+        QVERIFY(doc->isDirty());
+        {
+            Responder r([&](QWidget* m) {
+                if (jTypeName(m, "mine")) return true;
+                return clickBoxButton(m, QMessageBox::Yes);
+            });
+            act->trigger();
+            pump(50);
+        }
+        QVERIFY(readAll(mine) != first);
+        QVERIFY(!doc->isDirty());
+        // A factory name.
+        const QByteArray factory = readAll(kCandle);
+        QVERIFY(w.openFile(kCandle));
+        doc->renameGraph("my candle");
+        {
+            Responder r([&](QWidget* m) { return jTypeName(m, "candle"); });
+            act->trigger();
+            pump(50);
+        }
+        QCOMPARE(readAll(kCandle), factory);
+        QCOMPARE(QFileInfo(doc->filePath()), QFileInfo(jUserDir() + "/candle.json"));
+        QVERIFY(!w.windowTitle().contains("read-only"));
+        QVERIFY(jItemFor(browser, kCandle) && jItemFor(browser, jUserDir() + "/candle.json"));
+        QVERIFY(jItemFor(browser, kCandle) != jItemFor(browser, jUserDir() + "/candle.json"));
+        doc->undoStack()->setClean();
+    }
+
+    // A user preset deleted or corrupted on disk while the browser shows it, then double-
+    // clicked: a clear error, the current graph (modified or not) kept with its path.
+    void j03_aUserPresetDeletedOrCorruptedUnderTheBrowser() {
+        jCleanUserDir();
+        const QString gone = jUserDir() + "/gone.json", bad = jUserDir() + "/bad.json", empty = jUserDir() + "/empty.json";
+        QVERIFY(QFile::copy(kCandle, gone));
+        QVERIFY(QFile::copy(kCandle, bad));
+        QVERIFY(QFile::copy(kCandle, empty));
+        MainWindow w(noAutosave());
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QVERIFY(w.openFile(kCampfire));
+        Document* doc = w.document();
+        QListWidgetItem* gi = jItemFor(browser, gone);
+        QListWidgetItem* bi = jItemFor(browser, bad);
+        QListWidgetItem* ei = jItemFor(browser, empty);
+        QVERIFY(gi && bi && ei);
+        QVERIFY(QFile::remove(gone));
+        QVERIFY(writeAll(bad, QByteArray("{\"format\": \"pyrograph-preset\", \"version\": 5, \"nodes\": [{\"id\":")));
+        QVERIFY(writeAll(empty, QByteArray()));
+        for (bool dirty : {false, true}) {
+            for (QListWidgetItem* it : {gi, bi, ei}) {
+                if (dirty) doc->renameGraph("unsaved work");
+                const std::string work = exact(doc);
+                Responder r([](QWidget* m) {
+                    if (clickBoxButton(m, QMessageBox::Discard)) return true;
+                    return clickBoxButton(m, QMessageBox::Ok);
+                });
+                Q_EMIT browser->list()->itemActivated(it);
+                qInfo("%s: %s", qPrintable(it->text()), qPrintable(r.log.join(" ; ")));
+                QVERIFY2(r.saw("openErrorBox"), qPrintable(r.log.join(" ; ")));
+                QCOMPARE(exact(doc), work);
+                QCOMPARE(doc->filePath(), kCampfire);
+                QCOMPARE(doc->isDirty(), dirty);
+            }
+        }
+        // Not a failure if stale, but note whether the browser still lists the deleted file.
+        qInfo("after the failed open the deleted preset is %s", jItemFor(browser, gone) ? "still listed" : "gone from the list");
+        doc->undoStack()->setClean();
+    }
+
+    // A damaged thumbnail (garbage bytes, or a directory in its place): the browser shows a
+    // usable icon (the placeholder), Refresh and Update thumbnail neither crash nor stay silent.
+    // DEFECT (if it fails): addSection uses QIcon(thumb) whenever the path exists, so a
+    // damaged PNG (or a directory) shows as a blank icon instead of "no preview yet";
+    // setThumbnail ignores QImage::save's failure, so Update thumbnail does nothing, silently.
+    void j04_aDamagedThumbnailIsReplacedByThePlaceholderAndUpdateSaysIfItFails() {
+        jCleanUserDir();
+        const QString p = jUserDir() + "/thumbed.json";
+        QVERIFY(QFile::copy(kCandle, p));
+        const QString thumb = PresetsBrowser::thumbnailPath(p);
+        QFile::remove(thumb);
+        QVERIFY(writeAll(thumb, QByteArray("\x89PNG\r\n\x1a\n garbage garbage", 25)));
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QListWidgetItem* it = jItemFor(browser, p);
+        QVERIFY(it);
+        const bool blankCorrupt = it->icon().pixmap(96, 96).isNull();
+        QFile::remove(thumb);
+        QDir().mkpath(thumb);
+        browser->refresh();
+        it = jItemFor(browser, p);
+        QVERIFY(it);
+        const bool blankDir = it->icon().pixmap(96, 96).isNull();
+        // Open it and press Update thumbnail: the directory stays in the way.
+        QVERIFY(w.openFile(p));
+        pump(300);
+        QPushButton* update = nullptr;
+        for (auto* b : browser->findChildren<QPushButton*>())
+            if (b->text().contains("thumbnail", Qt::CaseInsensitive)) update = b;
+        QVERIFY(update);
+        w.statusBar()->clearMessage();
+        Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Ok); });
+        update->click();
+        pump(200);
+        const QString status = w.statusBar()->currentMessage();
+        qInfo("corrupt PNG icon blank: %d, directory icon blank: %d, after Update thumbnail: status '%s', boxes [%s]",
+              blankCorrupt, blankDir, qPrintable(status), qPrintable(r.log.join(" ; ")));
+        // Update thumbnail either replaced what was in the way with a picture, or said why not.
+        const bool replaced = QFileInfo(thumb).isFile() && !QImage(thumb).isNull();
+        if (QFileInfo(thumb).isDir()) QDir(thumb).removeRecursively();
+        QVERIFY2(!blankCorrupt, "a corrupt thumbnail PNG shows as a blank icon");
+        QVERIFY2(!blankDir, "a directory in place of the thumbnail shows as a blank icon");
+        QVERIFY2(replaced || !status.isEmpty() || r.count() > 0, "Update thumbnail failed without any message");
+        w.document()->undoStack()->setClean();
+    }
+
+    // The user presets folder is a file (or unwritable): the editor starts, the browser lists
+    // the factory presets, and Save as User Preset fails with a message keeping the work.
+    void j05_theUserPresetsFolderIsAFileOrUnwritable() {
+        QDir(jUserDir()).removeRecursively();
+        QVERIFY(writeAll(jUserDir(), "not a folder"));
+        {
+            MainWindow w(noAutosave());
+            auto* browser = w.findChild<PresetsBrowser*>();
+            QVERIFY(jItemFor(browser, kCandle));
+            Document* doc = w.document();
+            buildScene(*doc);
+            const std::string work = exact(doc);
+            Responder r([&](QWidget* m) {
+                if (jTypeName(m, jUserDir() + "/x.json")) return true;
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            jSaveUserAct(w)->trigger();
+            pump(50);
+            qInfo("folder is a file: %s", qPrintable(r.log.join(" ; ")));
+            QCOMPARE(exact(doc), work);
+            QVERIFY(doc->isDirty());
+            QVERIFY2(r.saw("saveErrorBox") || r.count() >= 2, qPrintable(r.log.join(" ; ")));
+            doc->undoStack()->setClean();
+        }
+        QCOMPARE(readAll(jUserDir()), QByteArray("not a folder"));
+        jCleanUserDir();
+        if (::geteuid() == 0) {
+            qInfo("running as root: the unwritable-folder case cannot be tested");
+        } else {
+            QFile(jUserDir()).setPermissions(QFileDevice::ReadOwner | QFileDevice::ExeOwner);
+            MainWindow w(noAutosave());
+            Document* doc = w.document();
+            buildScene(*doc);
+            Responder r([&](QWidget* m) {
+                if (jTypeName(m, "ro")) return true;
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            jSaveUserAct(w)->trigger();
+            pump(50);
+            QFile(jUserDir()).setPermissions(QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+            QVERIFY(doc->isDirty());
+            QVERIFY2(r.saw("saveErrorBox"), qPrintable(r.log.join(" ; ")));
+            doc->undoStack()->setClean();
+        }
+    }
+
+    // 2,000 user presets and one huge file: the browser lists them all, Refresh stays usable
+    // (durations printed only), opening the huge one is refused cleanly.
+    void j06_twoThousandUserPresetsAndAHugeOne() {
+        jCleanUserDir();
+        const QByteArray candle = readAll(kCandle);
+        for (int i = 0; i < 2000; ++i)
+            QVERIFY(writeAll(jUserDir() + QStringLiteral("/p%1.json").arg(i, 4, 10, QChar('0')), candle));
+        const QString huge = jUserDir() + "/zz-huge.json";
+        {
+            QFile f(huge);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("{\"format\": \"pyrograph-preset\", \"version\": 5, \"nodes\": [");
+            QByteArray chunk(1024 * 1024, ' ');
+            for (int i = 0; i < 64; ++i) f.write(chunk);
+            f.write("]}");
+        }
+        QElapsedTimer t;
+        t.start();
+        MainWindow w(noAutosave());
+        qInfo("window with 2001 user presets built in %lld ms", qlonglong(t.elapsed()));
+        auto* browser = w.findChild<PresetsBrowser*>();
+        t.restart();
+        browser->refresh();
+        qInfo("refresh: %lld ms", qlonglong(t.elapsed()));
+        QVERIFY(browser->list()->count() >= 2001);
+        QVERIFY(jItemFor(browser, jUserDir() + "/p1999.json"));
+        QVERIFY(w.openFile(kCandle));
+        const std::string before = exact(w.document());
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Ok); });
+            t.restart();
+            Q_EMIT browser->list()->itemActivated(jItemFor(browser, huge));
+            qInfo("open huge: %lld ms, %s", qlonglong(t.elapsed()), qPrintable(r.log.join(" ; ")));
+            QVERIFY(r.saw("openErrorBox"));
+        }
+        QCOMPARE(exact(w.document()), before);
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Discard); });
+            Q_EMIT browser->list()->itemActivated(jItemFor(browser, jUserDir() + "/p1234.json"));
+        }
+        QCOMPARE(QFileInfo(w.document()->filePath()), QFileInfo(jUserDir() + "/p1234.json"));
+        w.document()->undoStack()->setClean();
+        jCleanUserDir();
+    }
+
+    // Opening a user preset while the graph has unsaved changes asks; Cancel keeps the work;
+    // Save on a factory preset whose Save As is cancelled keeps it too; Discard opens.
+    void j07_openingAUserPresetOverUnsavedWorkAsks() {
+        jCleanUserDir();
+        const QString mine = jUserDir() + "/mine.json";
+        QVERIFY(QFile::copy(kCampfire, mine));
+        MainWindow w(noAutosave());
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QVERIFY(w.openFile(kCandle));
+        Document* doc = w.document();
+        doc->renameGraph("unsaved");
+        const std::string work = exact(doc);
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Cancel); });
+            Q_EMIT browser->list()->itemActivated(jItemFor(browser, mine));
+            QVERIFY(r.saw("Unsaved"));
+        }
+        QCOMPARE(exact(doc), work);
+        QCOMPARE(doc->filePath(), kCandle);
+        QVERIFY(doc->isDirty());
+        {
+            Responder r([](QWidget* m) {
+                if (clickBoxButton(m, QMessageBox::Save)) return true;
+                return answerFileDialog(m, QString());
+            });
+            Q_EMIT browser->list()->itemActivated(jItemFor(browser, mine));
+            QVERIFY(r.count() >= 2);
+        }
+        QCOMPARE(exact(doc), work);
+        QCOMPARE(doc->filePath(), kCandle);
+        {
+            Responder r([](QWidget* m) { return clickBoxButton(m, QMessageBox::Discard); });
+            Q_EMIT browser->list()->itemActivated(jItemFor(browser, mine));
+        }
+        QCOMPARE(QFileInfo(doc->filePath()), QFileInfo(mine));
+        QVERIFY(!doc->isDirty());
+    }
+
+    // While the fire plays: Refresh hammered, Save as User Preset, Update thumbnail and the
+    // automatic thumbnail (after 120 frames), and double-clicks. No crash, the work kept.
+    void j08_theBrowserRefreshingWhileTheSimulationRuns() {
+        jCleanUserDir();
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QVERIFY(w.openFile(kCandle));
+        Document* doc = w.document();
+        doc->renameGraph("live");
+        {
+            Responder r([&](QWidget* m) { return jTypeName(m, "live"); });
+            jSaveUserAct(w)->trigger();
+            pump(50);
+        }
+        const QString live = jUserDir() + "/live.json";
+        QCOMPARE(QFileInfo(doc->filePath()), QFileInfo(live));
+        w.controller()->play();
+        QPushButton *refresh = nullptr, *update = nullptr;
+        for (auto* b : browser->findChildren<QPushButton*>()) {
+            if (b->text() == QObject::tr("Refresh")) refresh = b;
+            if (b->text().contains("thumbnail", Qt::CaseInsensitive)) update = b;
+        }
+        QVERIFY(refresh && update);
+        for (int i = 0; i < 40; ++i) {
+            refresh->click();
+            if (i % 5 == 0) update->click();
+            if (i % 10 == 0) {
+                QListWidgetItem* it = jItemFor(browser, live);
+                QVERIFY(it);
+                browser->list()->setCurrentItem(it);
+                Q_EMIT browser->list()->itemActivated(it);  // same file, clean: reopens
+            }
+            pump(40);
+        }
+        pump(1500);  // let the automatic thumbnail come
+        const quint64 frames = w.controller()->cache().range().last;
+        w.controller()->pause();
+        qInfo("frames %llu, thumbnail for live: %d", (unsigned long long)frames, browser->hasThumbnail(live));
+        QVERIFY(jItemFor(browser, live));
+        QCOMPARE(QFileInfo(doc->filePath()), QFileInfo(live));
+        doc->undoStack()->setClean();
+        QVERIFY(w.close());
+    }
+
+    // Update thumbnail with nothing to capture: an untitled graph, a hidden window. No crash,
+    // no stray thumbnail, and the button says why nothing happened.
+    // DEFECT (if it fails): MainWindow::captureThumbnail returns silently when the graph has
+    // no file or the viewport is hidden (or renderImage gives a null image without GL).
+    // DEFECT (if it fails, child CRASHED): without GL (QT_XCB_GL_INTEGRATION=none) the editor
+    // segfaults in Qt's backing-store flush the first time the window is shown: nothing
+    // (app/editor/main.cpp, MainWindow) checks that an OpenGL context can be created and
+    // explains, before showing the QOpenGLWidget viewport.
+    void j09_updateThumbnailWithNothingToCaptureSaysSo() {
+        jCleanUserDir();
+        MainWindow w(noAutosave());
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QStringList silent;
+        // Untitled, shown.
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        buildScene(*w.document());
+        w.statusBar()->clearMessage();
+        Q_EMIT browser->refreshThumbnailRequested();
+        pump(100);
+        if (w.statusBar()->currentMessage().isEmpty()) silent << "untitled graph";
+        // A user preset, window hidden.
+        const QString p = jUserDir() + "/hidden.json";
+        QVERIFY(QFile::copy(kCandle, p));
+        w.document()->undoStack()->setClean();
+        QVERIFY(w.openFile(p));
+        w.hide();
+        pump(50);
+        w.statusBar()->clearMessage();
+        Q_EMIT browser->refreshThumbnailRequested();
+        pump(100);
+        QVERIFY(!browser->hasThumbnail(p));
+        if (w.statusBar()->currentMessage().isEmpty()) silent << "hidden window";
+        qInfo("silent so far: [%s]", qPrintable(silent.join(", ")));
+        // Without any OpenGL (j10 run as a child with QT_XCB_GL_INTEGRATION=none) the window
+        // itself crashes in Qt 6.4's QPlatformBackingStore::rhiFlush when its QOpenGLWidget gets
+        // no context, before a thumbnail is asked for: left as it is (docs/reliability.md), and
+        // not probed here. Run j10 by hand with PYRO_J_CHILD=1 to see it.
+        QVERIFY2(silent.isEmpty(), qPrintable("Update thumbnail did nothing, without a word, for: " + silent.join(", ")));
+    }
+
+    // A long but legal name (236 characters): the preset saves, so its thumbnail must too.
+    // DEFECT (if it fails): PresetsBrowser::thumbnailPath names the cache file
+    // "<base>-<16 hex>.png", 21 bytes longer than the base, so over NAME_MAX for bases of 235+
+    // bytes; setThumbnail ignores the failed save and the preset never gets a preview.
+    void j11_aLongPresetNameStillGetsAThumbnail() {
+        jCleanUserDir();
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* browser = w.findChild<PresetsBrowser*>();
+        QVERIFY(w.openFile(kCandle));
+        w.document()->renameGraph("long");
+        const QString name = QString(236, 'l');
+        {
+            Responder r([&](QWidget* m) {
+                if (jTypeName(m, name)) return true;
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            jSaveUserAct(w)->trigger();
+            pump(300);
+            qInfo("%s", qPrintable(r.log.join(" ; ").left(300)));
+        }
+        const QString p = jUserDir() + "/" + name + ".json";
+        if (!QFileInfo::exists(p)) QSKIP("the preset itself did not save (see j01)");
+        Q_EMIT browser->refreshThumbnailRequested();
+        pump(300);
+        qInfo("thumbnail path is %lld bytes long in its name", qlonglong(QFileInfo(PresetsBrowser::thumbnailPath(p)).fileName().toUtf8().size()));
+        QVERIFY2(browser->hasThumbnail(p), "no thumbnail (and no message) for a preset with a long name");
+        w.document()->undoStack()->setClean();
+    }
+
+    // Child of j09 (skipped otherwise): Update thumbnail and the whole window without GL.
+    void j10_childUpdateThumbnailWithoutGl() {
+        if (!qEnvironmentVariableIsSet("PYRO_J_CHILD")) QSKIP("a child-only probe: with PYRO_J_CHILD=1 and QT_XCB_GL_INTEGRATION=none it shows Qt 6.4 crashing without OpenGL (left as it is)");
+        MainWindow w(noAutosave());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* browser = w.findChild<PresetsBrowser*>();
+        const QString p = jUserDir() + "/nogl.json";
+        QFile::remove(p);
+        QVERIFY(QFile::copy(kCandle, p));
+        QVERIFY(w.openFile(p));
+        w.controller()->play();
+        pump(500);
+        w.statusBar()->clearMessage();
+        Q_EMIT browser->refreshThumbnailRequested();
+        pump(200);
+        w.controller()->pause();
+        const QString status = w.statusBar()->currentMessage();
+        std::fprintf(stderr, "J10 thumbnail %d status '%s'\n", browser->hasThumbnail(p), qPrintable(status));
+        if (!browser->hasThumbnail(p) && status.isEmpty()) std::fprintf(stderr, "J10 SILENT\n");
+        // Save as User Preset still works without GL.
+        w.document()->renameGraph("nogl");
+        Responder r([&](QWidget* m) { return jTypeName(m, "nogl2"); });
+        jSaveUserAct(w)->trigger();
+        pump(50);
+        QVERIFY(QFileInfo::exists(jUserDir() + "/nogl2.json"));
+        w.document()->undoStack()->setClean();
+    }
 };
 
 int main(int argc, char** argv) {

@@ -56,7 +56,8 @@ void savePresetFile(const Graph& graph, const std::filesystem::path& path);
 // (/dev/null) is written in place, not replaced by a regular file.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
 // A new temporary file name beside `path`, ".NAME.tmp-PID-N" (N counts this process's
-// temporaries), for a writer that renames it over `path` when it is whole. Every atomic writer
+// temporaries; a NAME over 230 bytes keeps its first 230, so that the temporary fits the file
+// system's 255 whenever the name does), for a writer that renames it over `path` when it is whole. Every atomic writer
 // (the saves here, the bake's frames) names its temporaries so, and removeStaleTemporaries
 // recognises them.
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
