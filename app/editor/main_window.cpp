@@ -758,9 +758,7 @@ void MainWindow::pushSceneNow(bool reset) {
         return;
     }
     controller_->setScene(*r.scene, reset);
-    const int fps = r.scene->output.previewFps;
-    const float dt = r.scene->simulation.solver.timeStep;
-    timeline_->setFramePeriodMs(int(std::lround(fps > 0 ? 1000.0 / fps : (dt > 0.0f ? 1000.0 * dt : 1000.0 / 60.0))));
+    timeline_->setFramePeriodMs(int(std::lround(1000.0 * app::SimulationController::previewFramePeriodSeconds(*r.scene))));
 }
 
 bool MainWindow::startSession(const QString& file, bool offerRecoveryFirst) {

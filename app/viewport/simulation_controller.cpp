@@ -80,10 +80,18 @@ void SimulationController::Worker::fail(const QString& message, bool stopPlaying
     if (wasPlaying) Q_EMIT owner->playingChanged(false);
 }
 
+// Copies, caches and publishes the current frame; a failure (e.g. std::bad_alloc copying a huge
+// frame) stops playing and is reported like any other.
 void SimulationController::Worker::publish(bool withVelocity) {
-    auto snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity, sceneRevision);
+    std::shared_ptr<const FrameSnapshot> snap;
+    try {
+        snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity, sceneRevision);
+        cache.add(snap);
+    } catch (const std::exception& e) {
+        fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
+        return;
+    }
     frame.store(snap->frame);
-    cache.add(snap);
     {
         std::lock_guard lk(snapshotMutex);
         latest = snap;
@@ -139,9 +147,7 @@ void SimulationController::Worker::run() {
         bool stepped = false;  // counted in stepsDone only once its frame is published
         if (scene) {
             layers = scene->layers;
-            const int fps = scene->output.previewFps;
-            const float dt = scene->simulation.solver.timeStep;
-            framePeriodS = fps > 0 ? 1.0 / double(fps) : (dt > 0.0f ? double(dt) : 1.0 / 60.0);
+            framePeriodS = SimulationController::previewFramePeriodSeconds(*scene);
             try {
                 if (!sim || doReset) {
                     sim = std::make_unique<pyro::Simulation>(scene->simulation);
@@ -170,11 +176,7 @@ void SimulationController::Worker::run() {
         if (doStep && changed && sim) {
             // A new scene or a reset is published before the step that follows it, so that its
             // first frame (the initial shapes) is seen and cached like every other.
-            try {
-                publish(withVelocity);
-            } catch (const std::exception& e) {
-                fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
-            }
+            publish(withVelocity);
         }
         if (doStep) {
             if (!sim) {
@@ -205,13 +207,7 @@ void SimulationController::Worker::run() {
             std::lock_guard lk(m);
             if (!playing) nextFrame = Clock::now();
         }
-        if ((changed || doRepublish) && sim) {
-            try {
-                publish(withVelocity);
-            } catch (const std::exception& e) {  // e.g. std::bad_alloc copying a huge frame
-                fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
-            }
-        }
+        if ((changed || doRepublish) && sim) publish(withVelocity);
         if (stepped) {
             // After publish(): when runFramesBlocking returns, latest() holds the last frame it
             // asked for (the flipbook and --screenshot render it straight away).
@@ -355,6 +351,12 @@ void SimulationController::setVelocityWanted(bool wanted) {
         if (wanted) w_->republish = true;  // the frame on screen was copied without it
     }
     w_->wake.notify_all();
+}
+
+double SimulationController::previewFramePeriodSeconds(const pyro::nodes::CompiledScene& scene) {
+    const int fps = scene.output.previewFps;
+    const float dt = scene.simulation.solver.timeStep;
+    return fps > 0 ? 1.0 / double(fps) : (dt > 0.0f ? double(dt) : 1.0 / 60.0);
 }
 
 std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(

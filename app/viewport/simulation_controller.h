@@ -72,6 +72,10 @@ public:
     // publishes the current frame again with the grid.
     void setVelocityWanted(bool wanted);
 
+    // Seconds between two preview frames of `scene`: its Output node's preview rate, else its
+    // time step, else 1/60 s. The worker paces live play by it; the timeline plays the cache by it.
+    static double previewFramePeriodSeconds(const pyro::nodes::CompiledScene& scene);
+
     // Builds a snapshot of `sim` (worker-side copy; also used by tools that step on their own).
     static std::shared_ptr<const FrameSnapshot> makeSnapshot(const pyro::Simulation& sim,
                                                              const std::vector<pyro::nodes::RenderLayer>& layers,

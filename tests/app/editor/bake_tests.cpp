@@ -76,9 +76,7 @@ private Q_SLOTS:
         QStandardPaths::setTestModeEnabled(true);
     }
     void init() {
-        MainWindow::Options o;
-        o.autosave = false;
-        window = std::make_unique<MainWindow>(o);
+        window = std::make_unique<MainWindow>(testutil::noAutosave());
         QVERIFY(window->openFile(kPreset));
     }
     void cleanup() {

@@ -63,6 +63,7 @@
 
 using namespace pyro;
 using namespace pyro::editor;
+using testutil::noAutosave;
 
 namespace {
 
@@ -179,12 +180,6 @@ QAction* actionByText(QWidget* w, const QString& text) {
     for (QAction* a : w->findChildren<QAction*>())
         if (a->text() == text) return a;
     return nullptr;
-}
-
-MainWindow::Options noAutosave() {
-    MainWindow::Options o;
-    o.autosave = false;
-    return o;
 }
 
 // A campfire-like graph built with the document's own edits; returns ids.
@@ -1740,6 +1735,17 @@ private:
         }, 30000);
     }
 
+    // Simulates the open scene 20 frames at a time until the cache holds `bytes` or 1,500 frames
+    // have run; the frames run, or -1 when a run failed.
+    static int iRunUntilCached(MainWindow& w, std::size_t bytes) {
+        int frames = 0;
+        while (w.controller()->cache().range().bytes < bytes && frames < 1500) {
+            if (!w.controller()->runFramesBlocking(20)) return -1;
+            frames += 20;
+        }
+        return frames;
+    }
+
     // Pumps events until no frame has been published for `quietMs` (at most a minute).
     static void iSettle(MainWindow& w, int quietMs = 300) {
         auto latest = w.controller()->latest();
@@ -2133,11 +2139,8 @@ private Q_SLOTS:
         QVERIFY(w.openFile(kCampfire));
         w.pushSceneNow(true);
         // Enough frames to pass 64 MB (the dialog's minimum) by a good margin.
-        int frames = 0;
-        while (w.controller()->cache().range().bytes < (std::size_t(96) << 20) && frames < 1500) {
-            QVERIFY(w.controller()->runFramesBlocking(20));
-            frames += 20;
-        }
+        const int frames = iRunUntilCached(w, std::size_t(96) << 20);
+        QVERIFY(frames >= 0);
         iSettle(w);
         const app::FrameCache::Range full = w.controller()->cache().range();
         qInfo("%d frames, %.1f MB cached, %.2f MB a frame", frames, double(full.bytes) / 1048576.0,
@@ -2169,11 +2172,7 @@ private Q_SLOTS:
         iBudgetDialog(w, int(app::FrameCache::kDefaultBudgetBytes >> 20));  // whatever an earlier run left
         QVERIFY(w.openFile(kCampfire));
         w.pushSceneNow(true);
-        int frames = 0;
-        while (w.controller()->cache().range().bytes < (std::size_t(96) << 20) && frames < 1500) {
-            QVERIFY(w.controller()->runFramesBlocking(20));
-            frames += 20;
-        }
+        QVERIFY(iRunUntilCached(w, std::size_t(96) << 20) >= 0);
         iSettle(w);
         if (w.controller()->cache().range().bytes < (std::size_t(96) << 20)) QSKIP("frames too small");
         QVERIFY(iPlayCacheFrom(w, w.controller()->cache().range().first + 1, w.controller()->cache().range().first + 3));

@@ -16,8 +16,17 @@
 
 #include "pyrograph/nodes/graph.h"
 #include "pyrograph/nodes/preset.h"
+#include "main_window.h"
 
 namespace testutil {
+
+// A main window for a test: no autosave timer and no recovery folder of its own (what
+// --screenshot runs with).
+inline pyro::editor::MainWindow::Options noAutosave() {
+    pyro::editor::MainWindow::Options o;
+    o.autosave = false;
+    return o;
+}
 
 // An order-independent picture of a graph: its canonical text with the wires sorted, so that
 // "undo gives back the same graph" does not depend on the order wires are re-attached in.

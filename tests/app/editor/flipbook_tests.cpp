@@ -56,9 +56,7 @@ private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
     void aFlipbookExportWritesTheChosenCellsWithATransparentBackgroundAndOpaqueFire() {
-        MainWindow::Options o;
-        o.autosave = false;
-        MainWindow w(o);
+        MainWindow w(testutil::noAutosave());
         w.resize(1280, 800);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));

@@ -7,12 +7,12 @@
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QStandardPaths>
-#include <QTemporaryDir>
 #include <QTest>
 #include <QTextBrowser>
 #include <QTimer>
 
 #include "help.h"
+#include "editor_test_util.h"
 #include "main_window.h"
 
 using namespace pyro::editor;
@@ -47,25 +47,16 @@ Shown openAndRead(QAction* action) {
 
 class HelpTests : public QObject {
     Q_OBJECT
-    QTemporaryDir recovery;
-
-    MainWindow::Options options() const {
-        MainWindow::Options o;
-        o.autosave = false;
-        o.recoveryRoot = recovery.path();
-        return o;
-    }
 
 private Q_SLOTS:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
-        QVERIFY(recovery.isValid());
     }
 
     // F1 opens docs/user-guide.md rendered from Markdown: its title and a section heading show
     // as text, without the Markdown marks.
     void theUserGuideOpensRendered() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QAction* guide = w.findChild<QAction*>("userGuideAction");
         QVERIFY(guide);
         QVERIFY(guide->shortcuts().contains(QKeySequence(QKeySequence::HelpContents)));
@@ -79,7 +70,7 @@ private Q_SLOTS:
     // Every action of the menus that has a shortcut appears with it, and the table is built
     // from the actions: a shortcut given to an action now shows up in it.
     void theShortcutsWindowListsEveryMenuShortcut() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QList<QAction*> withKeys;
         for (QAction* m : w.menuBar()->actions())
             if (m->menu())
@@ -105,7 +96,7 @@ private Q_SLOTS:
 
     // About names the version CMake gives the project and the libraries of this build.
     void aboutNamesTheVersionAndTheLibraries() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         const Shown s = openAndRead(w.findChild<QAction*>("aboutAction"));
         QCOMPARE(s.name, QStringLiteral("helpAbout"));
         QVERIFY2(s.text.contains(QStringLiteral("Pyrograph " PYROGRAPH_EXPECTED_VERSION)), qPrintable(s.text));

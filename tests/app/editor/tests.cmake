@@ -36,34 +36,15 @@ if(TARGET pyrograph_bake)
     LIBS pyrograph_editor pyrograph_bake OpenVDB::openvdb
     LABELS gui editor)
 endif()
-# Flipbook export renders through the viewport, so it needs QOpenGLWidget: xcb under xvfb-run
-# (Qt 6.4's offscreen platform cannot host it; see tests/app/viewport/tests.cmake).
-find_program(PYROGRAPH_XVFB_RUN xvfb-run)
-add_executable(editor_flipbook ${CMAKE_CURRENT_LIST_DIR}/flipbook_tests.cpp)
-target_link_libraries(editor_flipbook PRIVATE pyrograph_editor Qt6::Test)
-set_target_properties(editor_flipbook PROPERTIES AUTOMOC ON)
-target_compile_definitions(editor_flipbook PRIVATE
-  PYROGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PYROGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
-if(PYROGRAPH_XVFB_RUN)
-  add_test(NAME editor_flipbook
-           COMMAND ${PYROGRAPH_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_flipbook>)
-else()
-  add_test(NAME editor_flipbook COMMAND editor_flipbook)
-endif()
-set_tests_properties(editor_flipbook PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS "gui;editor;gl")
-# QA probes (crashes, hangs, lost work) driving the editor as an impatient artist would. Runs on
-# xcb under xvfb-run so the flipbook probes get an OpenGL viewport; probes that may crash run
-# in a child process of the test.
-add_executable(editor_probe ${CMAKE_CURRENT_LIST_DIR}/editor_probe_test.cpp)
-target_link_libraries(editor_probe PRIVATE pyrograph_editor Qt6::Test)
-set_target_properties(editor_probe PROPERTIES AUTOMOC ON)
-target_compile_definitions(editor_probe PRIVATE
-  PYROGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PYROGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_compile_options(editor_probe PRIVATE ${PYROGRAPH_WARNINGS})
-if(PYROGRAPH_XVFB_RUN)
-  add_test(NAME editor_probe
-           COMMAND ${PYROGRAPH_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_probe>)
-else()
-  add_test(NAME editor_probe COMMAND editor_probe)
-endif()
-set_tests_properties(editor_probe PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS "gui;editor;gl")
+# Flipbook export renders through the viewport, so it needs QOpenGLWidget (GL: xcb under xvfb-run).
+pyrograph_add_test(NAME editor_flipbook GL
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/flipbook_tests.cpp
+  LIBS pyrograph_editor
+  LABELS gui editor)
+# QA probes (crashes, hangs, lost work) driving the editor as an impatient artist would. GL, so
+# the flipbook probes get an OpenGL viewport; probes that may crash run in a child process of the
+# test.
+pyrograph_add_test(NAME editor_probe GL
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/editor_probe_test.cpp
+  LIBS pyrograph_editor
+  LABELS gui editor)

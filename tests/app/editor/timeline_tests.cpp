@@ -7,9 +7,9 @@
 #include <QSettings>
 #include <QSlider>
 #include <QStandardPaths>
-#include <QTemporaryDir>
 #include <QTest>
 
+#include "editor_test_util.h"
 #include "main_window.h"
 #include "simulation_controller.h"
 #include "timeline.h"
@@ -20,14 +20,6 @@ using namespace pyro::editor;
 
 class TimelineTests : public QObject {
     Q_OBJECT
-    QTemporaryDir recovery;
-
-    MainWindow::Options options() const {
-        MainWindow::Options o;
-        o.autosave = false;
-        o.recoveryRoot = recovery.path();
-        return o;
-    }
     static QAction* action(MainWindow& w, const char* name) { return w.findChild<QAction*>(QLatin1String(name)); }
     static QString frameText(MainWindow& w) { return w.findChild<QLabel*>("frameLabel")->text(); }
 
@@ -42,7 +34,6 @@ class TimelineTests : public QObject {
 private Q_SLOTS:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
-        QVERIFY(recovery.isValid());
         QSettings().remove("loopCachePlayback");
     }
     void cleanupTestCase() { QSettings().remove("loopCachePlayback"); }
@@ -50,7 +41,7 @@ private Q_SLOTS:
     // Home on the slider goes to the first cached frame while the fire plays: the simulation
     // pauses, the viewport draws that very cached snapshot, and the frame counter says so.
     void scrubbingTheTimelineShowsACachedFrameAndPausesTheSimulation() {
-        MainWindow w(options());  // not shown: offscreen cannot host the GL viewport; keys go to the slider
+        MainWindow w(testutil::noAutosave());  // not shown: offscreen cannot host the GL viewport; keys go to the slider
         QVERIFY(runTo(w, 30));
         action(w, "playAction")->trigger();
         QVERIFY(w.controller()->isPlaying());
@@ -77,7 +68,7 @@ private Q_SLOTS:
     // Step Back and Step walk the cache one frame at a time without simulating; Step at the
     // newest cached frame simulates the next one.
     void stepAndStepBackWalkTheCacheWithoutSimulating() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QVERIFY(runTo(w, 20));
         action(w, "stepBackAction")->trigger();
         action(w, "stepBackAction")->trigger();
@@ -104,7 +95,7 @@ private Q_SLOTS:
     // Play on a cached frame plays the cache, frame after frame, then goes on simulating from
     // the newest frame: the run continues (no reset), and no cached frame is simulated again.
     void playingFromACachedFramePlaysTheCacheThenGoesOnLive() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QVERIFY(runTo(w, 12));
         w.timeline()->showFrame(4);
         std::vector<std::pair<quint64, bool>> shown;
@@ -126,7 +117,7 @@ private Q_SLOTS:
     // With Loop Cache Playback on, Play on a cached frame plays to the newest and starts again
     // at the first, every frame from the cache: nothing is simulated, and the choice is kept.
     void withLoopOnTheCachePlaysRoundAndNothingIsSimulated() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QVERIFY(runTo(w, 8));
         QAction* loop = action(w, "loopAction");
         QVERIFY(loop && loop->isCheckable() && !loop->isChecked());
@@ -152,7 +143,7 @@ private Q_SLOTS:
 
     // Reset while scrubbed: the cache starts a new run at frame 0, shown live.
     void aResetStartsANewRun() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QVERIFY(runTo(w, 10));
         w.timeline()->showFrame(5);
         QVERIFY(w.timeline()->isScrubbed());

@@ -3,9 +3,9 @@
 #include <QApplication>
 #include <QSettings>
 #include <QStandardPaths>
-#include <QTemporaryDir>
 #include <QTest>
 
+#include "editor_test_util.h"
 #include "main_window.h"
 #include "viewport_widget.h"
 
@@ -14,14 +14,6 @@ using namespace pyro::editor;
 
 class ViewTests : public QObject {
     Q_OBJECT
-    QTemporaryDir recovery;
-
-    MainWindow::Options options() const {
-        MainWindow::Options o;
-        o.autosave = false;
-        o.recoveryRoot = recovery.path();
-        return o;
-    }
     static QAction* item(MainWindow& w, const char* key) {
         return w.findChild<QAction*>(QStringLiteral("previewResolution_") + QLatin1String(key));
     }
@@ -29,13 +21,12 @@ class ViewTests : public QObject {
 private Q_SLOTS:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
-        QVERIFY(recovery.isValid());
         QSettings().remove("previewResolution");
     }
     void cleanupTestCase() { QSettings().remove("previewResolution"); }
 
     void thePreviewResolutionIsAutomaticUntilTheUserChoosesOne() {
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QVERIFY(w.viewport()->autoRenderScale());
         QAction* automatic = item(w, "auto");
         QVERIFY(automatic && automatic->isChecked());
@@ -44,7 +35,7 @@ private Q_SLOTS:
 
     void aPreviewResolutionChosenInTheViewMenuDrivesTheViewportAndIsRemembered() {
         {
-            MainWindow w(options());
+            MainWindow w(testutil::noAutosave());
             item(w, "0.5")->trigger();
             QCOMPARE(w.viewport()->renderScale(), 0.5);
             QVERIFY(!w.viewport()->autoRenderScale());
@@ -53,7 +44,7 @@ private Q_SLOTS:
             QCOMPARE(QSettings().value("previewResolution").toString(), QStringLiteral("0.5"));
         }
         {
-            MainWindow w(options());  // a new session reads the choice back
+            MainWindow w(testutil::noAutosave());  // a new session reads the choice back
             QCOMPARE(w.viewport()->renderScale(), 0.5);
             QVERIFY(!w.viewport()->autoRenderScale());
             QVERIFY(item(w, "0.5")->isChecked());
@@ -65,7 +56,7 @@ private Q_SLOTS:
             QVERIFY(!item(w, "0.25")->isChecked());
         }
         QSettings().setValue("previewResolution", "nonsense");  // a hand-edited setting
-        MainWindow w(options());
+        MainWindow w(testutil::noAutosave());
         QVERIFY(w.viewport()->autoRenderScale());
         QVERIFY(item(w, "auto")->isChecked());
     }

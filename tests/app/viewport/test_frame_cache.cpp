@@ -5,9 +5,10 @@
 
 #include "frame_cache.h"
 #include "simulation_controller.h"
-#include "synthetic_fire.h"
+#include "small_scene.h"
 
 using namespace pyro::app;
+using viewporttest::smallScene;
 
 namespace {
 
@@ -21,23 +22,6 @@ std::shared_ptr<const FrameSnapshot> frameOf(std::uint64_t frame, std::size_t tr
     s->tracerSmoke.resize(tracers);
     s->tracerTemperature.resize(tracers);
     return s;
-}
-
-pyro::nodes::CompiledScene smallScene() {
-    pyro::nodes::CompiledScene scene;
-    scene.simulation.name = "cache test";
-    scene.simulation.solver.maxVortons = 256;
-    scene.simulation.solver.maxTracers = 4096;
-    scene.simulation.solver.gridResolution = 12;
-    pyro::EmitterDesc e;
-    e.vortonRate = 600.0f;
-    e.tracerRate = 6000.0f;
-    e.vorticity = 2.0f;
-    e.temperature = 500.0f;
-    e.smoke = 1.0f;
-    scene.simulation.emitters.push_back(e);
-    scene.layers = seedLayers(4096);
-    return scene;
 }
 
 }  // namespace

@@ -5,29 +5,10 @@
 #include <thread>
 
 #include "simulation_controller.h"
-#include "synthetic_fire.h"
+#include "small_scene.h"
 
 using namespace pyro::app;
-
-namespace {
-pyro::nodes::CompiledScene smallScene() {
-    pyro::nodes::CompiledScene scene;
-    scene.simulation.name = "controller test";
-    scene.simulation.solver.maxVortons = 256;
-    scene.simulation.solver.maxTracers = 4096;
-    scene.simulation.solver.gridResolution = 12;
-    pyro::EmitterDesc e;
-    e.vortonRate = 600.0f;
-    e.tracerRate = 6000.0f;
-    e.vorticity = 2.0f;
-    e.temperature = 500.0f;
-    e.smoke = 1.0f;
-    scene.simulation.emitters.push_back(e);
-    scene.layers = seedLayers(4096);
-    scene.output.previewFps = 120;
-    return scene;
-}
-}  // namespace
+using viewporttest::smallScene;
 
 class ControllerTest : public QObject {
     Q_OBJECT
