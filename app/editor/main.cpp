@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
         w.resize(width, height);
         w.show();
         // Wait until the window is laid out and the GL viewport has a context.
-        for (int i = 0; i < 200 && !(w.isVisible() && w.viewport()->context()); ++i) {
+        for (int i = 0; i < 200 && w.viewportProblem().isEmpty() && !(w.isVisible() && w.viewport()->context()); ++i) {
             QApplication::processEvents();
             QThread::msleep(10);
         }

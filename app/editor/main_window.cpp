@@ -64,6 +64,9 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     : QMainWindow(parent), options_(options), doc_(new Document(this)) {
     setObjectName("mainWindow");
     controller_ = new app::SimulationController(this);
+    // Without OpenGL 3.3 the window must not hold a QOpenGLWidget at all (Qt 6.4 crashes painting
+    // it); the viewport then lives outside the window, never shown, and a notice takes its place.
+    viewportProblem_ = app::ViewportWidget::openGlProblem();
     viewport_ = new app::ViewportWidget;
     viewport_->setObjectName("viewport");
     viewport_->setController(controller_);
@@ -79,7 +82,26 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     auto* viewColumn = new QVBoxLayout(viewArea);
     viewColumn->setContentsMargins(0, 0, 0, 0);
     viewColumn->setSpacing(0);
-    viewColumn->addWidget(viewport_, 1);
+    if (viewportProblem_.isEmpty()) {
+        viewColumn->addWidget(viewport_, 1);
+    } else {
+        auto* notice = new QLabel(
+            tr("<h3>No 3D preview</h3><p>The viewport needs OpenGL 3.3, and %1.</p>"
+               "<p>Everything else works: edit the graph and its parameters, save, export for the runtime, "
+               "and bake to OpenVDB (File ▸ Bake VDB). The simulation runs and the timeline below "
+               "shows its frames.</p><p>To see the fire, open Pyrograph on a display with OpenGL 3.3 "
+               "(Mesa's software renderer, llvmpipe, is enough), or bake and open the frames in your "
+               "DCC tool.</p>")
+                .arg(viewportProblem_.toHtmlEscaped()));
+        notice->setObjectName("viewportUnavailable");
+        notice->setWordWrap(true);
+        notice->setAlignment(Qt::AlignCenter);
+        notice->setMargin(24);
+        notice->setMinimumSize(320, 240);
+        notice->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+        viewColumn->addWidget(notice, 1);
+        qWarning("pyrograph: no 3D preview: %s", qPrintable(viewportProblem_));
+    }
     viewColumn->addWidget(timeline_);
     splitter_ = new QSplitter(Qt::Vertical);
     splitter_->addWidget(viewArea);
@@ -195,6 +217,7 @@ MainWindow::~MainWindow() {
     timeline_->pause();
     timeline_->blockSignals(true);
     controller_->pause();
+    if (!viewportProblem_.isEmpty()) delete viewport_;  // it was never put in the window
 }
 
 void MainWindow::buildActions() {
@@ -308,7 +331,7 @@ void MainWindow::buildMenus() {
     view->addAction(tr("Zoom In"), QKeySequence::ZoomIn, this, [this] { canvas_->zoomBy(1.2); });
     view->addAction(tr("Zoom Out"), QKeySequence::ZoomOut, this, [this] { canvas_->zoomBy(1 / 1.2); });
     view->addSeparator();
-    view->addAction(tr("Frame Particles in Viewport"), this, [this] { viewport_->frameScene(); });
+    QAction* frameParticles = view->addAction(tr("Frame Particles in Viewport"), this, [this] { viewport_->frameScene(); });
     auto* debugGroup = new QActionGroup(this);
     const std::pair<QString, app::DebugView> views[] = {{tr("Shaded"), app::DebugView::None},
                                                         {tr("Debug: Vortons"), app::DebugView::Vortons},
@@ -352,6 +375,10 @@ void MainWindow::buildMenus() {
     overlay->setCheckable(true);
     overlay->setChecked(true);
     connect(overlay, &QAction::toggled, this, [this](bool on) { viewport_->setShowOverlay(on); });
+    if (!viewportProblem_.isEmpty()) {  // what only the 3D preview does
+        for (QAction* a : debugGroup->actions()) a->setEnabled(false);
+        for (QAction* a : {frameParticles, overlay, resolution->menuAction()}) a->setEnabled(false);
+    }
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
     sim->addAction(playAct_);
@@ -523,6 +550,7 @@ void MainWindow::captureThumbnail(bool report) {
     };
     const QString path = doc_->filePath();
     if (path.isEmpty()) return say(tr("save the graph as a preset first"));
+    if (!viewportProblem_.isEmpty()) return say(tr("there is no 3D preview (%1)").arg(viewportProblem_));
     if (!viewport_->isVisible()) return say(tr("the viewport is hidden"));
     const QImage img = viewport_->renderImage(QSize(192, 192), false);
     if (img.isNull()) return say(tr("the viewport could not render (no OpenGL?)"));
@@ -584,6 +612,13 @@ void MainWindow::bakeVdb() {
 void MainWindow::exportFlipbook() {
     const auto scene = compileOrExplain(tr("Export flipbook"));
     if (!scene) return;
+    if (!viewportProblem_.isEmpty()) {
+        QMessageBox::warning(this, tr("Export flipbook"),
+                             tr("The flipbook is rendered by the viewport, and there is no 3D preview here: %1. "
+                                "Bake to OpenVDB instead, or export on a display with OpenGL 3.3.")
+                                 .arg(viewportProblem_));
+        return;
+    }
     if (!viewport_->isVisible() || !viewport_->context()) {
         QMessageBox::warning(this, tr("Export flipbook"),
                              tr("The flipbook is rendered by the viewport, which has no OpenGL context yet. "

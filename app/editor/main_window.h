@@ -44,6 +44,9 @@ public:
     NodeCanvasView* canvas() const { return canvas_; }
     Inspector* inspector() const { return inspector_; }
     app::ViewportWidget* viewport() const { return viewport_; }
+    // Why the 3D preview is off (no OpenGL 3.3 on this display), or empty when it is on. When it
+    // is off, viewport() still exists but is never shown, and a notice stands in its place.
+    QString viewportProblem() const { return viewportProblem_; }
     app::SimulationController* controller() const { return controller_; }
     Timeline* timeline() const { return timeline_; }
 
@@ -94,6 +97,7 @@ private:
     PresetsBrowser* presets_;
     app::SimulationController* controller_;
     app::ViewportWidget* viewport_;
+    QString viewportProblem_;
     Timeline* timeline_;
     Autosave* autosave_ = nullptr;
     QSplitter* splitter_;

@@ -14,6 +14,8 @@
 
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
 #include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions_3_3_Core>
 #include <QOpenGLShaderProgram>
@@ -761,6 +763,25 @@ QSurfaceFormat ViewportWidget::surfaceFormat() {
     f.setStencilBufferSize(8);
     f.setAlphaBufferSize(8);
     return f;
+}
+
+QString ViewportWidget::openGlProblem() {
+    QOpenGLContext context;
+    context.setFormat(surfaceFormat());
+    if (!context.create()) return tr("this display offers no OpenGL context");
+    QOffscreenSurface surface;
+    surface.setFormat(context.format());
+    surface.create();
+    if (!surface.isValid() || !context.makeCurrent(&surface)) return tr("an OpenGL context was created but could not be used");
+    const QSurfaceFormat got = context.format();
+    context.doneCurrent();
+    if (got.renderableType() == QSurfaceFormat::OpenGLES)
+        return tr("this display offers OpenGL ES %1.%2, and the viewport needs desktop OpenGL 3.3")
+            .arg(got.majorVersion())
+            .arg(got.minorVersion());
+    if (got.version() < qMakePair(3, 3))
+        return tr("this display offers OpenGL %1.%2, and the viewport needs 3.3").arg(got.majorVersion()).arg(got.minorVersion());
+    return {};
 }
 
 ViewportWidget::ViewportWidget(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Impl>()) {

@@ -40,6 +40,11 @@ public:
     // Added by the viewport owner -------------------------------------------------------
     // The OpenGL 3.3 core format this widget asks for (an application may make it the default).
     static QSurfaceFormat surfaceFormat();
+    // Why this display cannot give the viewport its OpenGL 3.3 core context, or an empty string
+    // when it can. Creates (and drops) a context on an offscreen surface; call it on the GUI
+    // thread after the QApplication exists, before any ViewportWidget is shown: Qt 6.4 crashes
+    // painting a window that holds a QOpenGLWidget when there is no OpenGL at all.
+    static QString openGlProblem();
 
     // Draw this snapshot (tests, tools); the controller's next frame replaces it.
     void setSnapshot(std::shared_ptr<const FrameSnapshot> snapshot);

@@ -23,6 +23,7 @@
 #include <QInputDialog>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QLabel>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QPointer>
@@ -3058,10 +3059,7 @@ private Q_SLOTS:
         QVERIFY(!browser->hasThumbnail(p));
         if (w.statusBar()->currentMessage().isEmpty()) silent << "hidden window";
         qInfo("silent so far: [%s]", qPrintable(silent.join(", ")));
-        // Without any OpenGL (j10 run as a child with QT_XCB_GL_INTEGRATION=none) the window
-        // itself crashes in Qt 6.4's QPlatformBackingStore::rhiFlush when its QOpenGLWidget gets
-        // no context, before a thumbnail is asked for: left as it is (docs/reliability.md), and
-        // not probed here. Run j10 by hand with PYRO_J_CHILD=1 to see it.
+        // Without any OpenGL: j10.
         QVERIFY2(silent.isEmpty(), qPrintable("Update thumbnail did nothing, without a word, for: " + silent.join(", ")));
     }
 
@@ -3096,26 +3094,69 @@ private Q_SLOTS:
         w.document()->undoStack()->setClean();
     }
 
-    // Child of j09 (skipped otherwise): Update thumbnail and the whole window without GL.
-    void j10_childUpdateThumbnailWithoutGl() {
-        if (!qEnvironmentVariableIsSet("PYRO_J_CHILD")) QSKIP("a child-only probe: with PYRO_J_CHILD=1 and QT_XCB_GL_INTEGRATION=none it shows Qt 6.4 crashing without OpenGL (left as it is)");
+    // Without any OpenGL (QT_XCB_GL_INTEGRATION=none, run in a child so that a crash fails the
+    // probe instead of the suite) the editor opens, puts a notice where the viewport would be,
+    // says why Update thumbnail and Export flipbook cannot work, and still saves.
+    // DEFECT (finding 27, fixed): Qt 6.4 crashed in QPlatformBackingStore::rhiFlush painting a
+    // window that held a QOpenGLWidget without a context; the editor did not look beforehand.
+    void j10_withoutOpenGlTheEditorOpensAndSaysWhy() {
+        if (!qEnvironmentVariableIsSet("PYRO_J_CHILD")) {
+            if (QGuiApplication::platformName() != QLatin1String("xcb"))
+                QSKIP("needs the xcb platform, whose OpenGL can be switched off");
+            QProcess p;
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            env.insert("PYRO_J_CHILD", "1");
+            env.insert("QT_XCB_GL_INTEGRATION", "none");
+            p.setProcessEnvironment(env);
+            p.setProcessChannelMode(QProcess::MergedChannels);
+            p.start(QCoreApplication::applicationFilePath(), {QStringLiteral("j10_withoutOpenGlTheEditorOpensAndSaysWhy")});
+            const bool finished = p.waitForStarted() && p.waitForFinished(120000);
+            if (!finished) p.kill();
+            p.waitForFinished(5000);
+            const QString out = QString::fromLocal8Bit(p.readAll()).right(2500);
+            QVERIFY2(finished, qPrintable("the child hung:\n" + out));
+            QVERIFY2(p.exitStatus() == QProcess::NormalExit, qPrintable("the child crashed:\n" + out));
+            QVERIFY2(p.exitCode() == 0, qPrintable("the child failed:\n" + out));
+            QVERIFY2(out.contains("no 3D preview"), qPrintable("the child never said the preview is off:\n" + out));
+            return;
+        }
         MainWindow w(noAutosave());
+        QVERIFY2(!w.viewportProblem().isEmpty(), "OpenGL is off, yet the window thinks it has a viewport");
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* notice = w.findChild<QLabel*>("viewportUnavailable");
+        QVERIFY(notice && notice->isVisible());
+        QVERIFY(notice->text().contains(w.viewportProblem().toHtmlEscaped()));
+        QVERIFY(!w.viewport()->isVisible());
         auto* browser = w.findChild<PresetsBrowser*>();
         const QString p = jUserDir() + "/nogl.json";
         QFile::remove(p);
         QVERIFY(QFile::copy(kCandle, p));
         QVERIFY(w.openFile(p));
         w.controller()->play();
-        pump(500);
+        QVERIFY2(QTest::qWaitFor([&] { return w.timeline()->shownFrame() >= 3; }, 30000), "the simulation does not run without a viewport");
         w.statusBar()->clearMessage();
         Q_EMIT browser->refreshThumbnailRequested();
         pump(200);
         w.controller()->pause();
-        const QString status = w.statusBar()->currentMessage();
-        std::fprintf(stderr, "J10 thumbnail %d status '%s'\n", browser->hasThumbnail(p), qPrintable(status));
-        if (!browser->hasThumbnail(p) && status.isEmpty()) std::fprintf(stderr, "J10 SILENT\n");
+        QVERIFY(!browser->hasThumbnail(p));
+        QVERIFY2(w.statusBar()->currentMessage().contains("no 3D preview"), qPrintable("status: " + w.statusBar()->currentMessage()));
+        {
+            QString told;
+            Responder r([&](QWidget* m) {
+                auto* box = qobject_cast<QMessageBox*>(m);
+                if (!box) return false;
+                told = box->text();
+                return clickBoxButton(m, QMessageBox::Ok);
+            });
+            QAction* flipbook = nullptr;
+            for (QAction* a : w.findChildren<QAction*>())
+                if (a->text().contains("Flipbook")) flipbook = a;
+            QVERIFY(flipbook);
+            flipbook->trigger();
+            pump(50);
+            QVERIFY2(told.contains("no 3D preview"), qPrintable("Export flipbook said: " + told));
+        }
         // Save as User Preset still works without GL.
         w.document()->renameGraph("nogl");
         Responder r([&](QWidget* m) { return jTypeName(m, "nogl2"); });
@@ -3123,6 +3164,7 @@ private Q_SLOTS:
         pump(50);
         QVERIFY(QFileInfo::exists(jUserDir() + "/nogl2.json"));
         w.document()->undoStack()->setClean();
+        std::fprintf(stderr, "pyrograph probe: no 3D preview, and the editor worked\n");
     }
 };
 
