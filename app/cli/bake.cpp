@@ -46,7 +46,9 @@ int runBake(int argc, char** argv) {
         "Defaults for --frames, --voxel-size, --half and compression come from the preset's Output\n"
         "node. Frame 0 is the initial state; the simulation always starts there, so frames before\n"
         "A are simulated but not written. Every file is written under a temporary name and renamed,\n"
-        "so an interrupted bake (Ctrl-C) leaves only whole frames (exit status 130).",
+        "so an interrupted bake (Ctrl-C) leaves only whole frames (exit status 130). The bake stops\n"
+        "with an error, before the disk fills, once the frames left would not fit in the free space\n"
+        "at the size of the last frame written (unless --ignore-disk-space).",
         {{"--frames", "A-B", "frame range, inclusive (or a single frame N)"},
          {"--out", "DIR", "output directory, created if missing (required)"},
          {"--voxel-size", "V", "voxel edge in metres"},
@@ -54,6 +56,7 @@ int runBake(int argc, char** argv) {
          {"--full", "", "store grids as 32-bit floats (overrides the preset's half setting)"},
          {"--no-compress", "", "write uncompressed files"},
          {"--absolute-temperature", "", "temperature grid in absolute K (background = ambient)"},
+         {"--ignore-disk-space", "", "write on even when the frames left would not fit in the free space"},
          {"--threads", "T", "worker threads (default: all cores)"}},
         1,
         1};
@@ -83,6 +86,7 @@ int runBake(int argc, char** argv) {
     if (args.has("--full")) settings.halfPrecision = false;
     if (args.has("--no-compress")) settings.compress = false;
     if (args.has("--absolute-temperature")) settings.absoluteTemperature = true;
+    if (args.has("--ignore-disk-space")) settings.stopBeforeDiskFills = false;
 
     ThreadLimit limit(threads);
     ProgressBar bar("bake " + s.scene.simulation.name, 1.0);
@@ -90,9 +94,13 @@ int runBake(int argc, char** argv) {
     try {
         result = bake::bakeScene(s.scene, range.first, range.second, *out, settings,
                                  [&](const bake::BakeProgress& p) {
-                                     bar.update(p.fraction, "frame " + std::to_string(p.frame) + ", " +
-                                                                std::to_string(p.framesWritten) + "/" +
-                                                                std::to_string(p.framesTotal) + " written");
+                                     std::string line = "frame " + std::to_string(p.frame) + ", " +
+                                                        std::to_string(p.framesWritten) + "/" +
+                                                        std::to_string(p.framesTotal) + " written";
+                                     if (p.framesWritten > 0)
+                                         line += ", " + bake::byteSize(p.bytesWritten) + " of about " +
+                                                 bake::byteSize(p.projectedBytes);
+                                     bar.update(p.fraction, line);
                                      return !gInterrupted.load();
                                  });
     } catch (const bake::BakeError& e) {
@@ -115,7 +123,7 @@ int runBake(int argc, char** argv) {
         std::cerr << "pyrograph-cli bake: interrupted; " << listing() << " written whole to " << *out << "\n";
         return kExitInterrupted;
     }
-    std::cout << "baked " << listing() << " to " << *out << "\n";
+    std::cout << "baked " << listing() << ", " << bake::byteSize(result.bytesWritten) << ", to " << *out << "\n";
     return kExitOk;
 }
 

@@ -156,9 +156,14 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
         if (cancel) return;
         if (p.frame < f0)
             pd.setLabelText(QObject::tr("Simulating frame %1 (baking starts at frame %2)").arg(p.frame).arg(f0));
-        else
+        else if (p.framesWritten == 0)
             pd.setLabelText(QObject::tr("Frame %1 of %2–%3, %4 of %5 written")
                                 .arg(p.frame).arg(f0).arg(f1).arg(p.framesWritten).arg(f1 - f0 + 1));
+        else
+            pd.setLabelText(QObject::tr("Frame %1 of %2–%3, %4 of %5 written\n%6 on disk, about %7 in all")
+                                .arg(p.frame).arg(f0).arg(f1).arg(p.framesWritten).arg(f1 - f0 + 1)
+                                .arg(QString::fromStdString(bake::byteSize(p.bytesWritten)),
+                                     QString::fromStdString(bake::byteSize(p.projectedBytes))));
     });
     QEventLoop loop;
     QObject::connect(worker, &QThread::finished, &loop, &QEventLoop::quit);
@@ -188,8 +193,9 @@ void runBakeDialog(const nodes::CompiledScene& scene, const QString& name, QWidg
     } else {
         box.setIcon(QMessageBox::Information);
         box.setWindowTitle(QObject::tr("Bake finished"));
-        box.setText(QObject::tr("Wrote %1 frame(s) (%2) to %3.")
-                        .arg(result.frames.size()).arg(framesText(result.frames), where));
+        box.setText(QObject::tr("Wrote %1 frame(s) (%2), %3, to %4.")
+                        .arg(result.frames.size())
+                        .arg(framesText(result.frames), QString::fromStdString(bake::byteSize(result.bytesWritten)), where));
         if (result.staleTemporariesRemoved > 0)
             box.setInformativeText(QObject::tr("Removed %1 temporary file(s) that an interrupted bake had left there.")
                                        .arg(result.staleTemporariesRemoved));

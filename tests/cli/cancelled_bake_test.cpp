@@ -1,6 +1,7 @@
 // "a cancelled bake leaves only whole frames": whether the bake is cancelled between frames,
 // in the middle of writing a frame, or the CLI is sent SIGTERM, the directory holds exactly
-// the frames reported as written, each a complete file, and no temporary file.
+// the frames reported as written, each a complete file, and no temporary file. A bake that
+// would fill the disk stops before it does, keeping the frames it wrote.
 #include <QtTest>
 
 #include <csignal>
@@ -118,6 +119,103 @@ private Q_SLOTS:
             const std::string e = pyro::bake::checkFrameFile(dir / "bake" / f);
             QVERIFY2(e.empty(), e.c_str());
         }
+    }
+
+    // The rule of BakeSettings::stopBeforeDiskFills, checked against frames whose sizes are
+    // measured first: after frame j the bake goes on while (frames left) x (size of frame j)
+    // fits in the free space, and stops at the first frame where it does not, with an error
+    // that names the directory and the sizes, keeping the frames written whole. The progress
+    // counts the bytes on disk: bytesWritten is the sum of the files' sizes, and projectedBytes
+    // adds the frames left at the last frame's size.
+    void aBakeThatWouldFillTheDiskStopsBeforeItDoes() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const fs::path dir = tmp.path().toStdString();
+        constexpr int first = 1, last = 8;
+        pyro::bake::BakeSettings s;
+        s.voxelSize = 0.04f;
+        s.stopBeforeDiskFills = false;
+        std::vector<pyro::bake::BakeProgress> seen;
+        const auto reference = pyro::bake::bakeScene(campfire(), first, last, dir / "reference", s,
+                                                     [&](const pyro::bake::BakeProgress& p) {
+                                                         seen.push_back(p);
+                                                         return true;
+                                                     });
+        std::vector<std::uintmax_t> size(last + 1, 0);
+        std::uintmax_t sum = 0;
+        for (int f = first; f <= last; ++f) {
+            size[f] = fs::file_size(dir / "reference" / pyro::bake::frameFileName("campfire", f));
+            sum += size[f];
+        }
+        QCOMPARE(reference.bytesWritten, sum);
+        QCOMPARE(seen.back().bytesWritten, sum);
+        QCOMPARE(seen.back().projectedBytes, sum);  // no frame left
+        for (const auto& p : seen) {
+            if (p.framesWritten == 0) continue;
+            const int at = first + p.framesWritten - 1;  // the last frame written
+            QCOMPARE(p.lastFrameBytes, size[at]);
+            QCOMPARE(p.projectedBytes, p.bytesWritten + std::uintmax_t(last - at) * size[at]);
+        }
+        // Free space for what frame 1 says the rest needs, less one byte: the bake passes frame 1
+        // only if it checks the rule exactly, and stops where the rule says (sizes differ per frame).
+        const std::uintmax_t freeBytes = std::uintmax_t(last - first) * size[first] - 1;
+        int stopAt = -1;
+        for (int f = first; f < last && stopAt < 0; ++f)
+            if (std::uintmax_t(last - f) * size[f] > freeBytes) stopAt = f;
+        QVERIFY2(stopAt == first, "the chosen free space must stop the bake after its first frame");
+        s.stopBeforeDiskFills = true;
+        std::uintmax_t told = 0;
+        s.freeBytes = [&](const fs::path& asked) {
+            told = asked == dir / "guarded" ? freeBytes : 0;
+            return told;
+        };
+        std::string error;
+        try {
+            (void)pyro::bake::bakeScene(campfire(), first, last, dir / "guarded", s, {});
+        } catch (const pyro::bake::BakeError& e) {
+            error = e.what();
+        }
+        QCOMPARE(told, freeBytes);
+        QVERIFY2(error.find((dir / "guarded").string()) == 0, error.c_str());
+        QVERIFY2(error.find("the disk would fill") != std::string::npos, error.c_str());
+        QVERIFY2(error.find(std::to_string(last - stopAt) + " frames left") != std::string::npos, error.c_str());
+        QVERIFY2(error.find(pyro::bake::byteSize(freeBytes) + " is free") != std::string::npos, error.c_str());
+        std::vector<std::string> expected;
+        for (int f = first; f <= stopAt; ++f) expected.push_back(pyro::bake::frameFileName("campfire", f));
+        QVERIFY2(listDir(dir / "guarded") == expected, joined(listDir(dir / "guarded")).c_str());
+        for (const auto& f : expected) QVERIFY(pyro::bake::checkFrameFile(dir / "guarded" / f).empty());
+        // With room for the whole reference bake it stops only where the rule refuses a frame
+        // (growing frames can project more than they take), and otherwise finishes.
+        const std::uintmax_t roomy = sum;
+        stopAt = -1;
+        for (int f = first; f < last && stopAt < 0; ++f)
+            if (std::uintmax_t(last - f) * size[f] > roomy) stopAt = f;
+        s.freeBytes = [&](const fs::path&) { return roomy; };
+        error.clear();
+        pyro::bake::BakeResult r;
+        try {
+            r = pyro::bake::bakeScene(campfire(), first, last, dir / "roomy", s, {});
+        } catch (const pyro::bake::BakeError& e) {
+            error = e.what();
+        }
+        qInfo("with %s free the rule stops at frame %d (-1: never)", pyro::bake::byteSize(roomy).c_str(), stopAt);
+        if (stopAt < 0) {
+            QVERIFY2(error.empty(), error.c_str());
+            QCOMPARE(int(r.frames.size()), last - first + 1);
+        } else {
+            QVERIFY2(!error.empty(), "the bake went on where the rule says stop");
+            QCOMPARE(int(listDir(dir / "roomy").size()), stopAt - first + 1);
+        }
+    }
+
+    void byteSizesReadAsPeopleWriteThem() {
+        QCOMPARE(pyro::bake::byteSize(0), std::string("0 B"));
+        QCOMPARE(pyro::bake::byteSize(999), std::string("999 B"));
+        QCOMPARE(pyro::bake::byteSize(1000), std::string("1.00 kB"));
+        QCOMPARE(pyro::bake::byteSize(1234567), std::string("1.23 MB"));
+        QCOMPARE(pyro::bake::byteSize(98765432), std::string("98.8 MB"));
+        QCOMPARE(pyro::bake::byteSize(999500000), std::string("1.00 GB"));
+        QCOMPARE(pyro::bake::byteSize(1200000000000ull), std::string("1.20 TB"));
     }
 
     void aTerminatedCliBakeLeavesOnlyWholeFrames() {

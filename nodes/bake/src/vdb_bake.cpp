@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -346,6 +348,20 @@ std::size_t removeStaleFrameTemporaries(const fs::path& dir, const std::string& 
     return removed;
 }
 
+std::string byteSize(std::uintmax_t bytes) {
+    static const char* const units[] = {"B", "kB", "MB", "GB", "TB", "PB"};
+    double v = double(bytes);
+    int u = 0;
+    while (v >= 999.5 && u < 5) {
+        v /= 1000.0;
+        ++u;
+    }
+    char text[32];
+    if (u == 0) std::snprintf(text, sizeof text, "%llu B", static_cast<unsigned long long>(bytes));
+    else std::snprintf(text, sizeof text, v < 9.995 ? "%.2f %s" : v < 99.95 ? "%.1f %s" : "%.0f %s", v, units[u]);
+    return text;
+}
+
 BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int lastFrame, const fs::path& dir,
                      const BakeSettings& settings, const BakeCallback& progress) {
     if (firstFrame < 0 || lastFrame < firstFrame)
@@ -373,6 +389,18 @@ BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int last
         return !progress || progress(p);
     };
 
+    auto keep = [&](int frame, const fs::path& file) {
+        result.frames.push_back(frame);
+        result.files.push_back(file);
+        std::error_code sizeError;
+        const std::uintmax_t bytes = fs::file_size(file, sizeError);
+        p.framesWritten = int(result.frames.size());
+        p.lastFile = file;
+        p.lastFrameBytes = sizeError ? 0 : bytes;
+        p.bytesWritten += p.lastFrameBytes;
+        result.bytesWritten = p.bytesWritten;
+    };
+
     for (int frame = 0; frame <= lastFrame; ++frame) {
         p.frame = frame;
         if (frame > 0) {
@@ -393,18 +421,31 @@ BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int last
         if (!written || cancelledInside) {
             // writeFrame left nothing behind when it returned false; when the callback asked
             // to stop after the rename, the frame is whole and is kept.
-            if (written) {
-                result.frames.push_back(frame);
-                result.files.push_back(file);
-            }
+            if (written) keep(frame, file);
             result.cancelled = true;
             return result;
         }
-        result.frames.push_back(frame);
-        result.files.push_back(file);
+        keep(frame, file);
         work += 1.0;
-        p.framesWritten = int(result.frames.size());
-        p.lastFile = file;
+        const auto framesLeft = std::uintmax_t(lastFrame - frame);
+        p.projectedBytes = p.bytesWritten + framesLeft * p.lastFrameBytes;
+        if (settings.stopBeforeDiskFills && framesLeft > 0 && p.lastFrameBytes > 0) {
+            std::uintmax_t freeBytes = 0;
+            if (settings.freeBytes) {
+                freeBytes = settings.freeBytes(dir);
+            } else {
+                std::error_code spaceError;
+                const fs::space_info space = fs::space(dir, spaceError);
+                freeBytes = spaceError ? std::numeric_limits<std::uintmax_t>::max() : space.available;
+            }
+            const std::uintmax_t need = framesLeft * p.lastFrameBytes;
+            if (need > freeBytes)
+                throw BakeError(dir.string() + ": the disk would fill: the " + std::to_string(framesLeft) +
+                                " frame" + (framesLeft == 1 ? "" : "s") + " left need about " + byteSize(need) + " at " +
+                                byteSize(p.lastFrameBytes) + " a frame (frame " + std::to_string(frame) + "'s size), and " +
+                                byteSize(freeBytes) + " is free. Stopped after frame " + std::to_string(frame) +
+                                "; raise the voxel size, store half floats, compress, bake fewer frames or free space");
+        }
         if (!report()) {
             result.cancelled = true;
             return result;

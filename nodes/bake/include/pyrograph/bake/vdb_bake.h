@@ -46,6 +46,11 @@ struct BakeSettings {
     float tolerance = 1e-5f;        // dense values within this of 0 become inactive background
     // Refuse a frame whose dense resampling box would exceed this many voxels (memory guard).
     std::uint64_t maxVoxelsPerFrame = 512ull * 1024 * 1024;
+    // Stop with a BakeError, before the disk fills, once the frames left would need more than
+    // the free space at the size of the last frame written. Off: write until a write fails.
+    bool stopBeforeDiskFills = true;
+    // Bytes free for the bake in a directory; empty: std::filesystem::space(dir).available.
+    std::function<std::uintmax_t(const std::filesystem::path&)> freeBytes;
 };
 
 // The version of the OpenVDB library the bake writes with, e.g. "10.0.1" (for About boxes).
@@ -61,6 +66,10 @@ struct BakeProgress {
     int framesTotal = 0;      // lastFrame - firstFrame + 1
     double fraction = 0.0;    // 0..1 over the whole bake (simulation of skipped frames included)
     std::filesystem::path lastFile;  // last file completed (empty until the first one)
+    std::uintmax_t bytesWritten = 0;    // size of the whole frames on disk so far
+    std::uintmax_t lastFrameBytes = 0;  // size of lastFile
+    // bytesWritten plus the frames left at lastFrameBytes each (0 until the first frame)
+    std::uintmax_t projectedBytes = 0;
 };
 // Return false to cancel. Called after every simulated frame and after every written file.
 using BakeCallback = std::function<bool(const BakeProgress&)>;
@@ -69,6 +78,7 @@ struct BakeResult {
     bool cancelled = false;
     std::vector<int> frames;                    // frames written, each a whole file
     std::vector<std::filesystem::path> files;   // same order as frames
+    std::uintmax_t bytesWritten = 0;            // their size in all
     std::size_t staleTemporariesRemoved = 0;    // temporaries of killed bakes of this scene removed first
 };
 
@@ -82,9 +92,13 @@ std::string frameFileName(const std::string& name, int frame);
 // above); otherwise "<path>: <problem>". Never throws.
 std::string checkFrameFile(const std::filesystem::path& path);
 
+// "1.4 GB", "730 MB", "12 kB" (SI units, three significant figures at most) for progress lines.
+std::string byteSize(std::uintmax_t bytes);
+
 // Simulates `scene` from its initial state (frame 0) to lastFrame and writes frames
 // firstFrame..lastFrame (0 <= firstFrame <= lastFrame) into `dir` (created if missing).
-// Throws BakeError on bad arguments or an I/O failure, pyro::InvalidDescriptionError when
+// Throws BakeError on bad arguments or an I/O failure (a disk about to fill included, see
+// BakeSettings::stopBeforeDiskFills), pyro::InvalidDescriptionError when
 // the scene's description is invalid. Cancellation is not an error: the result says
 // cancelled and lists the whole frames written before it.
 BakeResult bakeScene(const nodes::CompiledScene& scene, int firstFrame, int lastFrame,
