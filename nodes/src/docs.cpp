@@ -78,7 +78,7 @@ std::string nodeReferenceMarkdown() {
       << "A wire connects an output to an input of the same type:\n\n"
       << "| Type | From | To |\n|---|---|---|\n"
       << "| Source | Emitter, Initial Shape, Merge | Solver, Merge |\n"
-      << "| Physics | Combustion, Flame to Smoke, Buoyancy, Heat, Wind, Lifetime | Solver |\n"
+      << "| Physics | Combustion, Flame to Smoke, Buoyancy, Heat, Wind, Vortex, Turbulence, Lifetime | Solver |\n"
       << "| Body | Sphere Body | Solver |\n"
       << "| Simulation | Solver | Output |\n"
       << "| Layer | Render Layer | Output |\n\n"

@@ -130,10 +130,21 @@ template <class V> void describe(V& v, SphereBodyDesc& b) {
 template <class V> void describe(V& v, WindDesc& w) {
     v("velocity", w.velocity); v("gust", w.gust); v("gust_frequency", w.gustFrequency);
 }
+template <class V> void describe(V& v, VortexForceDesc& f) {
+    v("center", f.center); v("axis", f.axis); v("radius", f.radius); v("height", f.height);
+    v("strength", f.strength);
+}
+template <class V> void describe(V& v, TurbulenceDesc& t) {
+    v("center", t.center); v("radius", t.radius); v("amplitude", t.amplitude); v("scale", t.scale);
+    v("speed", t.speed); v("seed", t.seed);
+}
 template <class V> void describe(V& v, SimulationDesc& d) {
     v("name", d.name); v("solver", d.solver); v("fluid", d.fluid); v("combustion", d.combustion);
     v("flame_to_smoke", d.flameToSmoke); v("lifetime", d.lifetime); v("emitters", d.emitters);
-    v("initial_shapes", d.initialShapes); v("bodies", d.bodies); v("winds", d.winds); v("stages", d.stages);
+    v("initial_shapes", d.initialShapes); v("bodies", d.bodies); v("winds", d.winds);
+    // Added after the first runtime exports: a file without them has none.
+    v("vortex_forces", d.vortexForces, kOptional); v("turbulences", d.turbulences, kOptional);
+    v("stages", d.stages);
 }
 template <class V> void describe(V& v, RenderLayer& l) {
     v("name", l.name); v("species", l.species); v("blend", l.blend); v("color_mode", l.colorMode);

@@ -16,6 +16,8 @@ set(PYRO_NODES_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/types/buoyancy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/heat.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/wind.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/vortex.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/types/turbulence.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/lifetime.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/sphere_body.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/solver.cpp

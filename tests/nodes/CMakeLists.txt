@@ -27,7 +27,7 @@ pyrograph_add_test(NAME nodes_every_shipped_preset_runs_300_frames SOURCES shipp
 # One ctest entry per preset (a data row each), so each stays short and they run in parallel;
 # the all-presets entry above is kept for a plain run of the executable but not run by ctest.
 set_tests_properties(nodes_every_shipped_preset_runs_300_frames PROPERTIES DISABLED TRUE)
-foreach(_preset seed-ball candle campfire torch fireball smoke-plume blue-magic)
+foreach(_preset seed-ball candle campfire torch fireball smoke-plume blue-magic fire-whirl)
   add_test(NAME nodes_shipped_preset_${_preset}_runs_300_frames
            COMMAND nodes_every_shipped_preset_runs_300_frames loadsCompilesAndRuns300Frames:${_preset})
   set_tests_properties(nodes_shipped_preset_${_preset}_runs_300_frames PROPERTIES

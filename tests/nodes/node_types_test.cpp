@@ -181,6 +181,47 @@ private Q_SLOTS:
         QCOMPARE(s.simulation.winds[1].gust, 1.5f);
     }
 
+    void vortexAndTurbulenceBecomeBodyForcesAndAForcesStage() {
+        Graph g = minimalGraph();
+        QVERIFY(!hasStage(compileOk(g), StageId::Forces));
+        addAndWire(g, "vortex", "whirl");
+        g.setParam("whirl", "center", Vec3{0, 0.5f, 0});
+        g.setParam("whirl", "axis", Vec3{0, 0, 1});
+        g.setParam("whirl", "radius", 0.3);
+        g.setParam("whirl", "height", 2.0);
+        g.setParam("whirl", "strength", -4.0);
+        addAndWire(g, "turbulence", "stir");
+        g.setParam("stir", "amplitude", 8.0);
+        g.setParam("stir", "scale", 0.25);
+        g.setParam("stir", "speed", 3.0);
+        g.setParam("stir", "radius", 1.5);
+        g.setParam("stir", "seed", 4000000000LL);
+        CompiledScene s = compileOk(g);
+        QVERIFY(hasStage(s, StageId::Forces));
+        QCOMPARE(s.simulation.vortexForces.size(), std::size_t(1));
+        const pyro::VortexForceDesc& v = s.simulation.vortexForces[0];
+        QVERIFY(v.center == (Vec3{0, 0.5f, 0}));
+        QVERIFY(v.axis == (Vec3{0, 0, 1}));
+        QCOMPARE(v.radius, 0.3f);
+        QCOMPARE(v.height, 2.0f);
+        QCOMPARE(v.strength, -4.0f);
+        QCOMPARE(s.simulation.turbulences.size(), std::size_t(1));
+        const pyro::TurbulenceDesc& t = s.simulation.turbulences[0];
+        QCOMPARE(t.amplitude, 8.0f);
+        QCOMPARE(t.scale, 0.25f);
+        QCOMPARE(t.speed, 3.0f);
+        QCOMPARE(t.radius, 1.5f);
+        QVERIFY(t.center == (Vec3{0, 1, 0}));
+        QCOMPARE(t.seed, 4000000000u);  // the whole unsigned range
+        // A zero axis has no direction to turn about: refused on the node's axis.
+        g.setParam("whirl", "axis", Vec3{0, 0, 0});
+        const auto r = compile(g);
+        QVERIFY(!r.scene);
+        bool named = false;
+        for (const auto& i : r.issues) named |= i.nodeId == "whirl" && i.field == "axis" && i.severity == Severity::Error;
+        QVERIFY2(named, issuesText(r.issues).c_str());
+    }
+
     void lifetimeSetsMaximumAges() {
         Graph g = minimalGraph();
         QCOMPARE(compileOk(g).simulation.lifetime.tracerMaxAge, 0.0f);
@@ -287,7 +328,7 @@ private Q_SLOTS:
 
     void everyNodeTypeIsCoveredHere() {
         // A new node type needs a compile test in this file.
-        QCOMPARE(int(nodeTypes().size()), 13);
+        QCOMPARE(int(nodeTypes().size()), 15);
     }
 };
 

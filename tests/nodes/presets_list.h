@@ -12,7 +12,7 @@
 namespace testing {
 
 inline std::vector<std::string> shippedPresetNames() {
-    return {"seed-ball", "candle", "campfire", "torch", "fireball", "smoke-plume", "blue-magic"};
+    return {"seed-ball", "candle", "campfire", "torch", "fireball", "smoke-plume", "blue-magic", "fire-whirl"};
 }
 
 inline std::filesystem::path presetPath(const std::string& name) {

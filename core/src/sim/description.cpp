@@ -16,6 +16,7 @@ const char* stageName(StageId id) {
         case StageId::Stretch: return "stretch";
         case StageId::Diffuse: return "diffuse";
         case StageId::Buoyancy: return "buoyancy";
+        case StageId::Forces: return "forces";
         case StageId::Combust: return "combust";
         case StageId::FlameToSmoke: return "flameToSmoke";
         case StageId::Heat: return "heat";
@@ -194,6 +195,24 @@ void validateDescription(const SimulationDesc& d) {
         if (length(w.velocity) > 1.0e4f) refuse(p + ".velocity", "magnitude must be at most 10000");
         range(p + ".gust", w.gust, 0.0f, 1.0e4f);
         range(p + ".gustFrequency", w.gustFrequency, 0.0f, 1.0e3f);
+    }
+    for (std::size_t i = 0; i < d.vortexForces.size(); ++i) {
+        const VortexForceDesc& v = d.vortexForces[i];
+        const std::string p = "vortexForces[" + std::to_string(i) + "]";
+        position(p + ".center", v.center);
+        nonZero(p + ".axis", v.axis);
+        positive(p + ".radius", v.radius, 1.0e4f);
+        range(p + ".height", v.height, 0.0f, 1.0e4f);
+        range(p + ".strength", v.strength, -1.0e4f, 1.0e4f);
+    }
+    for (std::size_t i = 0; i < d.turbulences.size(); ++i) {
+        const TurbulenceDesc& t = d.turbulences[i];
+        const std::string p = "turbulences[" + std::to_string(i) + "]";
+        position(p + ".center", t.center);
+        range(p + ".radius", t.radius, 0.0f, 1.0e4f);
+        range(p + ".amplitude", t.amplitude, 0.0f, 1.0e5f);
+        range(p + ".scale", t.scale, 1.0e-3f, 1.0e4f);
+        range(p + ".speed", t.speed, 0.0f, 1.0e3f);
     }
     bool seen[kStageCount] = {};
     for (std::size_t i = 0; i < d.stages.size(); ++i) {

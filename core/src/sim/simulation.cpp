@@ -231,8 +231,9 @@ GridShape domainGridShape(const State& s, bool* overBudget) {
 
 using StageFn = void (*)(State&, float);
 constexpr StageFn kStages[kStageCount] = {
-    emitStage,    velocityStage,     stretchStage, diffuseStage, buoyancyStage,       combustStage,
-    flameToSmokeStage, heatStage,    bodiesStage,  advectStage,  killStage,  tracerTransferStage,
+    emitStage,         velocityStage, stretchStage, diffuseStage, buoyancyStage, forcesStage,
+    combustStage,      flameToSmokeStage, heatStage, bodiesStage,  advectStage,   killStage,
+    tracerTransferStage,
 };
 
 BodyState bodyFromDesc(const SphereBodyDesc& d) {

@@ -9,6 +9,7 @@ set(PYRO_CORE_SIM_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/stretch.cpp
   ${CMAKE_CURRENT_LIST_DIR}/diffuse.cpp
   ${CMAKE_CURRENT_LIST_DIR}/buoyancy.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/forces.cpp
   ${CMAKE_CURRENT_LIST_DIR}/combust.cpp
   ${CMAKE_CURRENT_LIST_DIR}/heat.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bodies.cpp

@@ -242,6 +242,7 @@ void velocityStage(State& s, float dt);
 void stretchStage(State& s, float dt);
 void diffuseStage(State& s, float dt);
 void buoyancyStage(State& s, float dt);
+void forcesStage(State& s, float dt);
 void combustStage(State& s, float dt);
 void flameToSmokeStage(State& s, float dt);
 void heatStage(State& s, float dt);

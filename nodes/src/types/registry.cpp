@@ -7,7 +7,8 @@ const std::vector<NodeDecl>& nodeTypes() {
     static const std::vector<NodeDecl> all = {
         types::declareEmitter(),     types::declareInitialShape(), types::declareMerge(),
         types::declareCombustion(),  types::declareFlameToSmoke(), types::declareBuoyancy(),
-        types::declareHeat(),        types::declareWind(),         types::declareLifetime(),
+        types::declareHeat(),        types::declareWind(),         types::declareVortex(),
+        types::declareTurbulence(),  types::declareLifetime(),
         types::declareSphereBody(),  types::declareSolver(),       types::declareRenderLayer(),
         types::declareOutput(),
     };

@@ -18,6 +18,8 @@ NodeDecl declareBuoyancy();
 NodeDecl declareHeat();
 NodeDecl declareSphereBody();
 NodeDecl declareWind();
+NodeDecl declareVortex();
+NodeDecl declareTurbulence();
 NodeDecl declareLifetime();
 NodeDecl declareSolver();
 NodeDecl declareRenderLayer();

@@ -25,3 +25,5 @@ pyrograph_add_test(NAME sim_auto_mollification_bounds_a_vortons_self_push_and_ke
                    SOURCES ${_sim}/test_auto_mollify.cpp LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_eight_lane_helpers_agree_with_lane_by_lane_code SOURCES ${_sim}/test_lanes8.cpp
                    LIBS pyrograph::core)
+pyrograph_add_test(NAME sim_body_forces_add_their_curl_to_the_vorticity SOURCES ${_sim}/test_forces.cpp
+                   LIBS pyrograph::core)

@@ -71,6 +71,7 @@ enum class StageId : int {
     Stretch,         // vortex stretching and tilting
     Diffuse,         // viscous diffusion of vorticity (PSE)
     Buoyancy,        // baroclinic generation of vorticity
+    Forces,          // vorticity from the curl of body forces (vortex, turbulence)
     Combust,         // fuel -> flame, heat release
     FlameToSmoke,    // flame -> smoke
     Heat,            // heat diffusion (PSE) and radiative cooling
@@ -198,6 +199,38 @@ struct WindDesc {
     float gustFrequency = 0.5f; // Hz
 };
 
+// A swirling body force about an axis (a fire whirl). With z the distance along the unit axis
+// from the centre and r the offset perpendicular to it (rho = |r|), the force per unit mass is
+//   f = g(z) alpha (axis x r)                for rho <= radius   (solid-body swirl)
+//   f = g(z) alpha radius^2 (axis x r)/rho^2 for rho >  radius   (irrotational, as a line vortex's)
+// with g = 1 within a quarter of the height of the centre, easing to 0 at half the height
+// (height 0: g = 1 everywhere). Only its curl moves an incompressible fluid: the core gains
+// vorticity 2 g alpha along the axis a second, and fluid there spins up by alpha rad/s a second.
+struct VortexForceDesc {
+    Vec3 center;               // m, the middle of the column
+    Vec3 axis{0, 1, 0};        // direction of the spin (right-handed), normalised by the solver
+    float radius = 0.5f;       // m, of the core that spins as a solid body
+    float height = 0.0f;       // m, of the column; 0 = unbounded
+    float strength = 2.0f;     // alpha, rad/s^2: angular acceleration of the fluid in the core
+};
+
+// A smooth random body force that stirs the fluid (turbulence): a sum of `kTurbulenceModes`
+// travelling waves of one wavelength, directions, phases and frequencies random by `seed`,
+//   f = g(x) amplitude sqrt(2/M) sum_m a_m sin(k_m . x + phi_m - 2 pi s_m speed t),
+// s_m in [0.5, 1.5) (the speed is the modes' mean frequency, and the pattern never repeats),
+// |k_m| = 2 pi / scale, a_m a unit vector perpendicular to k_m, so the force's RMS is the
+// amplitude and its curl's RMS amplitude 2 pi / scale. g = 1 within half the radius of the centre,
+// easing to 0 at the radius (radius 0: g = 1 everywhere).
+inline constexpr int kTurbulenceModes = 8;
+struct TurbulenceDesc {
+    Vec3 center;               // m
+    float radius = 0.0f;       // m, of the stirred region; 0 = everywhere
+    float amplitude = 5.0f;    // m/s^2, RMS of the force
+    float scale = 0.5f;        // m, wavelength of the stirring
+    float speed = 1.0f;        // Hz, how fast the pattern changes
+    std::uint32_t seed = 1;    // which pattern
+};
+
 struct LifetimeSettings {
     float vortonMaxAge = 0.0f;  // s; 0 = never killed by age
     float tracerMaxAge = 0.0f;  // s; 0 = never killed by age
@@ -214,6 +247,8 @@ struct SimulationDesc {
     std::vector<InitialShapeDesc> initialShapes;
     std::vector<SphereBodyDesc> bodies;
     std::vector<WindDesc> winds;
+    std::vector<VortexForceDesc> vortexForces;
+    std::vector<TurbulenceDesc> turbulences;
     std::vector<StageId> stages = defaultStages();  // which processes run, in this order
 };
 

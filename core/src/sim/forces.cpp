@@ -1,0 +1,190 @@
+// Forces stage: the vorticity body forces make. For an incompressible fluid with a body force f
+// per unit mass, the vorticity equation gains d omega/dt = curl f (the gradient part of f is
+// held by pressure and moves nothing), so each vorton's vorticity grows by dt * curl f at its
+// position, with the curl in closed form from pyrograph/core/forces.h.
+#include "pyrograph/core/forces.h"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "pyrograph/core/parallel.h"
+#include "sim/state.h"
+
+namespace pyro {
+
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+
+// Perlin's smootherstep t^3 (6t^2 - 15t + 10), t = (x - e0)/(e1 - e0) clamped to [0, 1], and its
+// derivative in x. Its first two derivatives vanish at both ends, so an envelope made of it is
+// twice differentiable and the curl built from its gradient stays smooth.
+void smoothstep(float e0, float e1, float x, float& value, float& slope) {
+    const float w = e1 - e0;
+    const float t = std::clamp((x - e0) / w, 0.0f, 1.0f);
+    value = t * t * t * (t * (6.0f * t - 15.0f) + 10.0f);
+    slope = 30.0f * t * t * (1.0f - t) * (1.0f - t) / w;
+}
+
+// splitmix64: a well-mixed stream from any seed, the same on every platform.
+struct SplitMix {
+    std::uint64_t state;
+    std::uint64_t next() {
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
+};
+
+}  // namespace
+
+// ---- Vortex ---------------------------------------------------------------------------------
+
+VortexForceField::VortexForceField(const VortexForceDesc& d)
+    : center_(d.center),
+      axis_(normalized(d.axis)),
+      radius_(d.radius),
+      halfHeight_(0.5f * d.height),
+      strength_(d.strength) {}
+
+void VortexForceField::envelope(float z, float& g, float& dg) const {
+    if (halfHeight_ <= 0.0f) {
+        g = 1.0f;
+        dg = 0.0f;
+        return;
+    }
+    float ease, slope;
+    smoothstep(0.5f * halfHeight_, halfHeight_, std::fabs(z), ease, slope);
+    g = 1.0f - ease;
+    dg = z < 0.0f ? slope : -slope;
+}
+
+Vec3 VortexForceField::force(Vec3 x) const {
+    const Vec3 d = x - center_;
+    const float z = dot(d, axis_);
+    const Vec3 r = d - axis_ * z;
+    const float rho2 = lengthSquared(r);
+    const float falloff = rho2 <= radius_ * radius_ ? 1.0f : radius_ * radius_ / rho2;
+    float g, dg;
+    envelope(z, g, dg);
+    return cross(axis_, r) * (g * strength_ * falloff);
+}
+
+Vec3 VortexForceField::curl(Vec3 x) const {
+    // curl(g F) = g curl F + grad g x F, with grad g = g'(z) axis and axis x (axis x r) = -r.
+    const Vec3 d = x - center_;
+    const float z = dot(d, axis_);
+    const Vec3 r = d - axis_ * z;
+    const float rho2 = lengthSquared(r);
+    const bool core = rho2 <= radius_ * radius_;
+    const float falloff = core ? 1.0f : radius_ * radius_ / rho2;
+    float g, dg;
+    envelope(z, g, dg);
+    Vec3 c = r * (-dg * strength_ * falloff);
+    if (core) c += axis_ * (2.0f * g * strength_);
+    return c;
+}
+
+// ---- Turbulence -----------------------------------------------------------------------------
+
+TurbulenceField::TurbulenceField(const TurbulenceDesc& d, std::uint64_t salt)
+    : center_(d.center),
+      radius_(d.radius),
+      gain_(d.amplitude * std::sqrt(2.0f / float(kTurbulenceModes))),
+      speed_(d.speed) {
+    SplitMix rng{std::uint64_t(d.seed) * 0xD1B54A32D192ED03ull ^ salt};
+    const float k = float(kTwoPi) / d.scale;
+    for (Mode& m : modes_) {
+        // A direction uniform on the sphere, and a direction uniform in the plane across it.
+        const double cz = 2.0 * rng.uniform() - 1.0, az = kTwoPi * rng.uniform();
+        const double sz = std::sqrt(std::max(0.0, 1.0 - cz * cz));
+        const Vec3 n{float(sz * std::cos(az)), float(sz * std::sin(az)), float(cz)};
+        const Vec3 helper = std::fabs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+        const Vec3 e1 = normalized(cross(n, helper)), e2 = cross(n, e1);
+        const double psi = kTwoPi * rng.uniform();
+        m.k = n * k;
+        m.a = normalized(e1 * float(std::cos(psi)) + e2 * float(std::sin(psi)));
+        m.kxa = cross(m.k, m.a);
+        m.phase = float(kTwoPi * rng.uniform());
+        m.rate = float(0.5 + rng.uniform());  // a frequency of its own, so the pattern never repeats
+    }
+}
+
+void TurbulenceField::envelope(Vec3 x, float& g, Vec3& grad) const {
+    if (radius_ <= 0.0f) {
+        g = 1.0f;
+        grad = {};
+        return;
+    }
+    const Vec3 d = x - center_;
+    const float dist = length(d);
+    float ease, slope;
+    smoothstep(0.5f * radius_, radius_, dist, ease, slope);
+    g = 1.0f - ease;
+    grad = dist > 0.0f ? d * (-slope / dist) : Vec3{};
+}
+
+float TurbulenceField::phaseAt(const Mode& m, double t) const {
+    // Reduced in double, so the pattern keeps its precision after hours of simulated time.
+    return float(std::fmod(kTwoPi * double(speed_) * double(m.rate) * t, kTwoPi));
+}
+
+Vec3 TurbulenceField::force(Vec3 x, double t) const {
+    float g;
+    Vec3 grad;
+    envelope(x, g, grad);
+    if (g == 0.0f) return {};
+    const Vec3 d = x - center_;
+    Vec3 f;
+    for (const Mode& m : modes_) f += m.a * std::sin(dot(m.k, d) + m.phase - phaseAt(m, t));
+    return f * (gain_ * g);
+}
+
+Vec3 TurbulenceField::curl(Vec3 x, double t) const {
+    // curl(g F) = g curl F + grad g x F; curl of a_m sin(k_m . x + ...) is (k_m x a_m) cos(...).
+    float g;
+    Vec3 grad;
+    envelope(x, g, grad);
+    if (g == 0.0f && lengthSquared(grad) == 0.0f) return {};
+    const Vec3 d = x - center_;
+    Vec3 f, c;
+    for (const Mode& m : modes_) {
+        const float th = dot(m.k, d) + m.phase - phaseAt(m, t);
+        f += m.a * std::sin(th);
+        c += m.kxa * std::cos(th);
+    }
+    return (c * g + cross(grad, f)) * gain_;
+}
+
+// ---- Stage ----------------------------------------------------------------------------------
+
+namespace sim {
+
+void forcesStage(State& s, float dt) {
+    Vortons& v = s.vortons;
+    const std::size_t n = v.size();
+    const SimulationDesc& d = s.desc;
+    if (n == 0 || (d.vortexForces.empty() && d.turbulences.empty())) return;
+    std::vector<VortexForceField> vortices;
+    for (const VortexForceDesc& f : d.vortexForces) vortices.emplace_back(f);
+    std::vector<TurbulenceField> stirs;
+    for (std::size_t i = 0; i < d.turbulences.size(); ++i)
+        stirs.emplace_back(d.turbulences[i], d.solver.seed * 0x9E3779B97F4A7C15ull + i);
+    const double tMid = s.time + 0.5 * double(dt);  // the curl at the middle of the substep
+    parallelFor(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            const Vec3 x = v.position[p];
+            Vec3 c;
+            for (const VortexForceField& f : vortices) c += f.curl(x);
+            for (const TurbulenceField& f : stirs) c += f.curl(x, tMid);
+            const Vec3 w = v.vorticity[p] + c * dt;
+            if (isFinite(w)) v.vorticity[p] = w;
+        }
+    }, kVortonGrain);
+}
+
+}  // namespace sim
+}  // namespace pyro
