@@ -35,6 +35,8 @@ nodes::Graph baseGraph() {
     add("buoyancy", "buoyancy");
     add("heat", "heat");
     add("wind", "wind");
+    add("vortex", "vortex");
+    add("turbulence", "turbulence");
     add("lifetime", "lifetime");
     add("sphere_body", "ball");
     add("solver", "solver");
@@ -54,7 +56,7 @@ nodes::Graph baseGraph() {
     g.setParam("solver", "max_tracers", 4096LL);
     g.setParam("solver", "grid_resolution", 16LL);
     for (const char* from : {"emitter", "shape"}) g.connect({from, "source", "solver", "sources"});
-    for (const char* from : {"combustion", "flame_to_smoke", "buoyancy", "heat", "wind", "lifetime"})
+    for (const char* from : {"combustion", "flame_to_smoke", "buoyancy", "heat", "wind", "vortex", "turbulence", "lifetime"})
         g.connect({from, "physics", "solver", "physics"});
     g.connect({"ball", "body", "solver", "bodies"});
     g.connect({"solver", "simulation", "output", "simulation"});
