@@ -48,6 +48,7 @@
 #include "pyrograph/nodes/preset.h"
 #include "pyrograph/nodes/runtime.h"
 #include "simulation_controller.h"
+#include "guides.h"
 #include "viewport_widget.h"
 #ifdef PYROGRAPH_HAVE_BAKE
 #include "bake_dialog.h"
@@ -137,7 +138,10 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     connect(canvas_->nodeScene(), &QGraphicsScene::selectionChanged, this, [this] {
         const QStringList ids = canvas_->nodeScene()->selectedNodeIds();
         inspector_->setNode(ids.size() == 1 ? ids.front() : QString());
+        updateGuides();
     });
+    connect(doc_, &Document::graphChanged, this, [this] { updateGuides(); });
+    connect(doc_, &Document::graphReset, this, [this] { updateGuides(); });
     connect(canvas_->nodeScene(), &NodeScene::nodeDoubleClicked, this, [this](const QString& id) {
         bool ok = false;
         const QString n = QInputDialog::getText(this, tr("Rename node"), tr("Name"), QLineEdit::Normal, id, &ok);
@@ -371,13 +375,37 @@ void MainWindow::buildMenus() {
     previewResolutionGroup_ = resolutionGroup;
     setPreviewResolution(QSettings().value("previewResolution", QStringLiteral("auto")).toString());
 
+    // Guides: the outlines of emitters and forces over the fire, a viewer preference.
+    QMenu* guideMenu = view->addMenu(tr("Guides"));
+    guideMenu->setObjectName("guidesMenu");
+    guideMenu->setToolTip(tr("Outlines of where emitters emit and where forces act, drawn over the fire in the viewport "
+                             "(not in flipbooks or thumbnails)."));
+    guideMenu->setToolTipsVisible(true);
+    guidesGroup_ = new QActionGroup(this);
+    const std::pair<QString, QString> guideChoices[] = {{QStringLiteral("selected"), tr("Selected Nodes")},
+                                                        {QStringLiteral("all"), tr("All Nodes")},
+                                                        {QStringLiteral("none"), tr("None")}};
+    for (const auto& [key, name] : guideChoices) {
+        QAction* a = guideMenu->addAction(name);
+        a->setObjectName(QStringLiteral("guides_") + key);
+        a->setData(key);
+        a->setCheckable(true);
+        guidesGroup_->addAction(a);
+        const QString k = key;
+        connect(a, &QAction::triggered, this, [this, k] {
+            setGuides(k);
+            QSettings().setValue("guides", k);
+        });
+    }
+    setGuides(QSettings().value("guides", QStringLiteral("selected")).toString());
+
     QAction* overlay = view->addAction(tr("Statistics Overlay"));
     overlay->setCheckable(true);
     overlay->setChecked(true);
     connect(overlay, &QAction::toggled, this, [this](bool on) { viewport_->setShowOverlay(on); });
     if (!viewportProblem_.isEmpty()) {  // what only the 3D preview does
         for (QAction* a : debugGroup->actions()) a->setEnabled(false);
-        for (QAction* a : {frameParticles, overlay, resolution->menuAction()}) a->setEnabled(false);
+        for (QAction* a : {frameParticles, overlay, resolution->menuAction(), guideMenu->menuAction()}) a->setEnabled(false);
     }
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
@@ -866,6 +894,35 @@ QImage MainWindow::renderScreenshot(int frames) {
         }
     }
     return shot;
+}
+
+void MainWindow::setGuides(const QString& choice) {
+    guides_ = choice == QLatin1String("all") || choice == QLatin1String("none") ? choice : QStringLiteral("selected");
+    for (QAction* a : guidesGroup_->actions()) a->setChecked(a->data().toString() == guides_);
+    updateGuides();
+}
+
+void MainWindow::updateGuides() {
+    std::vector<float> lines;
+    if (guides_ != QLatin1String("none")) {
+        const QStringList selected = canvas_->nodeScene()->selectedNodeIds();
+        const nodes::Graph& g = doc_->graph();
+        for (const nodes::Node& n : g.nodes()) {
+            const bool isSelected = selected.contains(q(n.id));
+            if (n.muted || (guides_ == QLatin1String("selected") && !isSelected)) continue;
+            const std::string& type = n.decl().type;
+            if (type != "emitter" && type != "initial_shape" && type != "vortex" && type != "turbulence") continue;
+            // What the node itself compiles to: its declaration is the one source of its shape.
+            nodes::CompileContext ctx{g, {}, {}, {}};
+            n.decl().compile(n, ctx);
+            const pyro::SimulationDesc& d = ctx.scene.simulation;
+            for (const auto& e : d.emitters) app::addEmitterGuide(lines, e, app::emitterGuideColor(isSelected));
+            for (const auto& sh : d.initialShapes) app::addInitialShapeGuide(lines, sh, app::emitterGuideColor(isSelected));
+            for (const auto& v : d.vortexForces) app::addVortexGuide(lines, v, app::forceGuideColor(isSelected));
+            for (const auto& t : d.turbulences) app::addTurbulenceGuide(lines, t, app::forceGuideColor(isSelected));
+        }
+    }
+    viewport_->setGuideLines(std::move(lines));
 }
 
 void MainWindow::setPreviewResolution(const QString& choice) {

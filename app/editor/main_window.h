@@ -105,6 +105,11 @@ private:
     QLabel* issuesLabel_;
     QMenu* recentMenu_ = nullptr;
     QActionGroup* previewResolutionGroup_ = nullptr;
+    QActionGroup* guidesGroup_ = nullptr;
+    // The viewport's guide lines for the emitters and forces the View ▸ Guides choice shows.
+    void updateGuides();
+    void setGuides(const QString& choice);  // "selected", "all" or "none"
+    QString guides_ = QStringLiteral("selected");
     bool pushPending_ = false, pushReset_ = false;
     bool thumbnailTaken_ = false;
 

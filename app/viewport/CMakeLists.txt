@@ -7,6 +7,7 @@ add_library(pyrograph_viewport STATIC
   frame_cache.cpp
   frame_prep.cpp
   orbit_camera.cpp
+  guides.cpp
   shaders.cpp
   viewport_widget.cpp
   synthetic_fire.cpp

@@ -113,6 +113,11 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     GLuint groundVao = 0;
     GLuint lineVao = 0, lineVbo = 0;
     GLsizei lineVertexCount = 0;
+    // Guides (setGuideLines): x y z r g b per vertex, uploaded when changed; drawn only by paintGL.
+    std::vector<float> guides;
+    bool guidesDirty = false, paintingWidget = false;
+    GLuint guideVao = 0, guideVbo = 0;
+    GLsizei guideVertexCount = 0;
     GLuint pointVao = 0, pointVbo = 0;
     GLsizei pointCount = 0;
     GLuint timerQuery[2] = {0, 0};
@@ -147,6 +152,7 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void drawGround(const QMatrix4x4& vp, const LightParams& L);
     // scale: drawn pixels per output pixel (the preview resolution), for the points' size.
     void drawDebug(const QMatrix4x4& vp, float scale);
+    void drawGuides(const QMatrix4x4& vp);
     void drawOverlay(QPainter& p);
 
     ViewKey viewKey() const {
@@ -319,6 +325,15 @@ bool ViewportWidget::Impl::initGL() {
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glGenVertexArrays(1, &guideVao);
+    glBindVertexArray(guideVao);
+    glGenBuffers(1, &guideVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, guideVbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    guidesDirty = true;
     glGenVertexArrays(1, &pointVao);
     glBindVertexArray(pointVao);
     glGenBuffers(1, &pointVbo);
@@ -339,9 +354,9 @@ bool ViewportWidget::Impl::initGL() {
 void ViewportWidget::Impl::destroyGL() {
     if (!glReady) return;
     glDeleteQueries(2, timerQuery);
-    const GLuint buffers[] = {quadVbo, spriteVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, pointVbo};
+    const GLuint buffers[] = {quadVbo, spriteVbo, instanceVbo, sphereVbo, sphereIbo, sphereInstVbo, lineVbo, guideVbo, pointVbo};
     glDeleteBuffers(GLsizei(std::size(buffers)), buffers);
-    const GLuint arrays[] = {particleVao, particlePointVao, sphereVao, groundVao, lineVao, pointVao, resolveVao};
+    const GLuint arrays[] = {particleVao, particlePointVao, sphereVao, groundVao, lineVao, guideVao, pointVao, resolveVao};
     glDeleteVertexArrays(GLsizei(std::size(arrays)), arrays);
     releaseTarget(widgetTarget);
     releaseTarget(imageTarget);
@@ -606,6 +621,20 @@ void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp, float scale) {
     }
 }
 
+void ViewportWidget::Impl::drawGuides(const QMatrix4x4& vp) {
+    if (guidesDirty) {
+        glBindBuffer(GL_ARRAY_BUFFER, guideVbo);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(guides.size() * sizeof(float)), guides.data(), GL_DYNAMIC_DRAW);
+        guideVertexCount = GLsizei(guides.size() / 6);
+        guidesDirty = false;
+    }
+    if (guideVertexCount == 0) return;
+    lineProg->bind();
+    lineProg->setUniformValue("uViewProj", vp);
+    glBindVertexArray(guideVao);
+    glDrawArrays(GL_LINES, 0, guideVertexCount);
+}
+
 bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target) {
     GLint destination = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &destination);
@@ -672,6 +701,7 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
             glBlendFuncSeparate(GL_ONE, GL_ZERO, GL_ZERO, GL_ZERO);
         }
         drawDebug(vp, float(px.width()) / float(std::max(1, out.width())));
+        if (paintingWidget) drawGuides(vp);  // the widget's view only: not in images or flipbooks
         glDisable(GL_BLEND);
     }
     glDisable(GL_DEPTH_TEST);
@@ -850,6 +880,16 @@ void ViewportWidget::setShowGround(bool show) {
     update();
 }
 
+void ViewportWidget::setGuideLines(std::vector<float> lines) {
+    if (lines.size() % 12 != 0) lines.resize(lines.size() - lines.size() % 12);  // whole segments only
+    if (lines == d_->guides) return;
+    d_->guides = std::move(lines);
+    d_->guidesDirty = true;
+    update();
+}
+
+const std::vector<float>& ViewportWidget::guideLines() const { return d_->guides; }
+
 void ViewportWidget::setShowBodies(bool show) {
     d_->bodies = show;
     update();
@@ -996,7 +1036,9 @@ void ViewportWidget::paintGL() {
         const QSize out(std::max(1, int(width() * dpr)), std::max(1, int(height() * dpr)));
         const QSize px(std::max(1, int(std::lround(out.width() * d_->renderScale))),
                        std::max(1, int(std::lround(out.height() * d_->renderScale))));
+        d_->paintingWidget = true;
         d_->drawScene(px, out, false, d_->widgetTarget);
+        d_->paintingWidget = false;
         d_->stats.renderSize = px;
         if (timing) {
             d_->glEndQuery(GL_TIME_ELAPSED);

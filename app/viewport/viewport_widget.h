@@ -8,6 +8,7 @@
 #include <QSurfaceFormat>
 #include <QVector3D>
 #include <memory>
+#include <vector>
 
 #include "pyrograph/core/vec3.h"
 
@@ -53,6 +54,11 @@ public:
     DebugView debugView() const;
     bool showOverlay() const;
     void setShowGround(bool show);     // ground plane with grid (default on)
+    // Guide lines over the fire (emitters' and forces' outlines, app/viewport/guides.h): x y z
+    // r g b floats, two vertices a segment. Drawn in the widget only, never in renderImage's
+    // images (flipbooks, thumbnails). Empty draws none.
+    void setGuideLines(std::vector<float> lines);
+    const std::vector<float>& guideLines() const;
     void setShowBodies(bool show);     // shaded spheres (default on)
     // Sprites as GL points whenever every sprite fits in the implementation's largest point (the
     // default; otherwise one triangle each, as with this off). Both draw the same picture.

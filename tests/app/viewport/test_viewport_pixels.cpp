@@ -473,6 +473,34 @@ private Q_SLOTS:
         QCOMPARE(b, a);
     }
 
+    // Guides are for the artist at the viewport: a guide segment across the view shows in the
+    // widget's own frame in its colour, and never in renderImage's images (flipbooks, thumbnails).
+    void aGuideShowsInTheWidgetButNotInImages() {
+        auto s = std::make_shared<FrameSnapshot>();
+        w->setGuideLines({-0.5f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.5f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f});
+        const QImage frame = grabFrame(s);
+        const QImage image = render(s);
+        w->setGuideLines({});
+        const QImage cleared = grabFrame(s);
+        save(frame, "guide_frame");
+        QVERIFY(!frame.isNull() && !cleared.isNull());
+        const QPointF at = w->project({0.2f, 0.0f, 0.0f}, frame.size());
+        // The line is a pixel wide: look at the pixel and its neighbours above and below.
+        int green = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+            const Rgb c = pixelAt(frame, at + QPointF(0, dy));
+            if (c.g > 200 && c.r < 40 && c.b < 40) ++green;
+        }
+        QVERIFY2(green > 0, qPrintable("no green guide at the segment: " + str(pixelAt(frame, at))));
+        const QPointF imageAt = w->project({0.2f, 0.0f, 0.0f}, image.size());
+        for (int dy = -1; dy <= 1; ++dy) {
+            const Rgb c = pixelAt(image, imageAt + QPointF(0, dy));
+            QVERIFY2(c.g < 10, qPrintable("the guide is in the image: " + str(c)));
+            const Rgb k = pixelAt(cleared, at + QPointF(0, dy));
+            QVERIFY2(k.g < 10, qPrintable("the guide stayed after it was cleared: " + str(k)));
+        }
+    }
+
     void aSnapshotWithoutLayersDrawsNothingAndDoesNotCrash() {
         auto s = std::make_shared<FrameSnapshot>();
         s->tracerPosition = {{0, 0, 0}};

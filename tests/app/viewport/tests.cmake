@@ -11,6 +11,9 @@ pyrograph_add_test(NAME viewport_preview_resolution SOURCES ${_vpdir}/test_previ
 # The timeline's frame cache, and that the controller fills it (no GL either).
 pyrograph_add_test(NAME viewport_frame_cache SOURCES ${_vpdir}/test_frame_cache.cpp LIBS pyrograph_viewport
                    LABELS viewport)
+# The guides' geometry (no GL either).
+pyrograph_add_test(NAME viewport_guides_lie_on_what_they_outline SOURCES ${_vpdir}/test_guides.cpp
+                   LIBS pyrograph_viewport LABELS viewport)
 # The controller steps on its own thread (needs no GL either).
 pyrograph_add_test(NAME viewport_controller SOURCES ${_vpdir}/test_simulation_controller.cpp
                    LIBS pyrograph_viewport LABELS viewport)
