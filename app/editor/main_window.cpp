@@ -141,7 +141,10 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
         updateGuides();
     });
     connect(doc_, &Document::graphChanged, this, [this] { updateGuides(); });
-    connect(doc_, &Document::graphReset, this, [this] { updateGuides(); });
+    connect(doc_, &Document::graphReset, this, [this] {
+        previewIsThisGraphs_ = false;
+        updateGuides();
+    });
     connect(canvas_->nodeScene(), &NodeScene::nodeDoubleClicked, this, [this](const QString& id) {
         bool ok = false;
         const QString n = QInputDialog::getText(this, tr("Rename node"), tr("Name"), QLineEdit::Normal, id, &ok);
@@ -239,6 +242,7 @@ void MainWindow::buildActions() {
     bakeAct_ = make(tr("&Bake VDB…"), QKeySequence(tr("Ctrl+B")), [this] { bakeVdb(); });
     flipbookAct_ = make(tr("Export &Flipbook…"), QKeySequence(), [this] { exportFlipbook(); });
     exportAct_->setObjectName("exportRuntimeAction");
+    newAct_->setObjectName("newAction");
     bakeAct_->setObjectName("bakeAction");
     flipbookAct_->setObjectName("flipbookAction");
     quitAct_ = make(tr("&Quit"), QKeySequence::Quit, [this] { close(); });
@@ -812,14 +816,23 @@ void MainWindow::pushSceneNow(bool reset) {
     pushReset_ = false;
     const nodes::CompileResult r = nodes::compile(doc_->graph());
     if (!r.scene) {
-        // Keep the last good scene running; the badges and status bar say what is wrong.
+        // Keep this graph's last good scene running; the badges and status bar say what is wrong.
+        // A new graph that has never compiled shows nothing: an empty scene, a new run.
+        QString first;
         for (const auto& i : r.issues)
             if (i.severity == nodes::Severity::Error) {
-                statusBar()->showMessage(tr("Preview not updated: %1").arg(q(i.toString())), 8000);
+                first = q(i.toString());
                 break;
             }
+        if (!previewIsThisGraphs_) {
+            controller_->setScene(nodes::CompiledScene{}, true);
+            statusBar()->showMessage(tr("Nothing to preview until the graph compiles: %1").arg(first), 8000);
+        } else {
+            statusBar()->showMessage(tr("Preview not updated: %1").arg(first), 8000);
+        }
         return;
     }
+    previewIsThisGraphs_ = true;
     controller_->setScene(*r.scene, reset);
     timeline_->setFramePeriodMs(int(std::lround(1000.0 * app::SimulationController::previewFramePeriodSeconds(*r.scene))));
 }

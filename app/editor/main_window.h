@@ -110,6 +110,9 @@ private:
     void updateGuides();
     void setGuides(const QString& choice);  // "selected", "all" or "none"
     QString guides_ = QStringLiteral("selected");
+    // False from a new graph (File ▸ New, Open, a recovery) until it first compiles: the preview
+    // then shows nothing rather than the previous document's fire.
+    bool previewIsThisGraphs_ = false;
     bool pushPending_ = false, pushReset_ = false;
     bool thumbnailTaken_ = false;
 

@@ -7,8 +7,10 @@
 #include <QSettings>
 #include <QSlider>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTest>
 
+#include "document.h"
 #include "editor_test_util.h"
 #include "main_window.h"
 #include "simulation_controller.h"
@@ -63,6 +65,36 @@ private Q_SLOTS:
         QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(3));
         QVERIFY(w.viewport()->snapshot() == w.controller()->cache().at(3));
         QCOMPARE(w.controller()->frame(), simulated);  // nothing was simulated meanwhile
+    }
+
+    // File ▸ New starts a graph that does not compile yet: the preview must not go on showing
+    // the previous document's fire. It shows an empty scene, a new run, from frame 0.
+    void aNewGraphShowsNothingRatherThanThePreviousFire() {
+        MainWindow w(testutil::noAutosave());
+        QVERIFY(runTo(w, 20));
+        const auto before = w.controller()->latest();
+        QVERIFY(before && !before->tracerPosition.empty());
+        action(w, "newAction")->trigger();
+        QVERIFY(w.document()->graph().nodes().empty());
+        QVERIFY2(QTest::qWaitFor([&] {
+                     const auto s = w.controller()->latest();
+                     return s && s->sceneRevision != before->sceneRevision;
+                 }, 30000),
+                 "the preview kept the previous document's run");
+        QVERIFY(w.controller()->runFramesBlocking(3));
+        const auto after = w.controller()->latest();
+        QVERIFY(after->tracerPosition.empty() && after->vortonPosition.empty() && after->layers.empty());
+        QVERIFY2(w.statusBar()->currentMessage().contains("Nothing to preview"), qPrintable(w.statusBar()->currentMessage()));
+        // A broken edit of a graph that did compile keeps its last good scene running.
+        QVERIFY(runTo(w, 5));
+        const auto good = w.controller()->latest();
+        QVERIFY(!good->tracerPosition.empty());
+        w.document()->removeNodes({"solver1"});
+        QCoreApplication::processEvents();
+        QVERIFY(w.controller()->runFramesBlocking(2));
+        QVERIFY(!w.controller()->latest()->tracerPosition.empty());
+        QCOMPARE(w.controller()->latest()->sceneRevision, good->sceneRevision);
+        w.document()->undoStack()->setClean();
     }
 
     // Step Back and Step walk the cache one frame at a time without simulating; Step at the
