@@ -40,6 +40,7 @@
 #include "document.h"
 #include "file_actions.h"
 #include "flipbook.h"
+#include "guides.h"
 #include "help.h"
 #include "inspector.h"
 #include "node_canvas.h"
@@ -48,7 +49,6 @@
 #include "pyrograph/nodes/preset.h"
 #include "pyrograph/nodes/runtime.h"
 #include "simulation_controller.h"
-#include "guides.h"
 #include "viewport_widget.h"
 #ifdef PYROGRAPH_HAVE_BAKE
 #include "bake_dialog.h"
