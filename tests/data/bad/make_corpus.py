@@ -320,6 +320,20 @@ case("denormal.json", "a denormal time step, far below the minimum",
      [["solver1"], ["time_step"], ["outside the allowed range"]],
      dump(mutated(lambda d: node(d, "solver1")["params"].__setitem__("time_step", 5e-324))))
 
+def with_physics(node_id, node_type, params):
+    def fn(d):
+        d["nodes"].append({"id": node_id, "type": node_type, "muted": False, "params": params})
+        d["connections"].append({"from": node_id, "from_port": "physics", "to": "solver1", "to_port": "physics"})
+    return fn
+
+
+case("vortex-zero-axis.json", "a Vortex force with a zero axis",
+     [["whirl1"], ["axis"], ["non-zero axis"]],
+     dump(mutated(with_physics("whirl1", "vortex", {"axis": [0.0, 0.0, 0.0]}))))
+case("turbulence-zero-scale.json", "a Turbulence force of zero wavelength",
+     [["stir1"], ["scale"], ["outside the allowed range"]],
+     dump(mutated(with_physics("stir1", "turbulence", {"scale": 0.0}))))
+
 # ---- Versions ------------------------------------------------------------------------------
 case("future-version.json", "a format version from the future",
      [["/version"], ["from the future"]], dump(mutated(lambda d: d.__setitem__("version", 99))))
