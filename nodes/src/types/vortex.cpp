@@ -13,7 +13,8 @@ NodeDecl declareVortex() {
     b.addVec3("center", "Center").unit("m").range(-1000, 1000).softRange(-5, 5).defaultValue(pyro::Vec3{0, 1, 0})
         .tooltip("A point on the axis; the middle of the column when it has a height.");
     b.addVec3("axis", "Axis").range(-1, 1).defaultValue(pyro::Vec3{0, 1, 0})
-        .tooltip("Direction of the axis (normalised); the fluid turns counter-clockwise looking down it.");
+        .tooltip("Direction of the axis (normalised). Seen from the end it points to, a positive strength "
+                 "turns the fluid counter-clockwise.");
     b.addFloat("radius", "Radius").unit("m").range(0.001, 10000).softRange(0.05, 5).defaultValue(0.5)
         .tooltip("Radius of the core that turns as a solid body.");
     b.addFloat("height", "Height").unit("m").range(0, 10000).softRange(0, 10).defaultValue(0.0)
