@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/lanes_sincos.h"
+#include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/parallel.h"
 #include "sim/state.h"
 
@@ -50,7 +52,7 @@ VortexForceField::VortexForceField(const VortexForceDesc& d)
       halfHeight_(0.5f * d.height),
       strength_(d.strength) {}
 
-void VortexForceField::envelope(float z, float& g, float& dg) const {
+[[gnu::always_inline]] inline void VortexForceField::envelope(float z, float& g, float& dg) const {
     if (halfHeight_ <= 0.0f) {
         g = 1.0f;
         dg = 0.0f;
@@ -97,7 +99,7 @@ TurbulenceField::TurbulenceField(const TurbulenceDesc& d, std::uint64_t salt)
       speed_(d.speed) {
     SplitMix rng{std::uint64_t(d.seed) * 0xD1B54A32D192ED03ull ^ salt};
     const float k = float(kTwoPi) / d.scale;
-    for (Mode& m : modes_) {
+    for (int m = 0; m < kTurbulenceModes; ++m) {
         // A direction uniform on the sphere, and a direction uniform in the plane across it.
         const double cz = 2.0 * rng.uniform() - 1.0, az = kTwoPi * rng.uniform();
         const double sz = std::sqrt(std::max(0.0, 1.0 - cz * cz));
@@ -105,15 +107,55 @@ TurbulenceField::TurbulenceField(const TurbulenceDesc& d, std::uint64_t salt)
         const Vec3 helper = std::fabs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
         const Vec3 e1 = normalized(cross(n, helper)), e2 = cross(n, e1);
         const double psi = kTwoPi * rng.uniform();
-        m.k = n * k;
-        m.a = normalized(e1 * float(std::cos(psi)) + e2 * float(std::sin(psi)));
-        m.kxa = cross(m.k, m.a);
-        m.phase = float(kTwoPi * rng.uniform());
-        m.rate = float(0.5 + rng.uniform());  // a frequency of its own, so the pattern never repeats
+        const Vec3 kv = n * k;
+        const Vec3 a = normalized(e1 * float(std::cos(psi)) + e2 * float(std::sin(psi)));
+        const Vec3 kxa = cross(kv, a);
+        kx_[m] = kv.x, ky_[m] = kv.y, kz_[m] = kv.z;
+        ax_[m] = a.x, ay_[m] = a.y, az_[m] = a.z;
+        cx_[m] = kxa.x, cy_[m] = kxa.y, cz_[m] = kxa.z;
+        phase_[m] = float(kTwoPi * rng.uniform());
+        rate_[m] = float(0.5 + rng.uniform());  // a frequency of its own, so the pattern never repeats
     }
 }
 
-void TurbulenceField::envelope(Vec3 x, float& g, Vec3& grad) const {
+namespace {
+
+using lanes8::F8;
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // always inlined: no call passes a vector (lanes8.h)
+// The sum of the lanes: halves, quarters, then the last pair (three adds, three shuffles).
+[[gnu::always_inline]] inline float sum(F8 v) {
+    typedef float F4 __attribute__((vector_size(16)));
+    F4 a = __builtin_shufflevector(v, v, 0, 1, 2, 3) + __builtin_shufflevector(v, v, 4, 5, 6, 7);
+    a += __builtin_shufflevector(a, a, 2, 3, 0, 1);
+    a += __builtin_shufflevector(a, a, 1, 0, 3, 2);
+    return a[0];
+}
+#pragma GCC diagnostic pop
+
+}  // namespace
+
+// sin and cos of the eight waves' phases k_m . d + phase_m, one lane each. Inline, as is the
+// envelope: used in this file only, and a call (the library is position-independent, so GCC
+// would not inline them by itself) passes the vectors through memory.
+[[gnu::always_inline]] inline void TurbulenceField::waves(const TurbulenceField& F, const float* phase, Vec3 d, F8& sine, F8& cosine) {
+    const F8 th = lanes8::load(F.kx_) * d.x + lanes8::load(F.ky_) * d.y + lanes8::load(F.kz_) * d.z + lanes8::load(phase);
+    lanes8::sinCos(th, sine, cosine);
+}
+
+TurbulenceField::Instant TurbulenceField::at(double t) const {
+    Instant i;
+    i.field_ = this;
+    for (int m = 0; m < kTurbulenceModes; ++m) {
+        // Reduced in double, so the pattern keeps its precision after hours of simulated time.
+        const double shift = std::fmod(kTwoPi * double(speed_) * double(rate_[m]) * t, kTwoPi);
+        i.phase_[m] = float(double(phase_[m]) - shift);
+    }
+    return i;
+}
+
+[[gnu::always_inline]] inline void TurbulenceField::envelope(Vec3 x, float& g, Vec3& grad) const {
     if (radius_ <= 0.0f) {
         g = 1.0f;
         grad = {};
@@ -127,36 +169,31 @@ void TurbulenceField::envelope(Vec3 x, float& g, Vec3& grad) const {
     grad = dist > 0.0f ? d * (-slope / dist) : Vec3{};
 }
 
-float TurbulenceField::phaseAt(const Mode& m, double t) const {
-    // Reduced in double, so the pattern keeps its precision after hours of simulated time.
-    return float(std::fmod(kTwoPi * double(speed_) * double(m.rate) * t, kTwoPi));
-}
-
-Vec3 TurbulenceField::force(Vec3 x, double t) const {
+Vec3 TurbulenceField::Instant::force(Vec3 x) const {
+    const TurbulenceField& F = *field_;
     float g;
     Vec3 grad;
-    envelope(x, g, grad);
+    F.envelope(x, g, grad);
     if (g == 0.0f) return {};
-    const Vec3 d = x - center_;
-    Vec3 f;
-    for (const Mode& m : modes_) f += m.a * std::sin(dot(m.k, d) + m.phase - phaseAt(m, t));
-    return f * (gain_ * g);
+    F8 sn, cs;
+    waves(F, phase_, x - F.center_, sn, cs);
+    const Vec3 f{sum(lanes8::load(F.ax_) * sn), sum(lanes8::load(F.ay_) * sn), sum(lanes8::load(F.az_) * sn)};
+    return f * (F.gain_ * g);
 }
 
-Vec3 TurbulenceField::curl(Vec3 x, double t) const {
+Vec3 TurbulenceField::Instant::curl(Vec3 x) const {
     // curl(g F) = g curl F + grad g x F; curl of a_m sin(k_m . x + ...) is (k_m x a_m) cos(...).
+    // The eight waves are the eight lanes of one vector (waves()).
+    const TurbulenceField& F = *field_;
     float g;
     Vec3 grad;
-    envelope(x, g, grad);
+    F.envelope(x, g, grad);
     if (g == 0.0f && lengthSquared(grad) == 0.0f) return {};
-    const Vec3 d = x - center_;
-    Vec3 f, c;
-    for (const Mode& m : modes_) {
-        const float th = dot(m.k, d) + m.phase - phaseAt(m, t);
-        f += m.a * std::sin(th);
-        c += m.kxa * std::cos(th);
-    }
-    return (c * g + cross(grad, f)) * gain_;
+    F8 sn, cs;
+    waves(F, phase_, x - F.center_, sn, cs);
+    const Vec3 f{sum(lanes8::load(F.ax_) * sn), sum(lanes8::load(F.ay_) * sn), sum(lanes8::load(F.az_) * sn)};
+    const Vec3 c{sum(lanes8::load(F.cx_) * cs), sum(lanes8::load(F.cy_) * cs), sum(lanes8::load(F.cz_) * cs)};
+    return (c * g + cross(grad, f)) * F.gain_;
 }
 
 // ---- Stage ----------------------------------------------------------------------------------
@@ -173,13 +210,14 @@ void forcesStage(State& s, float dt) {
     std::vector<TurbulenceField> stirs;
     for (std::size_t i = 0; i < d.turbulences.size(); ++i)
         stirs.emplace_back(d.turbulences[i], d.solver.seed * 0x9E3779B97F4A7C15ull + i);
-    const double tMid = s.time + 0.5 * double(dt);  // the curl at the middle of the substep
+    std::vector<TurbulenceField::Instant> now;  // the curl at the middle of the substep
+    for (const TurbulenceField& f : stirs) now.push_back(f.at(s.time + 0.5 * double(dt)));
     parallelFor(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t p = b; p < e; ++p) {
             const Vec3 x = v.position[p];
             Vec3 c;
             for (const VortexForceField& f : vortices) c += f.curl(x);
-            for (const TurbulenceField& f : stirs) c += f.curl(x, tMid);
+            for (const TurbulenceField::Instant& f : now) c += f.curl(x);
             const Vec3 w = v.vorticity[p] + c * dt;
             if (isFinite(w)) v.vorticity[p] = w;
         }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "common/lanes_sincos.h"
 #include "pyrograph/core/forces.h"
 #include "sim_test_util.h"
 
@@ -102,6 +103,29 @@ private Q_SLOTS:
         QVERIFY(checked > 3000);
         QVERIFY2(worstVortex < 5e-3 * vortexScale, "the vortex's curl is not the curl of its force");
         QVERIFY2(worstTurbulence < 5e-3 * turbulenceScale, "the turbulence's curl is not the curl of its force");
+    }
+
+    // The turbulence's eight waves take their sines and cosines eight at a time from polynomials
+    // (lanes8::sinCos): within 2e-7 of the library's (in double precision) over +-1e4 rad, the
+    // range it clamps phases to (1,600 wavelengths from the turbulence's centre).
+    void theWavesSinesAndCosinesMatchTheLibrarys() {
+        std::mt19937 rng(3);
+        double worst = 0.0;
+        for (double range : {4.0, 100.0, 1.0e3, 1.0e4}) {
+            std::uniform_real_distribution<float> u(-float(range), float(range));
+            for (int i = 0; i < 20000; ++i) {
+                lanes8::F8 x;
+                for (int l = 0; l < 8; ++l) x[l] = u(rng);
+                lanes8::F8 s, c;
+                lanes8::sinCos(x, s, c);
+                for (int l = 0; l < 8; ++l) {
+                    worst = std::max(worst, std::fabs(double(s[l]) - std::sin(double(x[l]))));
+                    worst = std::max(worst, std::fabs(double(c[l]) - std::cos(double(x[l]))));
+                }
+            }
+        }
+        qInfo("worst |error| of sin and cos over +-1e4 rad: %.2e", worst);
+        QVERIFY2(worst < 2e-7, "the polynomial sine or cosine is off");
     }
 
     // The divergence of a curl is zero: the vorticity the forces add has no sources, so vortex

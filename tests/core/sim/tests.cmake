@@ -27,3 +27,5 @@ pyrograph_add_test(NAME sim_eight_lane_helpers_agree_with_lane_by_lane_code SOUR
                    LIBS pyrograph::core)
 pyrograph_add_test(NAME sim_body_forces_add_their_curl_to_the_vorticity SOURCES ${_sim}/test_forces.cpp
                    LIBS pyrograph::core)
+# The forces test also checks the core-internal eight-lane sine and cosine.
+target_include_directories(sim_body_forces_add_their_curl_to_the_vorticity PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
