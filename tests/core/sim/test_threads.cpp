@@ -49,6 +49,15 @@ SimulationDesc everything(VelocityMethod method) {
     w.velocity = {0.2f, 0, 0};
     w.gust = 0.1f;
     d.winds = {w};
+    VortexForceDesc whirl;
+    whirl.center = {0, 0.5f, 0};
+    whirl.radius = 0.2f;
+    whirl.height = 1.5f;
+    d.vortexForces = {whirl};
+    TurbulenceDesc stir;
+    stir.radius = 1.0f;
+    stir.scale = 0.3f;
+    d.turbulences = {stir};
     d.lifetime.tracerMaxAge = 0.2f;
     return d;
 }
