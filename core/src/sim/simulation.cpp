@@ -365,12 +365,15 @@ void Simulation::advance(float dt) { impl_->advance(dt); }
 void Simulation::updateDescription(const SimulationDesc& desc) {
     validateDescription(desc);
     sim::State& s = impl_->s;
-    s.completeVelocityGrid();  // while the solver still holds the vortons of the last velocity stage
     const SimulationDesc old = s.desc;
     s.desc = desc;
     const VelocitySettings vs = sim::velocitySettingsOf(desc.solver);
     if (vs.method != s.solverSettings.method || vs.kernel != s.solverSettings.kernel ||
         vs.theta != s.solverSettings.theta || vs.gridResolution != s.solverSettings.gridResolution) {
+        // The grid's points left out are computed by the solver of the last velocity stage,
+        // which holds its vortons: complete the grid before that solver goes. Otherwise (a game
+        // moving a force every frame) they wait until someone asks for the grid, as after a step.
+        s.completeVelocityGrid();
         s.solverSettings = vs;
         s.solver = makeVelocitySolver(vs);
     }

@@ -68,15 +68,28 @@ struct Outcome {
     Tracers tracers;
     std::vector<BodyState> bodies;
     UniformGrid<Vec3> velocity;
+    UniformGrid<Vec3> afterNewSolver;  // the grid asked for right after the solver was replaced
     std::size_t leftOut = 0;       // grid points not computed by the velocity stages, summed
     std::size_t farMidpoints = 0;  // particles advected after the rest was computed, summed
 };
 
-Outcome run(SimulationDesc d, VelocityGridFill fill, int frames, int gridEvery) {
+// With `retune`, the description is updated before every frame as a game moving a force would
+// (the vortex's centre moves), and once with another opening angle (a new solver).
+Outcome run(SimulationDesc d, VelocityGridFill fill, int frames, int gridEvery, bool retune = false) {
     d.solver.gridFill = fill;
     Simulation sim(d);
     Outcome o;
     for (int f = 1; f <= frames; ++f) {
+        if (retune) {
+            SimulationDesc next = sim.description();
+            if (next.vortexForces.empty()) next.vortexForces.push_back({});
+            next.vortexForces[0].center = {0.02f * float(f), 0.5f, 0.0f};
+            next.vortexForces[0].radius = 0.3f;
+            const bool newSolver = f == frames / 2 + 1;  // not a frame whose grid was asked for
+            if (newSolver) next.solver.theta = 0.6f;
+            sim.updateDescription(next);
+            if (newSolver) o.afterNewSolver = sim.velocityGrid();
+        }
         sim.step();
         const Diagnostics& g = sim.diagnostics();
         o.leftOut += g.gridPoints - g.gridPointsComputed;
@@ -99,6 +112,10 @@ void compare(const Outcome& whole, const Outcome& part, const char* what) {
     QCOMPARE(part.velocity.size(), whole.velocity.size());
     QVERIFY2(std::memcmp(part.velocity.data(), whole.velocity.data(), whole.velocity.size() * sizeof(Vec3)) == 0,
              qPrintable(QString("%1: the velocity grid differs").arg(what)));
+    QCOMPARE(part.afterNewSolver.size(), whole.afterNewSolver.size());
+    QVERIFY2(std::memcmp(part.afterNewSolver.data(), whole.afterNewSolver.data(),
+                         whole.afterNewSolver.size() * sizeof(Vec3)) == 0,
+             qPrintable(QString("%1: the grid asked for after a new solver differs").arg(what)));
     QCOMPARE(whole.leftOut, std::size_t(0));
 }
 
@@ -125,6 +142,10 @@ private Q_SLOTS:
         const int frames = simtest::reducedSize() ? 12 : 30;
         compare(run(d, VelocityGridFill::Whole, frames, 7), run(d, VelocityGridFill::AroundParticles, frames, 7),
                 "treecode, Adams-Bashforth tracers");
+        // A description updated before every frame, and once with a new solver: the points left
+        // out are computed when asked for, or before the solver they belong to is replaced.
+        compare(run(d, VelocityGridFill::Whole, frames, 7, true), run(d, VelocityGridFill::AroundParticles, frames, 7, true),
+                "treecode, the description updated every frame");
     }
 
     // With one substep allowed and fast flow the particles move several cells per substep, so
