@@ -1,6 +1,7 @@
 // Generates docs/nodes.md from the node declarations.
 #include "pyrograph/nodes/docs.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "number_format.h"
@@ -76,13 +77,21 @@ std::string nodeReferenceMarkdown() {
       << "(see [preset-format.md](preset-format.md)); the slider range is only a hint for the editor.\n"
       << "Parameters marked *reset* take effect when the simulation restarts.\n\n"
       << "A wire connects an output to an input of the same type:\n\n"
-      << "| Type | From | To |\n|---|---|---|\n"
-      << "| Source | Emitter, Initial Shape, Merge | Solver, Merge |\n"
-      << "| Physics | Combustion, Flame to Smoke, Buoyancy, Heat, Wind, Vortex, Turbulence, Lifetime | Solver |\n"
-      << "| Body | Sphere Body | Solver |\n"
-      << "| Simulation | Solver | Output |\n"
-      << "| Layer | Render Layer | Output |\n\n"
-      << "A muted node contributes nothing; a muted Merge still passes its sources through.\n\n";
+      << "| Type | From | To |\n|---|---|---|\n";
+    // Read from the declarations: the node types with an output, and with an input, of each type.
+    for (PortType t : {PortType::Source, PortType::Physics, PortType::Body, PortType::Simulation, PortType::Layer}) {
+        auto labels = [&](bool outputs) {
+            std::string list;
+            for (const NodeDecl& d : nodeTypes()) {
+                const auto& ports = outputs ? d.outputs : d.inputs;
+                if (std::any_of(ports.begin(), ports.end(), [&](const PortDecl& p) { return p.type == t; }))
+                    list += (list.empty() ? "" : ", ") + d.label;
+            }
+            return list;
+        };
+        o << "| " << portTypeName(t) << " | " << labels(true) << " | " << labels(false) << " |\n";
+    }
+    o << "\nA muted node contributes nothing; a muted Merge still passes its sources through.\n\n";
     o << "## Contents\n\n";
     for (const NodeDecl& d : nodeTypes()) o << "- [" << d.label << "](#" << d.type << ") (" << d.category << ")\n";
     o << "\n";

@@ -45,7 +45,7 @@ struct ParamDecl {
 // Data flowing along wires. A connection is legal only between equal types.
 enum class PortType {
     Source,   // emitters and initial shapes -> solver
-    Physics,  // combustion, flame to smoke, buoyancy, heat, wind, lifetime -> solver
+    Physics,  // combustion, flame to smoke, buoyancy, heat, wind, vortex, turbulence, lifetime -> solver
     Body,     // sphere bodies -> solver
     Simulation,  // solver -> output
     Layer,    // render layers -> output
