@@ -9,6 +9,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QTimer>
@@ -33,6 +34,48 @@ int decimalsFor(const nodes::ParamDecl& d) {
 }
 
 QString unitSuffix(const nodes::ParamDecl& d) { return d.unit.empty() ? QString() : " " + q(d.unit); }
+
+// Parameters whose useful values are too small for six decimals (a radiative cooling of 2e-11):
+// their spin box writes and reads them in scientific notation.
+bool needsScientific(const nodes::ParamDecl& d) {
+    if (d.type != nodes::ParamType::Float) return false;
+    const double def = std::fabs(std::get<double>(d.defaultValue));
+    return d.softMax - d.softMin < 0.01 || (def > 0.0 && def < 1e-3);
+}
+
+// A QDoubleSpinBox that shows "2e-11" instead of "0.000000": four significant digits, any
+// exponent, and it keeps the value exactly (no rounding to a number of decimals). Steps adapt to
+// the value's magnitude (a tenth of its leading digit).
+class ScientificSpinBox : public QDoubleSpinBox {
+public:
+    ScientificSpinBox() {
+        setDecimals(323);  // Qt's most: the value is not rounded
+        setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+    }
+    QString textFromValue(double v) const override { return locale().toString(v, 'g', 4); }
+    double valueFromText(const QString& text) const override {
+        bool ok = false;
+        const double v = locale().toDouble(strip(text), &ok);
+        return ok ? v : value();
+    }
+    QValidator::State validate(QString& text, int&) const override {
+        const QString t = strip(text);
+        if (t.isEmpty() || t == QLatin1String("-") || t == QLatin1String("+")) return QValidator::Intermediate;
+        bool ok = false;
+        const double v = locale().toDouble(t, &ok);
+        if (ok) return v >= minimum() && v <= maximum() ? QValidator::Acceptable : QValidator::Intermediate;
+        // A number being typed: "1e", "1e-", "2." are on their way.
+        static const QRegularExpression partial(QStringLiteral("^[+-]?(\\d+[.,]?\\d*|[.,]\\d*)([eE][+-]?\\d*)?$"));
+        return partial.match(t).hasMatch() ? QValidator::Intermediate : QValidator::Invalid;
+    }
+
+private:
+    QString strip(QString t) const {
+        if (!prefix().isEmpty() && t.startsWith(prefix())) t.remove(0, prefix().size());
+        if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
+        return t.trimmed();
+    }
+};
 
 QString swatchStyle(const nodes::Color& c) {
     auto to8 = [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
@@ -239,8 +282,8 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
             ispin->setSuffix(unitSuffix(d));
             spinBase = ispin;
         } else {
-            dspin = new QDoubleSpinBox;
-            dspin->setDecimals(isInt ? 0 : decimalsFor(d));
+            dspin = needsScientific(d) ? new ScientificSpinBox : new QDoubleSpinBox;
+            if (!needsScientific(d)) dspin->setDecimals(isInt ? 0 : decimalsFor(d));
             dspin->setRange(d.min, d.max);
             dspin->setSingleStep(isInt ? 1.0 : (d.softMax - d.softMin) / 100.0);
             dspin->setSuffix(unitSuffix(d));

@@ -4,6 +4,8 @@
 #include <limits>
 #include <map>
 #include <QClipboard>
+#include <QComboBox>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -408,6 +410,106 @@ private Q_SLOTS:
         // An undo elsewhere updates the inspector.
         doc->undoStack()->undo();
         QCOMPARE(spin->value(), d->softMax);
+    }
+
+    // Every parameter of every node type, as declared, has its editor in the inspector, showing
+    // the default; an edit through it is one undo command on the document, and its undo brings
+    // the default back. (Adding a node type needs nothing in the inspector.)
+    void everyParameterOfEveryNodeTypeHasAnEditorThatEditsThroughTheDocument() {
+        // A spin box shows a value to its decimals.
+        auto shows = [](const QDoubleSpinBox* spin, double v) { return std::fabs(spin->value() - v) <= 0.5 * std::pow(10.0, -spin->decimals()); };
+        int edited = 0;
+        for (const nodes::NodeDecl& type : nodes::nodeTypes()) {
+            doc->newGraph();
+            const QString id = doc->addNode(QString::fromStdString(type.type), {0, 0});
+            QVERIFY(!id.isEmpty());
+            Inspector insp(doc.get());
+            insp.show();
+            insp.setNode(id);
+            for (const nodes::ParamDecl& d : type.params) {
+                const QString pid = QString::fromStdString(d.id);
+                const QString where = QString::fromStdString(type.type + "." + d.id);
+                QWidget* w = insp.findChild<QWidget*>("param_" + pid);
+                QVERIFY2(w && w->isEnabled(), qPrintable("no editor for " + where));
+                const nodes::ParamValue before = doc->graph().findNode(id.toStdString())->params.at(d.id);
+                const int commands = doc->undoStack()->index();
+                bool changed = true;
+                switch (d.type) {
+                    case nodes::ParamType::Float: {
+                        auto* spin = qobject_cast<QDoubleSpinBox*>(w);
+                        QVERIFY2(spin, qPrintable(where));
+                        QVERIFY2(shows(spin, std::get<double>(d.defaultValue)), qPrintable(where));
+                        spin->setValue(d.softMin + 0.375 * (d.softMax - d.softMin));
+                        break;
+                    }
+                    case nodes::ParamType::Int: {
+                        auto* spin = qobject_cast<QAbstractSpinBox*>(w);
+                        QVERIFY2(spin, qPrintable(where));
+                        const bool up = double(std::get<long long>(d.defaultValue)) < d.max;
+                        spin->stepBy(up ? 1 : -1);
+                        break;
+                    }
+                    case nodes::ParamType::Bool: {
+                        auto* box = qobject_cast<QCheckBox*>(w);
+                        QVERIFY2(box, qPrintable(where));
+                        QCOMPARE(box->isChecked(), std::get<bool>(d.defaultValue));
+                        box->click();
+                        break;
+                    }
+                    case nodes::ParamType::Enum: {
+                        auto* combo = qobject_cast<QComboBox*>(w);
+                        QVERIFY2(combo && combo->count() == int(d.options.size()), qPrintable(where));
+                        combo->setCurrentIndex(combo->currentIndex() == 0 ? 1 : 0);
+                        break;
+                    }
+                    case nodes::ParamType::Vec3: {
+                        auto* x = insp.findChild<QDoubleSpinBox*>(QStringLiteral("param_%1_0").arg(pid));
+                        QVERIFY2(x && insp.findChild<QDoubleSpinBox*>(QStringLiteral("param_%1_2").arg(pid)), qPrintable(where));
+                        QVERIFY2(shows(x, double(std::get<pyro::Vec3>(d.defaultValue).x)), qPrintable(where));
+                        x->setValue(x->value() == d.softMax ? d.softMin : d.softMax);
+                        break;
+                    }
+                    case nodes::ParamType::Color:
+                        QVERIFY2(insp.findChild<QWidget*>("swatch_" + pid), qPrintable(where));
+                        changed = false;  // edited through a colour dialog (theInspectorShowsTheDeclaredRangeAndUnit's sibling tests)
+                        break;
+                }
+                if (!changed) continue;
+                QVERIFY2(!(doc->graph().findNode(id.toStdString())->params.at(d.id) == before),
+                         qPrintable("the editor did not change " + where));
+                QCOMPARE(doc->undoStack()->index(), commands + 1);
+                doc->undoStack()->undo();
+                QVERIFY2(doc->graph().findNode(id.toStdString())->params.at(d.id) == before,
+                         qPrintable("undo did not restore " + where));
+                ++edited;
+            }
+        }
+        QVERIFY(edited > 60);
+    }
+
+    // A parameter whose values are far below a millionth (radiative cooling, 2e-11 in the
+    // campfire) shows them in scientific notation, and takes what is typed so, exactly.
+    // DEFECT (before): six decimals showed "0.000000", and typing a value rounded it to 0.
+    void aTinyParameterIsShownAndTypedInScientificNotation() {
+        const QString h = doc->addNode("heat", {0, 0});
+        Inspector insp(doc.get());
+        insp.show();
+        insp.setNode(h);
+        auto* spin = insp.findChild<QDoubleSpinBox*>("param_radiative_cooling");
+        QVERIFY(spin);
+        QVERIFY2(spin->text().startsWith("2e-11"), qPrintable(spin->text()));
+        spin->selectAll();
+        QTest::keyClicks(spin, "3.5e-10");
+        QTest::keyClick(spin, Qt::Key_Return);
+        QCOMPARE(doc->graph().findNode(h.toStdString())->getFloat("radiative_cooling"), 3.5e-10);
+        QVERIFY2(spin->text().startsWith("3.5e-10"), qPrintable(spin->text()));
+        // Letters are refused; a number on its way ("1e-") is not.
+        spin->selectAll();
+        QTest::keyClicks(spin, "x");
+        QCOMPARE(doc->graph().findNode(h.toStdString())->getFloat("radiative_cooling"), 3.5e-10);
+        int pos = 0;
+        QString typing = QStringLiteral("1e-");
+        QCOMPARE(spin->validate(typing, pos), QValidator::Intermediate);
     }
 
     void theSeedSceneCanBeBuiltFromAnEmptyGraph() {
