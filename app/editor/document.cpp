@@ -280,7 +280,9 @@ std::vector<nodes::Issue> Document::issuesFor(const std::string& nodeId) const {
 void Document::revalidate() {
     ++validations_;
     try {
-        issues_ = nodes::validate(graph_);
+        // compile() runs validate() and then each node's own checks (a zero axis, fractions over
+        // 1) and the solver's: the badges and the status show every reason the graph would not run.
+        issues_ = nodes::compile(graph_).issues;
     } catch (const std::exception& e) {
         issues_ = {nodes::Issue{nodes::Severity::Error, {}, {}, e.what()}};
     }

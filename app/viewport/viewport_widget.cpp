@@ -632,7 +632,11 @@ void ViewportWidget::Impl::drawGuides(const QMatrix4x4& vp) {
     lineProg->bind();
     lineProg->setUniformValue("uViewProj", vp);
     glBindVertexArray(guideVao);
+    // On top of everything: a ring lying on the ground would fight the ground's depth, and a guide
+    // is there to be seen through the ground and the bodies as through the fire.
+    glDisable(GL_DEPTH_TEST);
     glDrawArrays(GL_LINES, 0, guideVertexCount);
+    glEnable(GL_DEPTH_TEST);
 }
 
 bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool transparent, HdrTarget& target) {

@@ -257,7 +257,10 @@ struct ReaderV {
         else throw Failure{p, "expected an integer"};
         if (v < static_cast<long double>(std::numeric_limits<T>::min()) ||
             v > static_cast<long double>(std::numeric_limits<T>::max()))
-            throw Failure{p, "integer out of range"};
+            throw Failure{p, "integer out of range: must lie in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                                 std::to_string(std::numeric_limits<T>::max()) + "], got " +
+                                 (j.is_number_unsigned() ? std::to_string(j.get<unsigned long long>())
+                                                         : std::to_string(j.get<long long>()))};
         out = j.is_number_unsigned() ? static_cast<T>(j.get<unsigned long long>()) : static_cast<T>(j.get<long long>());
     }
 

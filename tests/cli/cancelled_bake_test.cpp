@@ -208,6 +208,22 @@ private Q_SLOTS:
         }
     }
 
+    // The memory guard (a frame's dense box beyond maxVoxelsPerFrame) names the frame's file.
+    void aFrameTooBigForTheMemoryGuardIsNamed() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        pyro::bake::BakeSettings s;
+        s.maxVoxelsPerFrame = 8;  // fewer than any frame of fire has
+        std::string error;
+        try {
+            (void)pyro::bake::bakeScene(campfire(), 1, 2, fs::path(tmp.path().toStdString()), s, {});
+        } catch (const pyro::bake::BakeError& e) {
+            error = e.what();
+        }
+        QVERIFY2(error.find("campfire.0001.vdb: ") != std::string::npos, error.c_str());
+        QVERIFY2(error.find("raise the voxel size") != std::string::npos, error.c_str());
+    }
+
     void byteSizesReadAsPeopleWriteThem() {
         QCOMPARE(pyro::bake::byteSize(0), std::string("0 B"));
         QCOMPARE(pyro::bake::byteSize(999), std::string("999 B"));

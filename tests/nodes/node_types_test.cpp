@@ -213,13 +213,20 @@ private Q_SLOTS:
         QCOMPARE(t.radius, 1.5f);
         QVERIFY(t.center == (Vec3{0, 1, 0}));
         QCOMPARE(t.seed, 4000000000u);  // the whole unsigned range
-        // A zero axis has no direction to turn about: refused on the node's axis.
-        g.setParam("whirl", "axis", Vec3{0, 0, 0});
-        const auto r = compile(g);
-        QVERIFY(!r.scene);
-        bool named = false;
-        for (const auto& i : r.issues) named |= i.nodeId == "whirl" && i.field == "axis" && i.severity == Severity::Error;
-        QVERIFY2(named, issuesText(r.issues).c_str());
+        // An axis too short to normalise has no direction to turn about: refused on the node's
+        // axis, by the same threshold as the solver's (pyro::usableDirection), zero or not.
+        for (Vec3 axis : {Vec3{0, 0, 0}, Vec3{1e-12f, 0, 0}}) {
+            g.setParam("whirl", "axis", axis);
+            const auto r = compile(g);
+            QVERIFY(!r.scene);
+            bool named = false;
+            for (const auto& i : r.issues)
+                named |= i.nodeId == "whirl" && i.field == "axis" && i.severity == Severity::Error &&
+                         i.message.find("too short to give a direction") != std::string::npos;
+            QVERIFY2(named, issuesText(r.issues).c_str());
+        }
+        g.setParam("whirl", "axis", Vec3{1e-9f, 0, 0});  // short, but a direction
+        QVERIFY(compile(g).scene.has_value());
     }
 
     void lifetimeSetsMaximumAges() {

@@ -127,7 +127,11 @@ private Q_SLOTS:
         expectLoadError(broken.dump(), "/simulation/solver: missing key 'seed'");
         broken = doc;
         broken["simulation"]["solver"]["max_vortons"] = -4;
-        expectLoadError(broken.dump(), "/simulation/solver/max_vortons: integer out of range");
+        expectLoadError(broken.dump(), "/simulation/solver/max_vortons: integer out of range: must lie in [0, 4294967295], got -4");
+        // The force lists came after the first exports: a turbulence's seed is checked the same way.
+        broken = nlohmann::ordered_json::parse(exportRuntime(compilePreset("fire-whirl")));
+        broken["simulation"]["turbulences"][0]["seed"] = 4294967296ull;
+        expectLoadError(broken.dump(), "/simulation/turbulences/0/seed: integer out of range: must lie in [0, 4294967295], got 4294967296");
         broken = doc;
         broken["simulation"]["stages"].push_back("teleport");
         expectLoadError(broken.dump(), "unknown stage 'teleport'");

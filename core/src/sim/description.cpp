@@ -73,7 +73,7 @@ void position(const std::string& f, Vec3 v) {
 }
 void nonZero(const std::string& f, Vec3 v) {
     finite(f, v);
-    if (!(lengthSquared(v) > 1e-20f)) refuse(f, "must not be the zero vector");
+    if (!usableDirection(v)) refuse(f, "is too short to give a direction (its length must exceed 1e-10)");
 }
 void fractions(const std::string& prefix, float fuel, float flame, float smoke) {
     range(prefix + ".fuel", fuel, 0.0f, 1.0f);

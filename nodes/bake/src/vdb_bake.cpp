@@ -207,15 +207,6 @@ std::optional<std::string> readBackProblem(const fs::path& path, const std::stri
     }
 }
 
-// "; the disk is full" when the file system holding `dir` has next to no space left.
-std::string freeSpaceNote(const fs::path& dir) {
-    std::error_code ec;
-    const fs::space_info sp = fs::space(dir.empty() ? fs::path(".") : dir, ec);
-    if (ec) return {};
-    if (sp.available < (std::uintmax_t(1) << 20)) return "; the disk is full (" + std::to_string(sp.available) + " bytes free)";
-    return {};
-}
-
 }  // namespace
 
 bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings& s,
@@ -224,6 +215,14 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
         throw BakeError("voxel size must be a positive number of metres, got " + std::to_string(s.voxelSize));
     initOpenVdb();
 
+    // A grid too big for the memory guard: the message names the frame's file.
+    auto boxOf = [&](const GridShape& shape, const char* what) {
+        try {
+            return indexBoxOf(shape, s.voxelSize, s.maxVoxelsPerFrame, what);
+        } catch (const BakeError& e) {
+            throw BakeError(file.string() + ": " + e.what());
+        }
+    };
     const auto xform = openvdb::math::Transform::createLinearTransform(double(s.voxelSize));
     auto density = makeGrid<openvdb::FloatGrid>("density", xform, s, "smoke mass fraction");
     auto flame = makeGrid<openvdb::FloatGrid>("flame", xform, s, "flame mass fraction");
@@ -243,7 +242,7 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
     // Scalars from the fused transfer grid.
     const UniformGrid<FluidSample>& fluidGrid = sim.fluidGrid();
     if (!fluidGrid.empty()) {
-        const IndexBox box = indexBoxOf(fluidGrid.shape(), s.voxelSize, s.maxVoxelsPerFrame, "fluid");
+        const IndexBox box = boxOf(fluidGrid.shape(), "fluid");
         const float tol = s.tolerance;
         const float tempOffset = s.absoluteTemperature ? 0.0f : ambient;
         const bool ok = forEachSlab(box, cancel, [&](const openvdb::CoordBBox& slab) {
@@ -265,7 +264,7 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
     // Velocity from the velocity grid.
     const UniformGrid<Vec3>& velocityGrid = sim.velocityGrid();
     if (!velocityGrid.empty()) {
-        const IndexBox box = indexBoxOf(velocityGrid.shape(), s.voxelSize, s.maxVoxelsPerFrame, "velocity");
+        const IndexBox box = boxOf(velocityGrid.shape(), "velocity");
         const openvdb::Vec3s tol(s.tolerance);
         const bool ok = forEachSlab(box, cancel, [&](const openvdb::CoordBBox& slab) {
             openvdb::tools::Dense<openvdb::Vec3s> dVel(slab);
@@ -314,9 +313,19 @@ bool writeFrame(const Simulation& sim, const fs::path& file, const BakeSettings&
     // grid, and reading it back costs little (reading every grid back made a bake 1.6x slower).
     std::error_code ec;
     if (auto problem = readBackProblem(tmp, grids.back()->getName())) {
+        // A full disk is the usual cause: say so in those words, measured before the partial file
+        // goes (after it, the space it took is free again).
+        std::error_code sizeError, spaceError;
+        const std::uintmax_t written = fs::file_size(tmp, sizeError);
+        const fs::space_info space = fs::space(tmp.parent_path().empty() ? fs::path(".") : tmp.parent_path(), spaceError);
         fs::remove(tmp, ec);
-        throw BakeError(tmp.string() + ": the file was cut short while writing (reading it back: " + *problem + ")" +
-                        freeSpaceNote(tmp.parent_path()));
+        if (!spaceError && space.available < (std::uintmax_t(1) << 20))
+            throw BakeError(file.string() + ": the disk filled while this frame was being written (" +
+                            (sizeError ? std::string("part of it") : byteSize(written)) + " written, " +
+                            byteSize(space.available) +
+                            " left); the partial frame was removed. Raise the voxel size, store half floats, "
+                            "compress, bake fewer frames or free space");
+        throw BakeError(tmp.string() + ": the file was cut short while writing (reading it back: " + *problem + ")");
     }
     fs::rename(tmp, file, ec);
     if (ec) {

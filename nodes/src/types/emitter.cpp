@@ -68,8 +68,9 @@ NodeDecl declareEmitter() {
         if (n.getFloat("fuel") + n.getFloat("flame") + n.getFloat("smoke") > 1.0 + 1e-9)
             ctx.issues.push_back({Severity::Error, n.id, "fuel",
                                   "fuel + flame + smoke fractions add up to more than 1"});
-        if (e.shape == pyro::EmitterShape::Disc && pyro::lengthSquared(e.normal) == 0.0f)
-            ctx.issues.push_back({Severity::Error, n.id, "normal", "a disc emitter needs a non-zero normal"});
+        if (e.shape == pyro::EmitterShape::Disc && !pyro::usableDirection(e.normal))
+            ctx.issues.push_back({Severity::Error, n.id, "normal",
+                                  "a disc emitter needs a normal: this one is too short to give a direction (length at most 1e-10)"});
         ctx.scene.simulation.emitters.push_back(e);
         ctx.stages.insert(pyro::StageId::Emit);
     });

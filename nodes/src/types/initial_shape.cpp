@@ -50,9 +50,11 @@ NodeDecl declareInitialShape() {
         s.fuel = f(n, "fuel");
         s.vortons = static_cast<std::uint32_t>(n.getInt("vortons"));
         s.tracers = static_cast<std::uint32_t>(n.getInt("tracers"));
-        if ((s.kind == pyro::InitialShapeKind::VortexRing || s.kind == pyro::InitialShapeKind::VortexTube) &&
-            pyro::lengthSquared(s.axis) == 0.0f)
-            ctx.issues.push_back({Severity::Error, n.id, "axis", "a ring or tube needs a non-zero axis"});
+        // The simulation normalises every kind's axis (only rings and tubes use it): one too short
+        // to give a direction is refused here, on the node, rather than by the solver.
+        if (!pyro::usableDirection(s.axis))
+            ctx.issues.push_back({Severity::Error, n.id, "axis",
+                                  "the axis is too short to give a direction (length at most 1e-10)"});
         ctx.scene.simulation.initialShapes.push_back(s);
     });
     return b.build();

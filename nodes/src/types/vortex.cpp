@@ -29,8 +29,9 @@ NodeDecl declareVortex() {
         v.radius = f(n, "radius");
         v.height = f(n, "height");
         v.strength = f(n, "strength");
-        if (pyro::lengthSquared(v.axis) == 0.0f) {
-            ctx.issues.push_back({Severity::Error, n.id, "axis", "a vortex needs a non-zero axis"});
+        if (!pyro::usableDirection(v.axis)) {
+            ctx.issues.push_back({Severity::Error, n.id, "axis",
+                                  "a vortex needs an axis: this one is too short to give a direction (length at most 1e-10)"});
             return;
         }
         ctx.scene.simulation.vortexForces.push_back(v);

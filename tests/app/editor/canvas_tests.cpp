@@ -512,6 +512,30 @@ private Q_SLOTS:
         QCOMPARE(spin->validate(typing, pos), QValidator::Intermediate);
     }
 
+    // A node's own checks (a vortex's axis too short to give a direction, an emitter's fractions
+    // over 1) are issues of the document, on the node and the parameter, as range errors are:
+    // the badge and the issue count show them, not "Graph OK".
+    // DEFECT (before): the document listed validate()'s issues only, so these said "Graph OK"
+    // while the preview refused the graph.
+    void aNodesOwnCheckIsAnIssueOnTheNode() {
+        QString error;
+        QVERIFY2(doc->load(PYROGRAPH_SOURCE_DIR "/presets/fire-whirl.json", &error), qPrintable(error));
+        QVERIFY(!nodes::hasErrors(doc->issues()));
+        auto errorOn = [&](const char* node, const char* field) {
+            for (const auto& i : doc->issues())
+                if (i.severity == nodes::Severity::Error && i.nodeId == node && i.field == field) return true;
+            return false;
+        };
+        QVERIFY(doc->setParam("whirl", "axis", nodes::ParamValue(pyro::Vec3{0, 0, 0})));
+        QVERIFY2(errorOn("whirl", "axis"), "a zero axis is not an issue on the vortex");
+        doc->undoStack()->undo();
+        QVERIFY(!nodes::hasErrors(doc->issues()));
+        QVERIFY(doc->setParam("pool", "flame", nodes::ParamValue(0.5)));  // fuel 0.8 + flame 0.5
+        QVERIFY2(errorOn("pool", "fuel"), "fractions over 1 are not an issue on the emitter");
+        doc->undoStack()->undo();
+        QVERIFY(!nodes::hasErrors(doc->issues()));
+    }
+
     void theSeedSceneCanBeBuiltFromAnEmptyGraph() {
         // Rebuild presets/seed-ball.json with the editor's own edits (add, set, connect),
         // as an artist would in the canvas and inspector, and check it compiles to the same scene.

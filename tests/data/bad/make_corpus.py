@@ -328,7 +328,7 @@ def with_physics(node_id, node_type, params):
 
 
 case("vortex-zero-axis.json", "a Vortex force with a zero axis",
-     [["whirl1"], ["axis"], ["non-zero axis"]],
+     [["whirl1"], ["axis"], ["too short to give a direction"]],
      dump(mutated(with_physics("whirl1", "vortex", {"axis": [0.0, 0.0, 0.0]}))))
 case("turbulence-zero-scale.json", "a Turbulence force of zero wavelength",
      [["stir1"], ["scale"], ["outside the allowed range"]],

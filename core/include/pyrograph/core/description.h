@@ -252,6 +252,10 @@ struct SimulationDesc {
     std::vector<StageId> stages = defaultStages();  // which processes run, in this order
 };
 
+// Whether v can be normalised into a direction: finite, and longer than 1e-10 (an emitter's disc
+// normal, an initial shape's or a vortex's axis). The one threshold nodes and validation share.
+inline bool usableDirection(Vec3 v) { return isFinite(v) && lengthSquared(v) > 1e-20f; }
+
 // Throws InvalidDescriptionError naming the first field that is not finite or out of range.
 void validateDescription(const SimulationDesc& desc);
 
