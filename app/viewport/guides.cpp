@@ -16,13 +16,6 @@ void segment(std::vector<float>& out, pyro::Vec3 a, pyro::Vec3 b, GuideColor c) 
     vertex(out, b, c);
 }
 
-// Two unit vectors across `n` (unit), right-handed with it: e1 x e2 = n.
-void basis(pyro::Vec3 n, pyro::Vec3& e1, pyro::Vec3& e2) {
-    const pyro::Vec3 helper = std::fabs(n.x) < 0.9f ? pyro::Vec3{1, 0, 0} : pyro::Vec3{0, 1, 0};
-    e1 = pyro::normalized(pyro::cross(helper, n));
-    e2 = pyro::cross(n, e1);
-}
-
 void circle(std::vector<float>& out, pyro::Vec3 center, pyro::Vec3 e1, pyro::Vec3 e2, float radius, GuideColor c) {
     for (int i = 0; i < kGuideCircleSegments; ++i) {
         const float a0 = kTwoPi * float(i) / kGuideCircleSegments, a1 = kTwoPi * float(i + 1) / kGuideCircleSegments;
@@ -73,7 +66,7 @@ void addEmitterGuide(std::vector<float>& lines, const pyro::EmitterDesc& e, Guid
             const pyro::Vec3 n = pyro::normalized(e.normal);
             if (pyro::lengthSquared(n) == 0.0f) break;
             pyro::Vec3 e1, e2;
-            basis(n, e1, e2);
+            pyro::basisAround(n, e1, e2);
             circle(lines, o, e1, e2, h.x, c);
             segment(lines, o - e1 * h.x, o + e1 * h.x, c);
             segment(lines, o - e2 * h.x, o + e2 * h.x, c);
@@ -89,7 +82,7 @@ void addInitialShapeGuide(std::vector<float>& lines, const pyro::InitialShapeDes
         case pyro::InitialShapeKind::VortexRing: {
             if (pyro::lengthSquared(a) == 0.0f) break;
             pyro::Vec3 e1, e2;
-            basis(a, e1, e2);
+            pyro::basisAround(a, e1, e2);
             circle(lines, sh.center, e1, e2, sh.radius, c);
             break;
         }
@@ -105,7 +98,7 @@ void addVortexGuide(std::vector<float>& lines, const pyro::VortexForceDesc& v, G
     const pyro::Vec3 a = pyro::normalized(v.axis);
     if (pyro::lengthSquared(a) == 0.0f || !(v.radius > 0.0f)) return;
     pyro::Vec3 e1, e2;
-    basis(a, e1, e2);
+    pyro::basisAround(a, e1, e2);
     const float half = v.height > 0.0f ? 0.5f * v.height : 4.0f * v.radius;
     segment(lines, v.center - a * half, v.center + a * half, c);
     circle(lines, v.center, e1, e2, v.radius, c);

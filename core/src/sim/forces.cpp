@@ -4,6 +4,7 @@
 // position, with the curl in closed form from pyrograph/core/forces.h.
 #include "pyrograph/core/forces.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "common/lanes_sincos.h"
 #include "pyrograph/core/lanes8.h"
 #include "pyrograph/core/parallel.h"
+#include "sim/random.h"
 #include "sim/state.h"
 
 namespace pyro {
@@ -22,24 +24,12 @@ constexpr double kTwoPi = 6.28318530717958647692;
 // Perlin's smootherstep t^3 (6t^2 - 15t + 10), t = (x - e0)/(e1 - e0) clamped to [0, 1], and its
 // derivative in x. Its first two derivatives vanish at both ends, so an envelope made of it is
 // twice differentiable and the curl built from its gradient stays smooth.
-void smoothstep(float e0, float e1, float x, float& value, float& slope) {
+void smootherstep(float e0, float e1, float x, float& value, float& slope) {
     const float w = e1 - e0;
     const float t = std::clamp((x - e0) / w, 0.0f, 1.0f);
     value = t * t * t * (t * (6.0f * t - 15.0f) + 10.0f);
     slope = 30.0f * t * t * (1.0f - t) * (1.0f - t) / w;
 }
-
-// splitmix64: a well-mixed stream from any seed, the same on every platform.
-struct SplitMix {
-    std::uint64_t state;
-    std::uint64_t next() {
-        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
-};
 
 }  // namespace
 
@@ -59,34 +49,35 @@ VortexForceField::VortexForceField(const VortexForceDesc& d)
         return;
     }
     float ease, slope;
-    smoothstep(0.5f * halfHeight_, halfHeight_, std::fabs(z), ease, slope);
+    smootherstep(0.5f * halfHeight_, halfHeight_, std::fabs(z), ease, slope);
     g = 1.0f - ease;
     dg = z < 0.0f ? slope : -slope;
 }
 
-Vec3 VortexForceField::force(Vec3 x) const {
+// Where x lies against the column: its offset across the axis, the profile's falloff there
+// (1 in the core, radius^2/rho^2 outside) and the height envelope g with its slope.
+[[gnu::always_inline]] inline VortexForceField::Local VortexForceField::local(Vec3 x) const {
+    Local l;
     const Vec3 d = x - center_;
     const float z = dot(d, axis_);
-    const Vec3 r = d - axis_ * z;
-    const float rho2 = lengthSquared(r);
-    const float falloff = rho2 <= radius_ * radius_ ? 1.0f : radius_ * radius_ / rho2;
-    float g, dg;
-    envelope(z, g, dg);
-    return cross(axis_, r) * (g * strength_ * falloff);
+    l.r = d - axis_ * z;
+    const float rho2 = lengthSquared(l.r);
+    l.core = rho2 <= radius_ * radius_;
+    l.falloff = l.core ? 1.0f : radius_ * radius_ / rho2;
+    envelope(z, l.g, l.dg);
+    return l;
+}
+
+Vec3 VortexForceField::force(Vec3 x) const {
+    const Local l = local(x);
+    return cross(axis_, l.r) * (l.g * strength_ * l.falloff);
 }
 
 Vec3 VortexForceField::curl(Vec3 x) const {
     // curl(g F) = g curl F + grad g x F, with grad g = g'(z) axis and axis x (axis x r) = -r.
-    const Vec3 d = x - center_;
-    const float z = dot(d, axis_);
-    const Vec3 r = d - axis_ * z;
-    const float rho2 = lengthSquared(r);
-    const bool core = rho2 <= radius_ * radius_;
-    const float falloff = core ? 1.0f : radius_ * radius_ / rho2;
-    float g, dg;
-    envelope(z, g, dg);
-    Vec3 c = r * (-dg * strength_ * falloff);
-    if (core) c += axis_ * (2.0f * g * strength_);
+    const Local l = local(x);
+    Vec3 c = l.r * (-l.dg * strength_ * l.falloff);
+    if (l.core) c += axis_ * (2.0f * l.g * strength_);
     return c;
 }
 
@@ -97,24 +88,22 @@ TurbulenceField::TurbulenceField(const TurbulenceDesc& d, std::uint64_t salt)
       radius_(d.radius),
       gain_(d.amplitude * std::sqrt(2.0f / float(kTurbulenceModes))),
       speed_(d.speed) {
-    SplitMix rng{std::uint64_t(d.seed) * 0xD1B54A32D192ED03ull ^ salt};
+    sim::CounterRng rng(d.seed, salt);
     const float k = float(kTwoPi) / d.scale;
     for (int m = 0; m < kTurbulenceModes; ++m) {
         // A direction uniform on the sphere, and a direction uniform in the plane across it.
-        const double cz = 2.0 * rng.uniform() - 1.0, az = kTwoPi * rng.uniform();
-        const double sz = std::sqrt(std::max(0.0, 1.0 - cz * cz));
-        const Vec3 n{float(sz * std::cos(az)), float(sz * std::sin(az)), float(cz)};
-        const Vec3 helper = std::fabs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-        const Vec3 e1 = normalized(cross(n, helper)), e2 = cross(n, e1);
-        const double psi = kTwoPi * rng.uniform();
+        const Vec3 n = rng.unitVector();
+        Vec3 e1, e2;
+        basisAround(n, e1, e2);
+        const float psi = float(kTwoPi) * rng.uniform();
         const Vec3 kv = n * k;
-        const Vec3 a = normalized(e1 * float(std::cos(psi)) + e2 * float(std::sin(psi)));
+        const Vec3 a = normalized(e1 * std::cos(psi) + e2 * std::sin(psi));
         const Vec3 kxa = cross(kv, a);
         kx_[m] = kv.x, ky_[m] = kv.y, kz_[m] = kv.z;
         ax_[m] = a.x, ay_[m] = a.y, az_[m] = a.z;
         cx_[m] = kxa.x, cy_[m] = kxa.y, cz_[m] = kxa.z;
-        phase_[m] = float(kTwoPi * rng.uniform());
-        rate_[m] = float(0.5 + rng.uniform());  // a frequency of its own, so the pattern never repeats
+        phase_[m] = float(kTwoPi) * rng.uniform();
+        rate_[m] = 0.5f + rng.uniform();  // a frequency of its own, so the pattern never repeats
     }
 }
 
@@ -164,7 +153,7 @@ TurbulenceField::Instant TurbulenceField::at(double t) const {
     const Vec3 d = x - center_;
     const float dist = length(d);
     float ease, slope;
-    smoothstep(0.5f * radius_, radius_, dist, ease, slope);
+    smootherstep(0.5f * radius_, radius_, dist, ease, slope);
     g = 1.0f - ease;
     grad = dist > 0.0f ? d * (-slope / dist) : Vec3{};
 }

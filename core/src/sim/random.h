@@ -37,11 +37,4 @@ private:
     std::uint64_t n_ = 0;
 };
 
-// Two unit vectors completing `axis` (unit) to a right-handed orthonormal basis (e1 x e2 = axis).
-inline void basisAround(Vec3 axis, Vec3& e1, Vec3& e2) {
-    const Vec3 helper = std::fabs(axis.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    e1 = normalized(cross(helper, axis));
-    e2 = cross(axis, e1);
-}
-
 }  // namespace pyro::sim

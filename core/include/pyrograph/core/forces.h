@@ -18,6 +18,13 @@ public:
     Vec3 force(Vec3 x) const;  // m/s^2
     Vec3 curl(Vec3 x) const;   // 1/s^2
 private:
+    struct Local {
+        Vec3 r;                // offset across the axis, m
+        float falloff = 1.0f;  // 1 in the core, radius^2 / rho^2 outside
+        float g = 1.0f, dg = 0.0f;  // the height envelope and its slope along the axis, 1/m
+        bool core = true;
+    };
+    Local local(Vec3 x) const;
     // g(z) and dg/dz of the height envelope.
     void envelope(float z, float& g, float& dg) const;
     Vec3 center_, axis_;

@@ -41,6 +41,13 @@ inline Vec3 componentMin(Vec3 a, Vec3 b) { return {std::min(a.x, b.x), std::min(
 inline Vec3 componentMax(Vec3 a, Vec3 b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
 inline bool isFinite(Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
+// Two unit vectors completing `axis` (unit) to a right-handed orthonormal basis (e1 x e2 = axis).
+inline void basisAround(Vec3 axis, Vec3& e1, Vec3& e2) {
+    const Vec3 helper = std::fabs(axis.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    e1 = normalized(cross(helper, axis));
+    e2 = cross(axis, e1);
+}
+
 // Double-precision 3-vector for accumulating diagnostics (sums over many particles).
 struct Vec3d {
     double x = 0.0, y = 0.0, z = 0.0;
