@@ -113,9 +113,10 @@ void compare(const Outcome& whole, const Outcome& part, const char* what) {
     QVERIFY2(std::memcmp(part.velocity.data(), whole.velocity.data(), whole.velocity.size() * sizeof(Vec3)) == 0,
              qPrintable(QString("%1: the velocity grid differs").arg(what)));
     QCOMPARE(part.afterNewSolver.size(), whole.afterNewSolver.size());
-    QVERIFY2(std::memcmp(part.afterNewSolver.data(), whole.afterNewSolver.data(),
-                         whole.afterNewSolver.size() * sizeof(Vec3)) == 0,
-             qPrintable(QString("%1: the grid asked for after a new solver differs").arg(what)));
+    if (whole.afterNewSolver.size() > 0)  // only runs that replaced their solver have one (memcmp of no data is UB)
+        QVERIFY2(std::memcmp(part.afterNewSolver.data(), whole.afterNewSolver.data(),
+                             whole.afterNewSolver.size() * sizeof(Vec3)) == 0,
+                 qPrintable(QString("%1: the grid asked for after a new solver differs").arg(what)));
     QCOMPARE(whole.leftOut, std::size_t(0));
 }
 
