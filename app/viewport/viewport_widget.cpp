@@ -316,24 +316,21 @@ bool ViewportWidget::Impl::initGL() {
         glVertexAttribDivisor(2, 1);
     }
 
-    // Debug lines and points.
-    glGenVertexArrays(1, &lineVao);
-    glBindVertexArray(lineVao);
-    glGenBuffers(1, &lineVbo);
-    glBindBuffer(GL_ARRAY_BUFFER, lineVbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-    glGenVertexArrays(1, &guideVao);
-    glBindVertexArray(guideVao);
-    glGenBuffers(1, &guideVbo);
-    glBindBuffer(GL_ARRAY_BUFFER, guideVbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    // Debug lines and guides (lineProg): x y z r g b per vertex.
+    auto makeLines = [this](GLuint& vao, GLuint& vbo) {
+        glGenVertexArrays(1, &vao);
+        glBindVertexArray(vao);
+        glGenBuffers(1, &vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    };
+    makeLines(lineVao, lineVbo);
+    makeLines(guideVao, guideVbo);
     guidesDirty = true;
+    // Debug points.
     glGenVertexArrays(1, &pointVao);
     glBindVertexArray(pointVao);
     glGenBuffers(1, &pointVbo);
