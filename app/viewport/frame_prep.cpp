@@ -11,6 +11,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "self_shadow.h"
+
 namespace pyro::app {
 
 using pyro::nodes::BlendMode;
@@ -112,6 +114,58 @@ float layerStrength(const pyro::nodes::RenderLayer& L, float f) {
     return std::max(0.0f, f * gain) * c;
 }
 
+float keyLightReaching(float t) {
+    t = std::clamp(std::isfinite(t) ? t : 1.0f, 0.0f, 1.0f);
+    // Octave i: extinction 2^-i, weight 2^-i (t^(2^-i) is exp(-tau 2^-i)), normalised to 1 at t = 1.
+    const float t1 = std::sqrt(t), t2 = std::sqrt(t1);
+    return (t + 0.5f * t1 + 0.25f * t2) / 1.75f;
+}
+
+float spriteSize(const pyro::nodes::RenderLayer& L, float seed) {
+    const float s = std::isfinite(L.particleSize) ? std::max(0.0f, L.particleSize) : 0.0f;
+    const float x = seed * 7.31f;
+    return s * (0.85f + 0.3f * (x - std::floor(x)));
+}
+
+namespace {
+
+// The key light's transmittance at every tracer of the snapshot (by tracer index), through the
+// blended layers' sprites, each absorbing its opacity over its disc times its layer's shadow
+// factor; empty when no layer shades or the ambient light fills the shadows anyway.
+std::vector<float> selfShadowing(const FrameSnapshot& s, const std::vector<pyro::nodes::RenderLayer>& layers,
+                                 const std::vector<std::uint8_t>& visibleIn) {
+    const pyro::nodes::Lighting& light = s.lighting;
+    if (!(light.ambient < 1.0f) || !pyro::usableDirection(light.keyDirection)) return {};
+    float largest = 0.0f;  // m, the largest casting sprite
+    for (const auto& L : layers)
+        if (L.blend == BlendMode::Alpha && L.shadow > 0.0f && std::isfinite(L.shadow))
+            largest = std::max(largest, 1.15f * (std::isfinite(L.particleSize) ? L.particleSize : 0.0f));
+    if (!(largest > 0.0f)) return {};
+    const std::size_t n = s.tracerPosition.size();
+    std::vector<float> crossSection(n, 0.0f);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            if (!visibleIn[i]) continue;
+            const float seed = hashUnit(std::uint32_t(i));
+            float sigma = 0.0f;
+            for (std::size_t l = 0; l < layers.size(); ++l) {
+                const auto& L = layers[l];
+                if (!(visibleIn[i] >> l & 1u) || L.blend != BlendMode::Alpha || !(L.shadow > 0.0f)) continue;
+                sigma += std::min(L.shadow, 100.0f) *
+                         spriteCrossSection(layerStrength(L, speciesFraction(s, L.species, i)), spriteSize(L, seed));
+            }
+            crossSection[i] = sigma;
+        }
+    });
+    ShadowGridLimits limits;
+    limits.cell = 0.5f * largest;  // half the largest sprite: the shadow is about as soft as the sprites
+    std::vector<float> t = keyLightTransmittance(s.tracerPosition, crossSection, light.keyDirection, limits);
+    for (float& v : t) v = keyLightReaching(v);
+    return t;
+}
+
+}  // namespace
+
 std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot> snapshot, const ViewKey& view,
                                             const PrepOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -161,10 +215,14 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     out->nearestDistance = std::sqrt(nearest2);
     tbb::parallel_sort(keys.begin(), keys.end());
 
+    const std::vector<float> keyLight = selfShadowing(s, out->layers, visibleIn);
+    out->selfShadowed = !keyLight.empty();
+
     // The sorted tracers and their sprites: each tracer's first sprite from a prefix sum of the
     // sprite counts, then both arrays filled in parallel (every element is written once).
     const std::size_t kept = keys.size();
     out->tracers.resize(kept);
+    out->keyLight.resize(kept);
     std::vector<std::uint32_t> firstSprite(kept + 1, 0);
     for (std::size_t r = 0; r < kept; ++r)
         firstSprite[r + 1] = firstSprite[r] + std::uint32_t(std::popcount(visibleIn[std::size_t(keys[r] & 0xffffffffu)]));
@@ -177,9 +235,11 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
             const TracerInstance t{p.x, p.y, p.z, at(s.tracerFuel, i), at(s.tracerFlame, i), at(s.tracerSmoke, i),
                                    at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
             out->tracers[r] = t;
+            const float light = keyLight.empty() ? 1.0f : keyLight[i];
+            out->keyLight[r] = light;
             SpriteInstance* sprite = out->sprites.data() + firstSprite[r];
             for (std::uint32_t l = 0; l < layerCount; ++l)
-                if (visibleIn[i] >> l & 1u) *sprite++ = {t, l};
+                if (visibleIn[i] >> l & 1u) *sprite++ = {t, l, light};
         }
     });
 

@@ -33,14 +33,25 @@ static_assert(sizeof(TracerInstance) == 32);
 struct SpriteInstance {
     TracerInstance tracer;
     std::uint32_t layer;  // index into PreparedFrame::layers
+    float keyLight;       // transmittance of the key light at the tracer, (0, 1] (self_shadow.h)
 };
-static_assert(sizeof(SpriteInstance) == 36);
+static_assert(sizeof(SpriteInstance) == 40);
 
 // How visible a tracer with mass fraction f of the layer's species is in that layer, as the
 // vertex stage reckons it before drawing (shaders.cpp; the ramp's colour is taken at its
 // brightest, so a layer this calls invisible the shader would collapse too): the opacity of a
 // blended layer, the brightest channel of an additive layer's light.
 float layerStrength(const pyro::nodes::RenderLayer& layer, float f);
+// The share of the key light that lights a sprite whose key-light transmittance is t (Beer-Lambert,
+// self_shadow.h), single scattering plus an approximation of the light that smoke scatters on
+// inside itself: three octaves of transmittance with the extinction and the weight halved at
+// each (after Wrenninge, Kulla and Lundqvist, "Oz: The Great and Volumetric", SIGGRAPH 2013 talk),
+//     (t + t^(1/2) / 2 + t^(1/4) / 4) / 1.75.
+// 1 at t = 1, increasing, and above t inside the cloud, so deep smoke is dim and not black.
+float keyLightReaching(float t);
+// A tracer's sprite diameter in a layer (m): the layer's size varied by the tracer's seed, as the
+// vertex stage varies it (shaders.cpp).
+float spriteSize(const pyro::nodes::RenderLayer& layer, float seed);
 // Below this a layer's sprite is not drawn: the preparer leaves it out, and the vertex stage
 // (its uVisibleStrength) collapses it.
 inline constexpr float kVisibleStrength = 1.0f / 512.0f;
@@ -63,6 +74,8 @@ struct PreparedFrame {
     std::vector<TracerInstance> tracers;   // visible in some layer, farthest first
     std::vector<SpriteInstance> sprites;   // the tracers' visible layers, in that order, each
                                            // tracer's layers in draw order (what is drawn)
+    std::vector<float> keyLight;           // per entry of `tracers`: its key-light transmittance
+    bool selfShadowed = false;             // some blended layer shades the key light
     std::size_t culled = 0;                // tracers dropped: invisible in every layer or not finite
     float nearestDistance = INFINITY;      // m, from view.eye to the nearest drawn tracer
 

@@ -38,6 +38,7 @@ layout(location = 1) in vec3 iPosition;   // m
 layout(location = 2) in vec3 iFraction;   // fuel, flame, smoke mass fractions
 layout(location = 3) in vec2 iTempSeed;   // temperature K, per-tracer seed [0,1)
 layout(location = 4) in uint iLayer;      // which of the layers this sprite draws
+layout(location = 5) in float iKeyLight;  // the key light's transmittance at the tracer (self_shadow.h)
 
 uniform mat4 uViewProj;
 uniform vec3 uCamRight;
@@ -54,6 +55,7 @@ uniform vec3 uLightColor;
 uniform float uLightIntensity;
 uniform float uLightRange;   // m
 uniform float uVisibleStrength;  // below it a layer's sprite is not drawn (kVisibleStrength)
+uniform float uAmbient;          // share of the key light that reaches fully shadowed sprites
 #ifdef POINT_SPRITES
 uniform float uPixelsPerMetre;   // a sprite's pixels per metre of size at unit depth (m)
 uniform vec2 uGuardScale;        // the frame's share of the guard-banded viewport, per axis
@@ -106,7 +108,10 @@ void main() {
         float a = clamp(f * uGain[layer], 0.0, 1.0);
         vec3 d = uLightPos - iPosition;
         float att = uLightIntensity / (1.0 + dot(d, d) / (uLightRange * uLightRange));
-        vColor = vec4(base * (vec3(1.0) + 0.6 * att * uLightColor), a);
+        // Lit by the key light through the sprites towards it (the ambient share fills the
+        // shadows; unshadowed, the colour is the layer's own) and by the fire.
+        float key = uAmbient + (1.0 - uAmbient) * clamp(iKeyLight, 0.0, 1.0);
+        vColor = vec4(base * (vec3(key) + 0.6 * att * uLightColor), a);
         strength = a;
     }
     vAdditive = uAdditive[layer];
@@ -248,6 +253,7 @@ in vec3 vWorld;
 in vec3 vNormal;
 in float vTemperature;
 uniform vec3 uEye;
+uniform vec3 uKeyDir;   // unit, towards the key light (the Output node's)
 uniform vec3 uLightPos;
 uniform vec3 uLightColor;
 uniform float uLightIntensity;
@@ -257,7 +263,7 @@ void main() {
     vec3 n = normalize(vNormal);
     vec3 albedo = vec3(0.72, 0.70, 0.68);
     vec3 ambient = mix(vec3(0.05, 0.045, 0.04), vec3(0.15, 0.16, 0.19), 0.5 + 0.5 * n.y);
-    vec3 key = vec3(0.22) * max(dot(n, normalize(vec3(0.4, 0.8, 0.3))), 0.0);
+    vec3 key = vec3(0.22) * max(dot(n, uKeyDir), 0.0);
     vec3 d = uLightPos - vWorld;
     float dist2 = dot(d, d);
     vec3 l = d * inversesqrt(max(dist2, 1e-8));

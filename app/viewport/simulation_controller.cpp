@@ -53,6 +53,7 @@ struct SimulationController::Worker {
     // ---- worker-thread only ----
     std::unique_ptr<pyro::Simulation> sim;
     std::vector<pyro::nodes::RenderLayer> layers;
+    pyro::nodes::Lighting lighting;
     double framePeriodS = 1.0 / 60.0;
     double lastSimMs = 0.0;
     std::unique_ptr<pyro::ThreadLimit> threadLimit;
@@ -85,7 +86,7 @@ void SimulationController::Worker::fail(const QString& message, bool stopPlaying
 void SimulationController::Worker::publish(bool withVelocity) {
     std::shared_ptr<const FrameSnapshot> snap;
     try {
-        snap = SimulationController::makeSnapshot(*sim, layers, lastSimMs, withVelocity, sceneRevision);
+        snap = SimulationController::makeSnapshot(*sim, layers, lighting, lastSimMs, withVelocity, sceneRevision);
         cache.add(snap);
     } catch (const std::exception& e) {
         fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
@@ -147,6 +148,7 @@ void SimulationController::Worker::run() {
         bool stepped = false;  // counted in stepsDone only once its frame is published
         if (scene) {
             layers = scene->layers;
+            lighting = scene->output.lighting;
             framePeriodS = SimulationController::previewFramePeriodSeconds(*scene);
             try {
                 if (!sim || doReset) {
@@ -360,7 +362,8 @@ double SimulationController::previewFramePeriodSeconds(const pyro::nodes::Compil
 }
 
 std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
-    const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers, double simMs,
+    const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers,
+    const pyro::nodes::Lighting& lighting, double simMs,
     bool withVelocity, std::uint64_t sceneRevision) {
     auto s = std::make_shared<FrameSnapshot>();
     s->sceneRevision = sceneRevision;
@@ -381,6 +384,7 @@ std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
     // points it left out (Simulation::velocityGrid), so frames without that view skip it.
     if (withVelocity) s->velocity = sim.velocityGrid();
     s->layers = layers;
+    s->lighting = lighting;
     s->simMs = d.stepMs > 0.0 ? d.stepMs : simMs;
     return s;
 }

@@ -29,6 +29,7 @@ struct FrameSnapshot {
     std::vector<pyro::BodyState> bodies;
     pyro::UniformGrid<pyro::Vec3> velocity;  // for the velocity-slice debug view (empty unless asked for)
     std::vector<pyro::nodes::RenderLayer> layers;
+    pyro::nodes::Lighting lighting;
     double simMs = 0.0;  // wall time of the last step
 };
 
@@ -79,7 +80,7 @@ public:
     // Builds a snapshot of `sim` (worker-side copy; also used by tools that step on their own).
     static std::shared_ptr<const FrameSnapshot> makeSnapshot(const pyro::Simulation& sim,
                                                              const std::vector<pyro::nodes::RenderLayer>& layers,
-                                                             double simMs, bool withVelocity = true,
+                                                             const pyro::nodes::Lighting& lighting, double simMs, bool withVelocity = true,
                                                              std::uint64_t sceneRevision = 0);
 
 Q_SIGNALS:

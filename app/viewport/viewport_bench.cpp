@@ -16,6 +16,8 @@
 //   draw     the same prepared frame redrawn (GL fill/vertex cost only);
 //   stream   a new snapshot every frame: worker sort + GUI upload + draw, measured serially;
 //   orbit    the camera turns every frame, forcing a re-sort of the same snapshot.
+// and one of prepareFrame alone (no GL), with the layers' self-shadowing and without it (the
+// ambient share at 1: the design before self-shadowing), alternately, the best of three each.
 #include <QApplication>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
@@ -157,6 +159,29 @@ int main(int argc, char** argv) {
     cpu = (processCpuMs() - c0) / frames;
     std::printf("stream : %7.2f ms/frame wall  %6.2f fps wall | %7.2f ms CPU/frame (worker sort+cull %.2f ms wall, GUI upload %.2f ms)\n",
                 streamMs, 1000.0 / streamMs, cpu, prepSum / frames, uploadSum / frames);
+
+    // prep: prepareFrame alone, with and without the self-shadowing.
+    {
+        std::vector<std::shared_ptr<const FrameSnapshot>> unshadowed;
+        for (const auto& snap : snaps) {
+            auto copy = std::make_shared<FrameSnapshot>(*snap);
+            copy->lighting.ambient = 1.0f;  // full light in the shadows: prepareFrame skips them
+            unshadowed.push_back(copy);
+        }
+        const ViewKey view{{0.0f, 1.0f, 4.0f}, pyro::normalized(pyro::Vec3{0.0f, -0.2f, -1.0f})};
+        auto mean = [&](const std::vector<std::shared_ptr<const FrameSnapshot>>& set) {
+            const auto a = Clock::now();
+            for (const auto& snap : set) (void)prepareFrame(snap, view, {});
+            return ms(a, Clock::now()) / double(set.size());
+        };
+        double with = 1e300, without = 1e300;
+        for (int round = 0; round < 3; ++round) {
+            with = std::min(with, mean(snaps));
+            without = std::min(without, mean(unshadowed));
+        }
+        std::printf("prep   : %7.2f ms/frame with self-shadowing, %7.2f without (%.2fx)\n", with, without,
+                    with / without);
+    }
 
     // orbit: the camera turns 2 degrees a frame; the GUI never waits for the re-sort.
     t0 = Clock::now();

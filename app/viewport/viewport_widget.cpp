@@ -135,6 +135,9 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void destroyGL();
     void upload(const PreparedFrame& p);
     LightParams light() const;
+    // The drawn frame's key light (its scene's Output node): unit direction, ambient share.
+    QVector3D keyDirection() const;
+    float ambientLight() const;
     bool ensureTarget(HdrTarget& t, const QSize& px, int colors = 3);
     void releaseTarget(HdrTarget& t);
     // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry,
@@ -244,7 +247,7 @@ bool ViewportWidget::Impl::initGL() {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glGenBuffers(1, &instanceVbo);
-    // The sprite attributes (locations 1-4) from the instance buffer, one set per `divisor`
+    // The sprite attributes (locations 1-5) from the instance buffer, one set per `divisor`
     // instances (0: per vertex).
     auto spriteAttributes = [this](GLuint divisor) {
         glBindBuffer(GL_ARRAY_BUFFER, instanceVbo);
@@ -258,7 +261,9 @@ bool ViewportWidget::Impl::initGL() {
         glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, field(offsetof(TracerInstance, temperature)));
         glEnableVertexAttribArray(4);
         glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, reinterpret_cast<void*>(offsetof(SpriteInstance, layer)));
-        for (GLuint a = 1; a <= 4; ++a) glVertexAttribDivisor(a, divisor);
+        glEnableVertexAttribArray(5);
+        glVertexAttribPointer(5, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(SpriteInstance, keyLight)));
+        for (GLuint a = 1; a <= 5; ++a) glVertexAttribDivisor(a, divisor);
     };
     spriteAttributes(1);  // one sprite per instance
 
@@ -467,6 +472,18 @@ LightParams ViewportWidget::Impl::light() const {
     return L;
 }
 
+QVector3D ViewportWidget::Impl::keyDirection() const {
+    const pyro::nodes::Lighting lighting = uploaded && uploaded->snapshot ? uploaded->snapshot->lighting : pyro::nodes::Lighting{};
+    const pyro::Vec3 d = pyro::usableDirection(lighting.keyDirection) ? pyro::normalized(lighting.keyDirection)
+                                                                     : pyro::normalized(pyro::nodes::Lighting{}.keyDirection);
+    return QVector3D(d.x, d.y, d.z);
+}
+
+float ViewportWidget::Impl::ambientLight() const {
+    const float a = uploaded && uploaded->snapshot ? uploaded->snapshot->lighting.ambient : 1.0f;
+    return std::isfinite(a) ? std::clamp(a, 0.0f, 1.0f) : 1.0f;
+}
+
 void ViewportWidget::Impl::drawGround(const QMatrix4x4& vp, const LightParams& L) {
     // Minor grid lines every 0.25 m, coarser by powers of 4 as the camera backs away.
     const float k = std::max(0.0f, std::ceil(std::log(camera.distance / 8.0f) / std::log(4.0f)));
@@ -491,6 +508,7 @@ void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& 
     sphereProg->bind();
     sphereProg->setUniformValue("uViewProj", vp);
     sphereProg->setUniformValue("uEye", camera.eye());
+    sphereProg->setUniformValue("uKeyDir", keyDirection());
     sphereProg->setUniformValue("uLightPos", L.position);
     sphereProg->setUniformValue("uLightColor", L.color);
     sphereProg->setUniformValue("uLightIntensity", L.intensity);
@@ -566,6 +584,7 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const QMatrix4x4&
     prog->setUniformValue("uLightIntensity", L.intensity);
     prog->setUniformValue("uLightRange", L.range);
     prog->setUniformValue("uVisibleStrength", kVisibleStrength);
+    prog->setUniformValue("uAmbient", ambientLight());
 
     // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};

@@ -150,12 +150,15 @@ template <class V> void describe(V& v, RenderLayer& l) {
     v("name", l.name); v("species", l.species); v("blend", l.blend); v("color_mode", l.colorMode);
     v("color", l.color); v("gain", l.gain); v("particle_size", l.particleSize); v("ramp_low", l.rampLow);
     v("ramp_high", l.rampHigh); v("blue_core", l.blueCore);
+    v("shadow", l.shadow, kOptional);  // added after the first runtime exports
 }
 template <class V> void describe(V& v, OutputSettings& o) {
     v("voxel_size", o.voxelSize); v("half_precision", o.halfPrecision); v("compress", o.compress);
     v("bake_start", o.bakeStart); v("bake_end", o.bakeEnd); v("preview_fps", o.previewFps);
     v("flipbook_rows", o.flipbookRows); v("flipbook_columns", o.flipbookColumns);
     v("flipbook_cell_size", o.flipbookCellSize);
+    // Added after the first runtime exports: a file without them keeps the defaults.
+    v("key_light_direction", o.lighting.keyDirection, kOptional); v("ambient", o.lighting.ambient, kOptional);
 }
 template <class V> void describe(V& v, CompiledScene& s) {
     v("simulation", s.simulation); v("layers", s.layers); v("output", s.output);
@@ -354,6 +357,8 @@ void checkScene(const json& doc, const CompiledScene& scene) {
     if (const auto layers = doc.find("layers"); layers != doc.end() && layers->is_array())
         for (std::size_t i = 0; i < layers->size(); ++i)
             checkDeclaredRanges((*layers)[i], "/layers/" + std::to_string(i), "render_layer");
+    if (!pyro::usableDirection(scene.output.lighting.keyDirection))
+        throw Failure{"/output/key_light_direction", "the key light needs a direction: this one is too short to give one"};
     if (scene.output.bakeEnd < scene.output.bakeStart)
         throw Failure{"/output/bake_end", "bake end (" + std::to_string(scene.output.bakeEnd) +
                                               ") is before bake start (" + std::to_string(scene.output.bakeStart) + ")"};

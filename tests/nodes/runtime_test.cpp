@@ -159,12 +159,36 @@ private Q_SLOTS:
         broken["output"]["bake_end"] = 10;
         expectLoadError(broken.dump(), "/output/bake_end: bake end (10) is before bake start (50)");
         broken = doc;
+        broken["output"]["key_light_direction"] = {0, 0, 0};
+        expectLoadError(broken.dump(), "/output/key_light_direction: the key light needs a direction");
+        broken = doc;
+        broken["output"]["ambient"] = 1.5;
+        expectLoadError(broken.dump(), "/output/ambient: must lie in [0, 1], got 1.5");
+        broken = doc;
+        broken["layers"][0]["shadow"] = -1.0;
+        expectLoadError(broken.dump(), "/layers/0/shadow: must lie in");
+        broken = doc;
         broken["simulation"]["emitters"] = nlohmann::ordered_json::array();
         broken["simulation"]["initial_shapes"] = nlohmann::ordered_json::array();
         expectLoadError(broken.dump(), "nothing to simulate");
         RuntimeLoadResult missing = loadRuntimeFile("/nonexistent/dir/effect.json");
         QVERIFY(!missing.ok);
         QVERIFY2(missing.error.find("no such file") != std::string::npos, missing.error.c_str());
+    }
+
+    void anExportFromBeforeTheLightingKeepsTheDefaultLight() {
+        // Exports written before the key light and the layers' shadow density had none of them.
+        auto doc = nlohmann::ordered_json::parse(exportRuntime(compilePreset("campfire")));
+        doc["output"].erase("key_light_direction");
+        doc["output"].erase("ambient");
+        for (auto& layer : doc["layers"]) layer.erase("shadow");
+        const RuntimeLoadResult r = loadRuntime(doc.dump());
+        QVERIFY2(r.ok, r.error.c_str());
+        const Lighting defaults;
+        QCOMPARE(r.scene.output.lighting.ambient, defaults.ambient);
+        QCOMPARE(r.scene.output.lighting.keyDirection.y, defaults.keyDirection.y);
+        QVERIFY(!r.scene.layers.empty());
+        QCOMPARE(r.scene.layers[0].shadow, RenderLayer{}.shadow);
     }
 
     void theDocumentedExampleLoadsAndRunsAnExport() {

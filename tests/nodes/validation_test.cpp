@@ -209,6 +209,14 @@ private Q_SLOTS:
         QVERIFY(reports(r.issues, "output1", "bake end (10) is before bake start (50)"));
     }
 
+    void aKeyLightWithoutADirection() {
+        Graph g = minimalGraph();
+        g.setParam("output1", "key_light_direction", pyro::Vec3{0, 0, 0});
+        CompileResult r = compile(g);
+        QVERIFY(!r.scene);
+        QVERIFY(reports(r.issues, "output1", "the key light needs a direction"));
+    }
+
     void anUnconnectedNodeIsOnlyAWarning() {
         Graph g = minimalGraph();
         g.addNode("wind", "stray");

@@ -27,6 +27,12 @@ NodeDecl declareOutput() {
         .tooltip("Columns of frames in an exported flipbook texture.");
     b.addInt("flipbook_cell_size", "Flipbook cell size").unit("px").range(8, 8192).softRange(64, 1024)
         .defaultValue(256LL).tooltip("Size of one flipbook frame.");
+    b.addVec3("key_light_direction", "Key light direction").range(-1, 1).defaultValue(pyro::Vec3{0.4f, 0.8f, 0.3f})
+        .tooltip("Direction towards the key light (the sun or the sky above), normalised. It lights the "
+                 "blended layers, which shadow themselves along it, and the bodies.");
+    b.addFloat("ambient", "Ambient light").range(0, 1).softRange(0, 1).defaultValue(0.3)
+        .tooltip("Share of the key light that still reaches smoke in full shadow: the light of the sky. "
+                 "1 turns the shadows off.");
     b.compile([](const Node& n, CompileContext& ctx) {
         OutputSettings& o = ctx.scene.output;
         o.voxelSize = f(n, "voxel_size");
@@ -38,6 +44,11 @@ NodeDecl declareOutput() {
         o.flipbookRows = static_cast<int>(n.getInt("flipbook_rows"));
         o.flipbookColumns = static_cast<int>(n.getInt("flipbook_columns"));
         o.flipbookCellSize = static_cast<int>(n.getInt("flipbook_cell_size"));
+        o.lighting.keyDirection = n.getVec3("key_light_direction");
+        o.lighting.ambient = f(n, "ambient");
+        if (!pyro::usableDirection(o.lighting.keyDirection))
+            ctx.issues.push_back({Severity::Error, n.id, "key_light_direction",
+                                  "the key light needs a direction: this one is too short to give one (length at most 1e-10)"});
         if (o.bakeEnd < o.bakeStart)
             ctx.issues.push_back({Severity::Error, n.id, "bake_end", "bake end (" + std::to_string(o.bakeEnd) +
                                   ") is before bake start (" + std::to_string(o.bakeStart) + ")"});

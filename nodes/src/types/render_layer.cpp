@@ -29,6 +29,11 @@ NodeDecl declareRenderLayer() {
     b.addBool("blue_core", "Blue core").defaultValue(true)
         .tooltip("The ramp shows blue just above its low end where fuel is still burning, as at a flame's "
                  "base; spent flame cools through dark red.");
+    b.addFloat("shadow", "Shadow density").range(0, 100).softRange(0, 1).defaultValue(0.15)
+        .tooltip("Share of its opacity that a sprite of this layer takes from the Output node's key light, "
+                 "shading the blended sprites behind it: 1 shades as much as the sprite hides, 0 casts no "
+                 "shadow. Smoke scatters most of the light it meets onwards instead of absorbing it, so "
+                 "0.1-0.3 looks like smoke. Additive layers give light and cast none.");
     b.compile([](const Node& n, CompileContext& ctx) {
         RenderLayer l;
         l.name = n.id;
@@ -42,6 +47,7 @@ NodeDecl declareRenderLayer() {
         l.rampLow = f(n, "ramp_low");
         l.rampHigh = f(n, "ramp_high");
         l.blueCore = n.getBool("blue_core");
+        l.shadow = f(n, "shadow");
         if (l.colorMode == ColorMode::TemperatureRamp && !(l.rampLow < l.rampHigh))
             ctx.issues.push_back({Severity::Error, n.id, "ramp_high", "ramp high must be above ramp low"});
         ctx.scene.layers.push_back(l);

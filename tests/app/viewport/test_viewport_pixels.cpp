@@ -31,6 +31,7 @@ RenderLayer makeLayer(Species s, BlendMode b, pyro::nodes::Color c, float gain, 
     L.color = c;
     L.gain = gain;
     L.particleSize = size;
+    L.shadow = 0.0f;  // these tests are about blending; selfShadowing has its own
     return L;
 }
 
@@ -139,6 +140,39 @@ private Q_SLOTS:
             if (bgLevel == 0) QVERIFY(c.r > 0);      // lighter than a black background
             if (bgLevel == 255) QVERIFY(c.r < 255);  // darker than a white one
         }
+    }
+
+    void smokeInFullShadowIsLitByTheAmbientShareAlone() {
+        // A dense cloud of a casting layer 3 m above the left smoke puff, out of view, with the key
+        // light straight above: the left puff gets the ambient share of the light, the right one all.
+        const float gain = 0.6f, grey = 0.5f, ambient = 0.3f;
+        auto s = std::make_shared<FrameSnapshot>();
+        RenderLayer caster = makeLayer(Species::Fuel, BlendMode::Alpha, {1, 1, 1}, 1.0f);
+        caster.shadow = 100.0f;
+        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain), caster};
+        s->lighting.keyDirection = {0, 2, 0};
+        s->lighting.ambient = ambient;
+        const pyro::Vec3 shaded{-0.4f, 0, 0}, lit{0.4f, 0, 0};
+        s->tracerPosition = {shaded, lit};
+        s->tracerSmoke = {1.0f, 1.0f};
+        s->tracerFuel = {0.0f, 0.0f};
+        for (int k = 0; k < 50; ++k) {
+            s->tracerPosition.push_back({-0.4f + 0.002f * float(k % 7), 3.0f + 0.01f * float(k), 0});
+            s->tracerSmoke.push_back(0.0f);
+            s->tracerFuel.push_back(1.0f);
+        }
+        const QImage img = render(s);
+        save(img, "smoke_in_shadow");
+        const Rgb a = pixelAt(img, w->project(shaded, kSize)), b = pixelAt(img, w->project(lit, kSize));
+        const double full = 255.0 * grey * gain;
+        QVERIFY2(near(b.r, full) && near(b.b, full), qPrintable(str(b) + QStringLiteral(" expected %1").arg(full)));
+        QVERIFY2(near(a.r, full * ambient) && near(a.b, full * ambient),
+                 qPrintable(str(a) + QStringLiteral(" expected %1").arg(full * ambient)));
+        // With the ambient share at 1 the shadow is gone.
+        auto open = std::make_shared<FrameSnapshot>(*s);
+        open->lighting.ambient = 1.0f;
+        const Rgb c = pixelAt(render(open), w->project(shaded, kSize));
+        QVERIFY2(near(c.r, full), qPrintable(str(c)));
     }
 
     void blendedLayersAreDrawnBackToFront() {

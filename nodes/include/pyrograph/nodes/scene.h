@@ -25,6 +25,13 @@ struct RenderLayer {
     float rampLow = 600.0f;     // K, ramp start (near activation: blue core)
     float rampHigh = 1800.0f;   // K, ramp end (white hot)
     bool blueCore = true;       // ramp shows blue near rampLow
+    float shadow = 0.15f;       // share of a blended sprite's opacity it takes from the key light (0 none)
+};
+
+// The light the blended layers and the bodies are drawn in (the Output node's).
+struct Lighting {
+    pyro::Vec3 keyDirection{0.4f, 0.8f, 0.3f};  // towards the key light (normalised where used)
+    float ambient = 0.3f;   // share of the key light that reaches fully shadowed smoke, 0..1
 };
 
 struct OutputSettings {
@@ -35,6 +42,7 @@ struct OutputSettings {
     int previewFps = 60;
     int flipbookRows = 4, flipbookColumns = 4;
     int flipbookCellSize = 256;  // px
+    Lighting lighting;
 };
 
 struct CompiledScene {
