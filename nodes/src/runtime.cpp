@@ -2,6 +2,8 @@
 // in the describe() functions below, which both the writer and the reader walk.
 #include "pyrograph/nodes/runtime.h"
 
+#include <algorithm>
+
 #include <climits>
 #include <limits>
 #include <cmath>
@@ -364,6 +366,18 @@ void checkScene(const json& doc, const CompiledScene& scene) {
                                               ") is before bake start (" + std::to_string(scene.output.bakeStart) + ")"};
     if (scene.simulation.emitters.empty() && scene.simulation.initialShapes.empty())
         throw Failure{"/simulation/emitters", "no emitter or initial shape: nothing to simulate"};
+    // A list whose stage is not run would be silently inert; a preset's compile never writes one.
+    const auto& stages = scene.simulation.stages;
+    auto requireStage = [&](std::size_t count, const char* list, pyro::StageId stage) {
+        if (count == 0 || std::find(stages.begin(), stages.end(), stage) != stages.end()) return;
+        throw Failure{std::string("/simulation/") + list,
+                      std::to_string(count) + (count == 1 ? " entry" : " entries") + " but /simulation/stages lacks '" +
+                          pyro::stageName(stage) + "', which applies them: add the stage or empty the list"};
+    };
+    requireStage(scene.simulation.emitters.size(), "emitters", pyro::StageId::Emit);
+    requireStage(scene.simulation.bodies.size(), "bodies", pyro::StageId::Bodies);
+    requireStage(scene.simulation.vortexForces.size(), "vortex_forces", pyro::StageId::Forces);
+    requireStage(scene.simulation.turbulences.size(), "turbulences", pyro::StageId::Forces);
 }
 
 }  // namespace
