@@ -59,12 +59,18 @@ private Q_SLOTS:
         QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(3));
         QVERIFY(w.viewport()->snapshot() == w.controller()->cache().at(3));
         // Frames published before the pause reach the GUI afterwards: they must not end the scrub.
-        const std::uint64_t simulated = w.controller()->frame();
+        // The step that was running when it paused may still finish (at most that one); after it
+        // nothing is simulated.
+        const std::uint64_t atPause = w.controller()->frame();
         QTest::qWait(300);
         QVERIFY(w.timeline()->isScrubbed());
         QCOMPARE(w.timeline()->shownFrame(), std::uint64_t(3));
         QVERIFY(w.viewport()->snapshot() == w.controller()->cache().at(3));
-        QCOMPARE(w.controller()->frame(), simulated);  // nothing was simulated meanwhile
+        const std::uint64_t settled = w.controller()->frame();
+        QVERIFY2(settled <= atPause + 1, qPrintable(QStringLiteral("%1 frames after the pause").arg(settled - atPause)));
+        QTest::qWait(300);
+        QCOMPARE(w.controller()->frame(), settled);  // nothing was simulated meanwhile
+        QVERIFY(w.timeline()->isScrubbed());
     }
 
     // File ▸ New starts a graph that does not compile yet: the preview must not go on showing
