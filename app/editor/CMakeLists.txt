@@ -12,6 +12,7 @@ set(PYRO_EDITOR_SOURCES
   autosave.cpp
   file_actions.cpp
   flipbook.cpp
+  six_way.cpp
   presets_browser.cpp
   timeline.cpp
   help.cpp

@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include <QActionGroup>
+#include <QComboBox>
 #include <QApplication>
 #include <QPushButton>
 #include <QThread>
@@ -31,8 +32,12 @@
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <initializer_list>
 
 #include "add_node_popup.h"
 #include "app_paths.h"
@@ -40,6 +45,7 @@
 #include "document.h"
 #include "file_actions.h"
 #include "flipbook.h"
+#include "six_way.h"
 #include "guides.h"
 #include "help.h"
 #include "inspector.h"
@@ -59,6 +65,36 @@ namespace pyro::editor {
 namespace {
 constexpr int kMaxRecent = 10;
 QString q(const std::string& s) { return QString::fromStdString(s); }
+
+// A submenu of `parent` offering exclusive choices (key, label), a viewer preference kept in the
+// settings under `name`: the menu is named name + "Menu" and each choice's action name + "_" + key,
+// with the key as its data. Choosing one applies it and stores it; the caller applies the stored
+// choice once it holds the returned group.
+struct ChoiceMenu {
+    QMenu* menu;
+    QActionGroup* group;
+};
+ChoiceMenu addChoiceMenu(QMenu* parent, const QString& title, const QString& name, const QString& toolTip,
+                            std::initializer_list<std::pair<QString, QString>> choices,
+                            std::function<void(const QString&)> apply) {
+    QMenu* menu = parent->addMenu(title);
+    menu->setObjectName(name + QStringLiteral("Menu"));
+    menu->setToolTip(toolTip);
+    menu->setToolTipsVisible(true);
+    auto* group = new QActionGroup(menu);
+    for (const auto& [key, label] : choices) {
+        QAction* a = menu->addAction(label);
+        a->setObjectName(name + QStringLiteral("_") + key);
+        a->setData(key);
+        a->setCheckable(true);
+        group->addAction(a);
+        QObject::connect(a, &QAction::triggered, menu, [apply, name, key] {
+            apply(key);
+            QSettings().setValue(name, key);
+        });
+    }
+    return {menu, group};
+}
 }  // namespace
 
 MainWindow::MainWindow(const Options& options, QWidget* parent)
@@ -352,55 +388,28 @@ void MainWindow::buildMenus() {
         const app::DebugView dv = v;
         connect(a, &QAction::triggered, this, [this, dv] { viewport_->setDebugView(dv); });
     }
-    // Preview resolution: a viewer preference, kept in the settings (not in the preset).
-    QMenu* resolution = view->addMenu(tr("Preview Resolution"));
-    resolution->setObjectName("previewResolutionMenu");
-    auto* resolutionGroup = new QActionGroup(this);
-    const std::pair<QString, QString> choices[] = {{QStringLiteral("auto"), tr("Automatic")},
-                                                   {QStringLiteral("1"), tr("Full")},
-                                                   {QStringLiteral("0.5"), tr("Half")},
-                                                   {QStringLiteral("0.25"), tr("Quarter")}};
-    for (const auto& [key, name] : choices) {
-        QAction* a = resolution->addAction(name);
-        a->setObjectName(QStringLiteral("previewResolution_") + key);
-        a->setData(key);
-        a->setCheckable(true);
-        resolutionGroup->addAction(a);
-        const QString k = key;
-        connect(a, &QAction::triggered, this, [this, k] {
-            setPreviewResolution(k);
-            QSettings().setValue("previewResolution", k);
-        });
-    }
-    resolution->setToolTip(tr("Draw the viewport at a fraction of its pixels and scale it up. Automatic lowers "
-                              "the resolution while a frame takes longer than %1 ms to draw.")
-                               .arg(app::ViewportWidget::kFrameBudgetMs));
-    resolution->setToolTipsVisible(true);
-    previewResolutionGroup_ = resolutionGroup;
+    // Preview resolution and guides: viewer preferences, kept in the settings (not in the preset).
+    const ChoiceMenu resolution = addChoiceMenu(
+        view, tr("Preview Resolution"), QStringLiteral("previewResolution"),
+        tr("Draw the viewport at a fraction of its pixels and scale it up. Automatic lowers the resolution while a "
+           "frame takes longer than %1 ms to draw.").arg(app::ViewportWidget::kFrameBudgetMs),
+        {{QStringLiteral("auto"), tr("Automatic")},
+         {QStringLiteral("1"), tr("Full")},
+         {QStringLiteral("0.5"), tr("Half")},
+         {QStringLiteral("0.25"), tr("Quarter")}},
+        [this](const QString& k) { setPreviewResolution(k); });
+    previewResolutionGroup_ = resolution.group;
     setPreviewResolution(QSettings().value("previewResolution", QStringLiteral("auto")).toString());
-
-    // Guides: the outlines of emitters and forces over the fire, a viewer preference.
-    QMenu* guideMenu = view->addMenu(tr("Guides"));
-    guideMenu->setObjectName("guidesMenu");
-    guideMenu->setToolTip(tr("Outlines of where emitters emit and where forces act, drawn over the fire in the viewport "
-                             "(not in flipbooks or thumbnails)."));
-    guideMenu->setToolTipsVisible(true);
-    guidesGroup_ = new QActionGroup(this);
-    const std::pair<QString, QString> guideChoices[] = {{QStringLiteral("selected"), tr("Selected Nodes")},
-                                                        {QStringLiteral("all"), tr("All Nodes")},
-                                                        {QStringLiteral("none"), tr("None")}};
-    for (const auto& [key, name] : guideChoices) {
-        QAction* a = guideMenu->addAction(name);
-        a->setObjectName(QStringLiteral("guides_") + key);
-        a->setData(key);
-        a->setCheckable(true);
-        guidesGroup_->addAction(a);
-        const QString k = key;
-        connect(a, &QAction::triggered, this, [this, k] {
-            setGuides(k);
-            QSettings().setValue("guides", k);
-        });
-    }
+    // The outlines of emitters and forces over the fire.
+    const ChoiceMenu guides = addChoiceMenu(
+        view, tr("Guides"), QStringLiteral("guides"),
+        tr("Outlines of where emitters emit and where forces act, drawn over the fire in the viewport (not in "
+           "flipbooks or thumbnails)."),
+        {{QStringLiteral("selected"), tr("Selected Nodes")},
+         {QStringLiteral("all"), tr("All Nodes")},
+         {QStringLiteral("none"), tr("None")}},
+        [this](const QString& k) { setGuides(k); });
+    guidesGroup_ = guides.group;
     setGuides(QSettings().value("guides", QStringLiteral("selected")).toString());
 
     QAction* overlay = view->addAction(tr("Statistics Overlay"));
@@ -409,7 +418,7 @@ void MainWindow::buildMenus() {
     connect(overlay, &QAction::toggled, this, [this](bool on) { viewport_->setShowOverlay(on); });
     if (!viewportProblem_.isEmpty()) {  // what only the 3D preview does
         for (QAction* a : debugGroup->actions()) a->setEnabled(false);
-        for (QAction* a : {frameParticles, overlay, resolution->menuAction(), guideMenu->menuAction()}) a->setEnabled(false);
+        for (QAction* a : {frameParticles, overlay, resolution.menu->menuAction(), guides.menu->menuAction()}) a->setEnabled(false);
     }
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
@@ -700,12 +709,22 @@ void MainWindow::exportFlipbook() {
     auto* transparent = new QCheckBox(tr("Transparent background (alpha)"));
     transparent->setObjectName("flipbookTransparent");
     transparent->setChecked(true);
+    auto* lighting = new QComboBox;
+    lighting->setObjectName("flipbookLighting");
+    lighting->addItem(tr("As previewed (one sheet)"), QStringLiteral("previewed"));
+    lighting->addItem(tr("Six-way lightmaps (two sheets)"), QStringLiteral("six_way"));
+    lighting->setToolTip(tr("Six-way lightmaps: the smoke lit from the right, top and behind in one sheet (with its "
+                            "opacity), from the left, bottom and front in the other (with the flame's emission), so "
+                            "a game can light it from any side. They are always transparent."));
+    connect(lighting, &QComboBox::currentIndexChanged, transparent,
+            [lighting, transparent] { transparent->setEnabled(lighting->currentData().toString() != "six_way"); });
     form->addRow(tr("File"), fileRow);
     form->addRow(tr("Rows"), rows);
     form->addRow(tr("Columns"), cols);
     form->addRow(tr("Cell size"), cell);
     form->addRow(tr("Frames per cell"), step);
     form->addRow(tr("Warm-up frames"), warmup);
+    form->addRow(tr("Lighting"), lighting);
     form->addRow(QString(), transparent);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
     buttons->setObjectName("flipbookButtons");
@@ -733,7 +752,12 @@ void MainWindow::exportFlipbook() {
         return;
     }
     const int framesPerCell = step->value(), warm = warmup->value();
-    const bool alpha = transparent->isChecked();
+    const bool sixWay = lighting->currentData().toString() == "six_way";
+    const bool alpha = sixWay || transparent->isChecked();
+    // Six-way: the two sheets beside the chosen name ("fire.png" -> "fire-right-top-back-alpha.png", ...).
+    const QString stem = path.left(path.size() - 4);
+    const QStringList paths = sixWay ? QStringList{stem + "-right-top-back-alpha.png", stem + "-left-bottom-front-emission.png"}
+                                     : QStringList{path};
     const bool wasPlaying = controller_->isPlaying();
     timeline_->pause();  // and the cache's playback, which would swap the frame on screen
     controller_->setScene(*scene, true);
@@ -748,7 +772,7 @@ void MainWindow::exportFlipbook() {
     // setValue(minimum), and the loop's first value is past it.
     pd.setValue(0);
     pd.show();
-    std::vector<QImage> frames;
+    std::vector<QImage> frames, negativeFrames;  // the second only for six-way lightmaps
     QString failure;
     int done = 0;
     // Warm-up in slices so the dialog stays responsive and Cancel works.
@@ -766,13 +790,35 @@ void MainWindow::exportFlipbook() {
             break;
         }
         // Render the frame just stepped, not whatever the viewport last received.
-        viewport_->setSnapshot(controller_->latest());
-        QImage img = viewport_->renderImage(layout.cell, alpha);
-        if (img.isNull()) {
-            failure = tr("The viewport could not render cell %1.").arg(i + 1);
-            break;
+        const std::shared_ptr<const app::FrameSnapshot> snapshot = controller_->latest();
+        if (sixWay && snapshot) {
+            const app::ViewportWidget::CameraAxes axes = viewport_->cameraAxes();
+            auto vec = [](const QVector3D& v) { return pyro::Vec3{v.x(), v.y(), v.z()}; };
+            const auto directions = sixWayLightDirections(vec(axes.right), vec(axes.up), vec(axes.forward));
+            std::array<QImage, 6> lit;
+            for (std::size_t k = 0; k < directions.size(); ++k) {
+                viewport_->setSnapshot(lightChannelSnapshot(*snapshot, directions[k]));
+                lit[k] = viewport_->renderImage(layout.cell, true);
+            }
+            viewport_->setSnapshot(emissionSnapshot(*snapshot));
+            const QImage emission = viewport_->renderImage(layout.cell, true);
+            viewport_->setSnapshot(snapshot);  // the viewport goes on showing the fire as it is
+            if (emission.isNull() || std::any_of(lit.begin(), lit.end(), [](const QImage& m) { return m.isNull(); })) {
+                failure = tr("The viewport could not render cell %1.").arg(i + 1);
+                break;
+            }
+            SixWayCell packed = packSixWay(lit, emission);
+            frames.push_back(std::move(packed.positive));
+            negativeFrames.push_back(std::move(packed.negative));
+        } else {
+            viewport_->setSnapshot(snapshot);
+            QImage img = viewport_->renderImage(layout.cell, alpha);
+            if (img.isNull()) {
+                failure = tr("The viewport could not render cell %1.").arg(i + 1);
+                break;
+            }
+            frames.push_back(std::move(img));
         }
-        frames.push_back(std::move(img));
         done += framesPerCell;
         pd.setValue(done);
         QApplication::processEvents();
@@ -788,16 +834,22 @@ void MainWindow::exportFlipbook() {
         statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
         return;
     }
-    const QImage sheet = composeSpriteSheet(frames, layout);
-    // QSaveFile writes a temporary beside the target and renames it over the old file on commit.
-    QSaveFile out(path);
-    if (sheet.isNull() || !out.open(QIODevice::WriteOnly) || !sheet.save(&out, "PNG") || !out.commit()) {
-        out.cancelWriting();
-        QMessageBox::critical(this, tr("Export flipbook"), tr("Could not write %1: %2").arg(path, out.errorString()));
-        return;
+    std::vector<QImage> sheets{composeSpriteSheet(frames, layout)};
+    if (sixWay) sheets.push_back(composeSpriteSheet(negativeFrames, layout));
+    // QSaveFile writes a temporary beside each target and renames it over the old file on commit.
+    for (int k = 0; k < int(sheets.size()); ++k) {
+        QSaveFile out(paths[k]);
+        if (sheets[k].isNull() || !out.open(QIODevice::WriteOnly) || !sheets[k].save(&out, "PNG") || !out.commit()) {
+            out.cancelWriting();
+            const QString written = k > 0 ? tr("\n%1 was written; its pair was not.").arg(paths[0]) : QString();
+            QMessageBox::critical(this, tr("Export flipbook"),
+                                  tr("Could not write %1: %2").arg(paths[k], out.errorString()) + written);
+            return;
+        }
     }
     statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)")
-                                 .arg(path).arg(layout.columns).arg(layout.rows).arg(layout.cell.width()), 8000);
+                                 .arg(paths.join(tr(" and "))).arg(layout.columns).arg(layout.rows).arg(layout.cell.width()),
+                             8000);
 }
 
 void MainWindow::schedulePush(bool reset) {

@@ -970,6 +970,9 @@ void ViewportWidget::setCamera(const QVector3D& target, float distance, float ya
 
 QVector3D ViewportWidget::cameraTarget() const { return d_->camera.target; }
 float ViewportWidget::cameraDistance() const { return d_->camera.distance; }
+ViewportWidget::CameraAxes ViewportWidget::cameraAxes() const {
+    return {d_->camera.right(), d_->camera.up(), d_->camera.forward()};
+}
 
 QPointF ViewportWidget::project(const pyro::Vec3& world, const QSize& imageSize) const {
     const QMatrix4x4 vp =

@@ -70,6 +70,11 @@ public:
     void setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg);
     QVector3D cameraTarget() const;
     float cameraDistance() const;
+    // The camera's unit axes in the world: to the image's right, its up, and into the image.
+    struct CameraAxes {
+        QVector3D right, up, forward;
+    };
+    CameraAxes cameraAxes() const;
     // Pixel of a world point in an image of the given size rendered with the current camera.
     QPointF project(const pyro::Vec3& world, const QSize& imageSize) const;
 

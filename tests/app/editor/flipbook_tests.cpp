@@ -4,6 +4,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDialogButtonBox>
 #include <QPushButton>
 #include <QDir>
@@ -46,6 +47,22 @@ CellStats cellStats(const QImage& sheet, QRect cell) {
             }
         }
     return s;
+}
+
+// The centroid of a channel's level over a cell's pixels whose opacity (from `alphaOf`) is at
+// least half: where that light falls on the smoke.
+QPointF centroid(const QImage& sheet, QRect cell, int channel, const QImage& alphaOf) {
+    double sx = 0, sy = 0, sw = 0;
+    for (int y = cell.top(); y <= cell.bottom(); ++y)
+        for (int x = cell.left(); x <= cell.right(); ++x) {
+            if (alphaOf.pixelColor(x, y).alpha() < 128) continue;
+            const QColor c = sheet.pixelColor(x, y);
+            const double w = channel == 0 ? c.red() : channel == 1 ? c.green() : c.blue();
+            sx += w * x;
+            sy += w * y;
+            sw += w;
+        }
+    return sw > 0 ? QPointF(sx / sw, sy / sw) : QPointF(-1, -1);
 }
 
 }  // namespace
@@ -113,6 +130,69 @@ private Q_SLOTS:
         for (std::size_t i = 1; i < cells.size(); ++i)
             QVERIFY2(cells[i] != cells[i - 1], qPrintable(QStringLiteral("cells %1 and %2 are identical").arg(i - 1).arg(i)));
         sheet.save(QStringLiteral(PYROGRAPH_BINARY_DIR "/editor-flipbook-test.png"));
+    }
+
+    void sixWayLightmapsAreBrightOnTheSideFacingEachLight() {
+        MainWindow w(testutil::noAutosave());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY(w.viewport()->context() != nullptr);
+        QVERIFY2(w.viewport()->stats().glOk, "no OpenGL 3.3 core context (run under xvfb-run with xcb)");
+        QVERIFY(w.openFile(PYROGRAPH_SOURCE_DIR "/presets/campfire.json"));
+
+        QTemporaryDir tmp;
+        const QString path = tmp.filePath("fire.png");
+        constexpr int kRows = 1, kCols = 2, kCell = 128;
+        ModalScript script;
+        script.step("the flipbook dialog", [] { return modal("flipbookDialog") != nullptr; }, [&] {
+            QWidget* dlg = modal("flipbookDialog");
+            auto* file = dlg->findChild<QLineEdit*>("flipbookFile");
+            file->selectAll();
+            QTest::keyClicks(file, path);
+            dlg->findChild<QSpinBox*>("flipbookRows")->setValue(kRows);
+            dlg->findChild<QSpinBox*>("flipbookColumns")->setValue(kCols);
+            dlg->findChild<QSpinBox*>("flipbookCellSize")->setValue(kCell);
+            dlg->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(10);
+            dlg->findChild<QSpinBox*>("flipbookWarmup")->setValue(90);
+            auto* lighting = dlg->findChild<QComboBox*>("flipbookLighting");
+            QVERIFY(lighting);
+            lighting->setCurrentIndex(lighting->findData(QStringLiteral("six_way")));
+            QVERIFY(!dlg->findChild<QCheckBox*>("flipbookTransparent")->isEnabled());  // always transparent
+            testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok));
+        });
+        script.start();
+        w.findChild<QAction*>("flipbookAction")->trigger();
+        QVERIFY2(script.finished(), qPrintable(script.failure()));
+        QVERIFY2(w.statusBar()->currentMessage().startsWith("Wrote"), qPrintable(w.statusBar()->currentMessage()));
+
+        QCOMPARE(QDir(tmp.path()).entryList(QDir::Files | QDir::Hidden),
+                 (QStringList{"fire-left-bottom-front-emission.png", "fire-right-top-back-alpha.png"}));
+        const QImage positive(tmp.filePath("fire-right-top-back-alpha.png"));
+        const QImage negative(tmp.filePath("fire-left-bottom-front-emission.png"));
+        QCOMPARE(positive.size(), QSize(kCols * kCell, kRows * kCell));
+        QCOMPARE(negative.size(), positive.size());
+        positive.save(QStringLiteral(PYROGRAPH_BINARY_DIR "/editor-six-way-positive-test.png"));
+        negative.save(QStringLiteral(PYROGRAPH_BINARY_DIR "/editor-six-way-negative-test.png"));
+        for (int c = 0; c < kCols; ++c) {
+            const QRect cell(c * kCell, 0, kCell, kCell);
+            const QString where = QStringLiteral("cell %1: ").arg(c);
+            // The smoke shadows itself: each light's brightness sits towards the side it shines from.
+            const QPointF right = centroid(positive, cell, 0, positive), left = centroid(negative, cell, 0, positive);
+            const QPointF top = centroid(positive, cell, 1, positive), bottom = centroid(negative, cell, 1, positive);
+            QVERIFY2(right.x() >= 0 && left.x() >= 0, qPrintable(where + "no opaque smoke"));
+            QVERIFY2(right.x() > left.x() + 1.0, qPrintable(where + QStringLiteral("right-lit x %1, left-lit x %2").arg(right.x()).arg(left.x())));
+            QVERIFY2(top.y() + 1.0 < bottom.y(), qPrintable(where + QStringLiteral("top-lit y %1, bottom-lit y %2").arg(top.y()).arg(bottom.y())));
+            // The flame glows in the emission channel; the corners are clear in both sheets.
+            int glowing = 0;
+            for (int y = cell.top(); y <= cell.bottom(); ++y)
+                for (int x = cell.left(); x <= cell.right(); ++x) glowing += negative.pixelColor(x, y).alpha() > 64;
+            QVERIFY2(glowing > kCell * kCell / 400, qPrintable(where + QStringLiteral("%1 glowing pixels").arg(glowing)));
+            for (const QPoint corner : {cell.topLeft(), cell.bottomRight()}) {
+                QCOMPARE(positive.pixelColor(corner).alpha(), 0);
+                QCOMPARE(negative.pixelColor(corner).alpha(), 0);
+            }
+        }
     }
 };
 
