@@ -10,12 +10,16 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QSettings>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QTimer>
 #include <QSpinBox>
+#include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "document.h"
 #include "pyrograph/nodes/graph.h"
@@ -201,10 +205,43 @@ void Inspector::rebuild() {
         l->setStyleSheet(issue.severity == nodes::Severity::Error ? "color: #ff7070;" : "color: #e8b020;");
         outer->addWidget(l);
     }
-    auto* form = new QFormLayout;
-    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    // The parameters in their declared sections: the untitled first one, then each group under a
+    // header that folds it (remembered per node type and group).
+    QFormLayout* form = nullptr;
+    QString section;
+    std::vector<QLabel*> labels;  // one width for all, so the sections' columns line up
+    auto startSection = [&](const QString& group) {
+        auto* body = new QWidget;
+        form = new QFormLayout(body);
+        form->setContentsMargins(0, 0, 0, 0);
+        form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+        section = group;
+        if (!group.isEmpty()) {
+            auto* header = new QToolButton;
+            header->setObjectName(QStringLiteral("inspectorGroup_") + group);
+            header->setText(group);
+            header->setCheckable(true);
+            header->setAutoRaise(true);
+            header->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+            header->setStyleSheet(QStringLiteral("font-weight: bold;"));
+            const QString key = QStringLiteral("inspector/collapsed/%1/%2").arg(q(n->type), group);
+            const bool open = !QSettings().value(key, false).toBool();
+            header->setChecked(open);
+            header->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+            header->setToolTip(tr("Show or hide the %1 parameters").arg(group));
+            body->setVisible(open);
+            connect(header, &QToolButton::toggled, body, [header, body, key](bool shown) {
+                body->setVisible(shown);
+                header->setArrowType(shown ? Qt::DownArrow : Qt::RightArrow);
+                QSettings().setValue(key, !shown);
+            });
+            outer->addWidget(header);
+        }
+        outer->addWidget(body);
+    };
     if (decl) {
         for (const auto& p : decl->params) {
+            if (!form || q(p.group) != section) startSection(q(p.group));
             auto* label = new QLabel(p.unit.empty() ? q(p.label) : QStringLiteral("%1 (%2)").arg(q(p.label), q(p.unit)));
             label->setToolTip(tooltipFor(p));
             QWidget* editor = makeEditor(p);
@@ -212,9 +249,12 @@ void Inspector::rebuild() {
             for (QWidget* child : editor->findChildren<QWidget*>())
                 if (child->toolTip().isEmpty()) child->setToolTip(tooltipFor(p));
             form->addRow(label, editor);
+            labels.push_back(label);
         }
     }
-    outer->addLayout(form);
+    int labelWidth = 0;
+    for (QLabel* l : labels) labelWidth = std::max(labelWidth, l->sizeHint().width());
+    for (QLabel* l : labels) l->setMinimumWidth(labelWidth);
     outer->addStretch(1);
 }
 

@@ -104,7 +104,11 @@ std::string nodeReferenceMarkdown() {
         if (!d.params.empty()) {
             o << "**Parameters**\n\n| Parameter | Id | Type | Unit | Range | Default | Description |\n"
               << "|---|---|---|---|---|---|---|\n";
+            const std::string* group = nullptr;  // the section of the row above
             for (const ParamDecl& p : d.params) {
+                if (!p.group.empty() && (!group || *group != p.group))
+                    o << "| **" << cell(p.group) << "** | | | | | | |\n";  // the inspector's section header
+                group = &p.group;
                 std::string desc = p.tooltip;
                 if (p.requiresReset) desc += " *(reset)*";
                 o << "| " << cell(p.label) << " | `" << p.id << "` | " << paramTypeName(p.type) << " | "

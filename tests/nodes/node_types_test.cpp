@@ -1,4 +1,6 @@
 // Each node type compiles into its part of the CompiledScene, and only present processes run.
+#include <algorithm>
+
 #include "helpers.h"
 
 using namespace testing;
@@ -300,6 +302,7 @@ private Q_SLOTS:
         g.setParam("flame", "color_mode", std::string("temperature_ramp"));
         g.setParam("flame", "gain", 3.0);
         g.setParam("flame", "color", Color{1.0f, 0.5f, 0.1f});
+        g.setParam("smoke", "shadow", 0.4);
         // Rewire so the flame is drawn first.
         g.disconnect({"smoke", "layer", "output1", "layers"});
         wire(g, "smoke", "layer", "output1", "layers");
@@ -312,6 +315,7 @@ private Q_SLOTS:
         QCOMPARE(s.layers[0].gain, 3.0f);
         QVERIFY(s.layers[0].color == (Color{1.0f, 0.5f, 0.1f}));
         QVERIFY(s.layers[1].species == Species::Smoke);
+        QCOMPARE(s.layers[1].shadow, 0.4f);
     }
 
     void outputSetsBakeAndFlipbookSettings() {
@@ -331,6 +335,25 @@ private Q_SLOTS:
         QCOMPARE(s.output.bakeEnd, 20);
         QCOMPARE(s.output.flipbookRows, 8);
         QCOMPARE(s.output.flipbookColumns, 2);
+        g.setParam("output1", "key_light_direction", pyro::Vec3{0, -1, 0});
+        g.setParam("output1", "ambient", 0.75);
+        s = compileOk(g);
+        QCOMPARE(s.output.lighting.keyDirection.y, -1.0f);
+        QCOMPARE(s.output.lighting.ambient, 0.75f);
+    }
+
+    void aNodeTypesParameterGroupsAreEachDeclaredInOneRun() {
+        // The inspector starts a section where the group changes: a group split in two would show twice.
+        for (const NodeDecl& d : nodeTypes()) {
+            std::vector<std::string> seen;
+            for (std::size_t i = 0; i < d.params.size(); ++i) {
+                const std::string& g = d.params[i].group;
+                if (i > 0 && g == d.params[i - 1].group) continue;
+                QVERIFY2(std::find(seen.begin(), seen.end(), g) == seen.end(),
+                         (d.type + ": the group '" + g + "' is declared in two runs").c_str());
+                seen.push_back(g);
+            }
+        }
     }
 
     void everyNodeTypeIsCoveredHere() {

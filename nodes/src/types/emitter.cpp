@@ -15,6 +15,7 @@ NodeDecl declareEmitter() {
                   "what is rendered. The emitted fluid has a temperature and a composition "
                   "(mass fractions of fuel, flame and smoke).");
     b.addOutput("source", "Source", PortType::Source).tooltip("Connect to a Solver's Sources input.");
+    b.group("Region");
     b.addEnum("shape", "Shape").option("sphere", "Sphere").option("box", "Box").option("disc", "Disc")
         .defaultValue(std::string("sphere")).tooltip("Region new particles appear in.");
     b.addVec3("center", "Center").unit("m").range(-1000, 1000).softRange(-5, 5)
@@ -23,10 +24,12 @@ NodeDecl declareEmitter() {
         .tooltip("Half extents of a box; x is the radius of a sphere or disc.");
     b.addVec3("normal", "Disc normal").range(-1, 1).defaultValue(pyro::Vec3{0, 1, 0})
         .tooltip("Axis of a disc emitter (normalised by the solver).");
+    b.group("Rate");
     b.addFloat("vorton_rate", "Vorton rate").unit("1/s").range(0, 100000).softRange(0, 2000).defaultValue(100.0)
         .tooltip("Vortons emitted per second. More vortons give finer, costlier motion.");
     b.addFloat("tracer_rate", "Tracer rate").unit("1/s").range(0, 10000000).softRange(0, 50000).defaultValue(5000.0)
         .tooltip("Tracers emitted per second. Tracers are only drawn; they do not move the fluid.");
+    b.group("Emitted fluid");
     b.addVec3("velocity", "Velocity").unit("m/s").range(-1000, 1000).softRange(-10, 10)
         .defaultValue(pyro::Vec3{0, 1, 0}).tooltip("Initial velocity of emitted fluid.");
     b.addFloat("vorticity", "Vorticity").unit("1/s").range(0, 10000).softRange(0, 50).defaultValue(0.0)
@@ -43,6 +46,7 @@ NodeDecl declareEmitter() {
         .tooltip("Random velocity added to each particle, as a fraction of the speed.");
     b.addFloat("vorton_radius", "Vorton radius").unit("m").range(0.0001, 100).softRange(0.005, 0.5).defaultValue(0.05)
         .tooltip("Core radius of emitted vortons: the smallest eddy the flow can hold.");
+    b.group("Timing");
     b.addFloat("start_time", "Start time").unit("s").range(0, 100000).softRange(0, 10).defaultValue(0.0)
         .tooltip("Simulation time at which emission starts.");
     b.addFloat("duration", "Duration").unit("s").range(-1, 100000).softRange(-1, 10).defaultValue(-1.0)

@@ -6,10 +6,11 @@ namespace pyro::nodes::types {
 NodeDecl declareOutput() {
     DeclBuilder b("output", "Output", "Output");
     b.description("What the viewport shows and the bake writes: the simulation and its render layers, "
-                  "drawn in the order they are connected. Holds the OpenVDB bake and flipbook settings.");
+                  "drawn in the order they are connected. Holds the OpenVDB bake, preview, flipbook and lighting settings.");
     b.unique();
     b.addInput("simulation", "Simulation", PortType::Simulation).required().tooltip("The Solver's output.");
     b.addInput("layers", "Layers", PortType::Layer).multiple().tooltip("Render layers, drawn in wire order.");
+    b.group("OpenVDB bake");
     b.addFloat("voxel_size", "Voxel size").unit("m").range(0.0001, 10).softRange(0.005, 0.2).defaultValue(0.05)
         .tooltip("Edge of a voxel in the baked OpenVDB grids.");
     b.addBool("half_precision", "Half precision").defaultValue(false)
@@ -19,14 +20,17 @@ NodeDecl declareOutput() {
         .tooltip("First frame baked.");
     b.addInt("bake_end", "Bake end").range(1, 1000000).softRange(1, 500).defaultValue(100LL)
         .tooltip("Last frame baked (inclusive).");
+    b.group("Preview");
     b.addInt("preview_fps", "Preview rate").unit("frames/s").range(1, 240).softRange(12, 120).defaultValue(60LL)
         .tooltip("Playback rate of the viewport and the flipbook.");
+    b.group("Flipbook");
     b.addInt("flipbook_rows", "Flipbook rows").range(1, 64).softRange(1, 16).defaultValue(4LL)
         .tooltip("Rows of frames in an exported flipbook texture.");
     b.addInt("flipbook_columns", "Flipbook columns").range(1, 64).softRange(1, 16).defaultValue(4LL)
         .tooltip("Columns of frames in an exported flipbook texture.");
     b.addInt("flipbook_cell_size", "Flipbook cell size").unit("px").range(8, 8192).softRange(64, 1024)
         .defaultValue(256LL).tooltip("Size of one flipbook frame.");
+    b.group("Lighting");
     b.addVec3("key_light_direction", "Key light direction").range(-1, 1).defaultValue(pyro::Vec3{0.4f, 0.8f, 0.3f})
         .tooltip("Direction towards the key light (the sun or the sky above), normalised. It lights the "
                  "blended layers, which shadow themselves along it, and the bodies.");

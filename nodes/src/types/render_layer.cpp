@@ -14,6 +14,7 @@ NodeDecl declareRenderLayer() {
         .defaultValue(std::string("smoke")).tooltip("Which mass fraction this layer shows.");
     b.addEnum("blend", "Blend").option("alpha", "Alpha (opacity)").option("additive", "Additive (glow)")
         .defaultValue(std::string("alpha")).tooltip("Alpha for fuel and smoke; additive for self-lit flame.");
+    b.group("Appearance");
     b.addEnum("color_mode", "Colour mode").option("constant", "Constant").option("temperature_ramp", "Temperature ramp")
         .defaultValue(std::string("constant")).tooltip("A single colour, or a colour from the temperature.");
     b.addColor("color", "Colour").range(0, 1000).softRange(0, 1).defaultValue(Color{0.5f, 0.5f, 0.5f})
@@ -22,6 +23,7 @@ NodeDecl declareRenderLayer() {
         .tooltip("Opacity gain (alpha) or brightness gain (additive).");
     b.addFloat("particle_size", "Particle size").unit("m").range(0.0001, 100).softRange(0.005, 0.5).defaultValue(0.08)
         .tooltip("Size of each tracer's billboard.");
+    b.group("Temperature ramp");
     b.addFloat("ramp_low", "Ramp low").unit("K").range(1, 100000).softRange(200, 3000).defaultValue(600.0)
         .tooltip("Temperature where the ramp starts (the blue core, where fuel ignites).");
     b.addFloat("ramp_high", "Ramp high").unit("K").range(1, 100000).softRange(200, 5000).defaultValue(1800.0)
@@ -29,6 +31,7 @@ NodeDecl declareRenderLayer() {
     b.addBool("blue_core", "Blue core").defaultValue(true)
         .tooltip("The ramp shows blue just above its low end where fuel is still burning, as at a flame's "
                  "base; spent flame cools through dark red.");
+    b.group("Shading");
     b.addFloat("shadow", "Shadow density").range(0, 100).softRange(0, 1).defaultValue(0.15)
         .tooltip("Share of its opacity that a sprite of this layer takes from the Output node's key light, "
                  "shading the blended sprites behind it: 1 shades as much as the sprite hides, 0 casts no "

@@ -15,6 +15,7 @@ NodeDecl declareSolver() {
         .tooltip("Combustion, Flame to Smoke, Buoyancy, Heat, Wind, Lifetime.");
     b.addInput("bodies", "Bodies", PortType::Body).multiple().tooltip("Sphere bodies.");
     b.addOutput("simulation", "Simulation", PortType::Simulation).tooltip("Connect to the Output node.");
+    b.group("Velocity solve");
     b.addEnum("velocity_method", "Velocity method")
         .option("direct", "Direct (exact, O(N^2))").option("treecode", "Treecode (Barnes-Hut)")
         .option("poisson", "Poisson (multigrid)").defaultValue(std::string("treecode"))
@@ -37,6 +38,7 @@ NodeDecl declareSolver() {
     b.addInt("grid_resolution", "Grid resolution").range(4, 512).softRange(8, 128).defaultValue(32LL)
         .tooltip("Velocity grid points along the longest axis of the fluid's bounding box (the most, with "
                  "'Match the vortons' sizing). Grids above 128^3 points are lowered to that, with a warning.");
+    b.group("Viscosity and vorticity");
     b.addFloat("viscosity", "Viscosity nu").unit("m^2/s").range(0, 100).softRange(0, 0.01).defaultValue(0.0)
         .logarithmic().tooltip("Kinematic viscosity: diffuses vorticity, smoothing the flow. 0 disables diffusion.");
     b.addFloat("subgrid_constant", "Subgrid turbulence C_s").range(0, 10).softRange(0, 1).defaultValue(0.3)
@@ -51,6 +53,7 @@ NodeDecl declareSolver() {
                  "circulation and the flow beyond a few cores; larger values smooth the finest swirls.");
     b.addBool("vortex_stretching", "Vortex stretching").defaultValue(true)
         .tooltip("Stretch and tilt vortices: the source of turbulent detail in 3D.");
+    b.group("Time stepping");
     b.addFloat("time_step", "Time step").unit("s").range(0.00001, 1).softRange(0.001, 0.05)
         .defaultValue(1.0 / 60.0).tooltip("Simulated seconds per frame.");
     b.addInt("substeps", "Substeps").range(1, 64).softRange(1, 8).defaultValue(1LL)
@@ -59,12 +62,14 @@ NodeDecl declareSolver() {
         .tooltip("The CFL limit may raise the substeps up to this.");
     b.addFloat("cfl", "CFL number").range(0.01, 10).softRange(0.1, 2).defaultValue(0.5)
         .tooltip("Largest fraction of a grid cell a particle may move in one substep.");
+    b.group("Particles");
     b.addInt("max_vortons", "Max vortons").range(1, 4000000).softRange(64, 16384).defaultValue(4096LL)
         .tooltip("Cap on the vorton count: emission stops at the cap.");
     b.addInt("max_tracers", "Max tracers").range(0, 50000000).softRange(0, 1000000).defaultValue(262144LL)
         .tooltip("Cap on the tracer count.");
     b.addInt("seed", "Random seed").range(0, 9007199254740991.0).softRange(0, 1000).defaultValue(1LL)
         .tooltip("Seed of every random choice: same seed, same fire.");
+    b.group("Advection");
     b.addEnum("advection", "Advection")
         .option("euler", "Euler (first order)").option("midpoint", "Midpoint (second order)")
         .defaultValue(std::string("midpoint"))

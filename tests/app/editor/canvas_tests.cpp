@@ -12,6 +12,8 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
+#include <QSettings>
+#include <QToolButton>
 #include <QTreeWidget>
 
 #include "add_node_popup.h"
@@ -410,6 +412,43 @@ private Q_SLOTS:
         // An undo elsewhere updates the inspector.
         doc->undoStack()->undo();
         QCOMPARE(spin->value(), d->softMax);
+    }
+
+    // A node's parameter groups are sections under headers, in declared order; a click folds or
+    // opens one, and a folded section stays folded when the node is shown again.
+    void theInspectorFoldsEachParameterGroupUnderItsHeader() {
+        QSettings().remove("inspector/collapsed");
+        const QString o = doc->addNode("output", {0, 0});
+        Inspector insp(doc.get());
+        insp.resize(400, 1200);
+        insp.show();
+        insp.setNode(o);
+        QApplication::processEvents();  // a visible layout shows the widgets added to it on the next pass
+        // In the page shown now (a page replaced by setNode is deleted later).
+        auto header = [&](const QString& group) { return insp.widget()->findChild<QToolButton*>("inspectorGroup_" + group); };
+        auto spin = [&](const QString& id) { return insp.widget()->findChild<QDoubleSpinBox*>("param_" + id); };
+        QToolButton* bake = header("OpenVDB bake");
+        QToolButton* lighting = header("Lighting");
+        QDoubleSpinBox* ambient = spin("ambient");
+        QDoubleSpinBox* voxel = spin("voxel_size");
+        auto shown = [&](QWidget* w) { return w->isVisibleTo(insp.widget()); };
+        QVERIFY(bake && lighting && ambient && voxel);
+        QVERIFY(shown(ambient) && shown(voxel));
+        auto y = [&](QWidget* w) { return w->mapTo(insp.widget(), QPoint()).y(); };
+        QVERIFY(y(bake) < y(voxel) && y(voxel) < y(lighting) && y(lighting) < y(ambient));
+        QTest::mouseClick(lighting, Qt::LeftButton);
+        QVERIFY(!shown(ambient));
+        QVERIFY(shown(voxel));  // the other sections stay open
+        insp.setNode(QString());
+        insp.setNode(o);
+        QApplication::processEvents();
+        lighting = header("Lighting");
+        ambient = spin("ambient");
+        QVERIFY(lighting && ambient);
+        QVERIFY(!lighting->isChecked() && !shown(ambient));
+        QTest::mouseClick(lighting, Qt::LeftButton);
+        QVERIFY(shown(ambient));
+        QSettings().remove("inspector/collapsed");
     }
 
     // Every parameter of every node type, as declared, has its editor in the inspector, showing

@@ -68,6 +68,8 @@ public:
     DeclBuilder& unique(bool on = true) { decl_.unique = on; return *this; }
     // A muted pass-through node forwards its inputs instead of contributing nothing.
     DeclBuilder& passThrough(bool on = true) { decl_.passThrough = on; return *this; }
+    // The parameters declared from here on belong to the section `name` (ParamDecl::group).
+    DeclBuilder& group(std::string name) { group_ = std::move(name); return *this; }
     DeclBuilder& compile(std::function<void(const Node&, CompileContext&)> f) {
         decl_.compile = std::move(f);
         return *this;
@@ -98,11 +100,13 @@ private:
         p.label = std::move(label);
         p.type = type;
         p.defaultValue = std::move(def);
+        p.group = group_;
         if (type == ParamType::Bool || type == ParamType::Enum) { p.min = 0; p.max = 0; p.softMin = 0; p.softMax = 0; }
         decl_.params.push_back(std::move(p));
         return ParamBuilder(decl_, decl_.params.size() - 1);
     }
     NodeDecl decl_;
+    std::string group_;
 };
 
 }  // namespace pyro::nodes

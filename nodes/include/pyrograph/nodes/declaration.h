@@ -40,6 +40,9 @@ struct ParamDecl {
     bool logarithmic = false;         // slider hint
     // Changing this parameter needs a simulation reset (e.g. an initial shape's count).
     bool requiresReset = false;
+    // The section the inspector and docs/nodes.md show it under ("" : the node's first, untitled
+    // one). A node's parameters of one group are declared together.
+    std::string group;
 };
 
 // Data flowing along wires. A connection is legal only between equal types.
