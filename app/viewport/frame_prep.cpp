@@ -222,7 +222,6 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     // sprite counts, then both arrays filled in parallel (every element is written once).
     const std::size_t kept = keys.size();
     out->tracers.resize(kept);
-    out->keyLight.resize(kept);
     std::vector<std::uint32_t> firstSprite(kept + 1, 0);
     for (std::size_t r = 0; r < kept; ++r)
         firstSprite[r + 1] = firstSprite[r] + std::uint32_t(std::popcount(visibleIn[std::size_t(keys[r] & 0xffffffffu)]));
@@ -236,7 +235,6 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
                                    at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
             out->tracers[r] = t;
             const float light = keyLight.empty() ? 1.0f : keyLight[i];
-            out->keyLight[r] = light;
             SpriteInstance* sprite = out->sprites.data() + firstSprite[r];
             for (std::uint32_t l = 0; l < layerCount; ++l)
                 if (visibleIn[i] >> l & 1u) *sprite++ = {t, l, light};

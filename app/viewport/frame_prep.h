@@ -74,8 +74,7 @@ struct PreparedFrame {
     std::vector<TracerInstance> tracers;   // visible in some layer, farthest first
     std::vector<SpriteInstance> sprites;   // the tracers' visible layers, in that order, each
                                            // tracer's layers in draw order (what is drawn)
-    std::vector<float> keyLight;           // per entry of `tracers`: its key-light transmittance
-    bool selfShadowed = false;             // some blended layer shades the key light
+    bool selfShadowed = false;             // the sprites' keyLight was computed (some blended layer shades)
     std::size_t culled = 0;                // tracers dropped: invisible in every layer or not finite
     float nearestDistance = INFINITY;      // m, from view.eye to the nearest drawn tracer
 

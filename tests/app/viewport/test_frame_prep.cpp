@@ -29,6 +29,54 @@ RenderLayer layer(Species s, BlendMode b, float gain) {
 class FramePrepTest : public QObject {
     Q_OBJECT
 private Q_SLOTS:
+    // A tracer under a slab of smoke gets the key light Beer-Lambert's law leaves it, through the
+    // octave approximation of the scattered light; one above the slab gets all of it; with the
+    // ambient share at 1 nothing is computed.
+    void aSpriteUnderSmokeCarriesTheKeyLightTheSlabLeavesIt() {
+        auto s = std::make_shared<FrameSnapshot>();
+        RenderLayer smoke = layer(Species::Smoke, BlendMode::Alpha, 0.01f);  // opacity 0.01 at fraction 1
+        smoke.particleSize = 0.1f;
+        smoke.shadow = 1.0f;
+        s->layers = {smoke};
+        s->lighting.keyDirection = {0, 1, 0};
+        s->lighting.ambient = 0.3f;
+        // 40,000 sprites in a slab over S = 1 m^2 (about 130 above each probe's cell), 25 faint
+        // probes under its middle, one above it.
+        const std::size_t n = 40000;
+        std::uint32_t h = 12345;
+        auto unit = [&] { h = h * 1664525u + 1013904223u; return float(h >> 8) / 16777216.0f; };
+        for (std::size_t i = 0; i < n; ++i) s->tracerPosition.push_back({unit() - 0.5f, 0.2f * unit(), unit() - 0.5f});
+        s->tracerSmoke.assign(n, 1.0f);
+        for (int a = 0; a < 5; ++a)
+            for (int b = 0; b < 5; ++b) s->tracerPosition.push_back({-0.2f + 0.1f * a, -0.5f, -0.2f + 0.1f * b});
+        const pyro::Vec3 above{0, 1.0f, 0};
+        s->tracerPosition.push_back(above);
+        s->tracerSmoke.resize(s->tracerPosition.size(), 0.2f);  // probes: visible, shading themselves little
+        auto p = prepareFrame(s, {{0, 0, 5}, {0, 0, -1}}, {});
+        QVERIFY(p->selfShadowed);
+        double sumBelow = 0;
+        int probes = 0;
+        float lightAbove = -1;
+        for (const SpriteInstance& sp : p->sprites) {
+            if (sp.tracer.y == -0.5f) { sumBelow += sp.keyLight; ++probes; }
+            if (sp.tracer.y == above.y) lightAbove = sp.keyLight;
+        }
+        QCOMPARE(probes, 25);
+        QVERIFY2(lightAbove > 0.999f, qPrintable(QString::number(lightAbove)));
+        // sigma_i = a pi (d_i / 2)^2 / 3 with the sprite diameters d_i = 0.1 m (0.85 + 0.3 u),
+        // E[(0.85 + 0.3 u)^2] = 1.0075 for u uniform.
+        const double tau = double(n) * 0.01 * 3.14159265 * 0.05 * 0.05 / 3.0 * 1.0075 / 1.0;
+        const double expected = keyLightReaching(float(std::exp(-tau)));
+        const double below = sumBelow / probes;
+        QVERIFY2(std::fabs(below / expected - 1.0) < 0.05,
+                 qPrintable(QString("below the slab %1, Beer-Lambert %2").arg(below).arg(expected)));
+        auto open = std::make_shared<FrameSnapshot>(*s);
+        open->lighting.ambient = 1.0f;  // the shadows are filled: not computed
+        auto q = prepareFrame(open, {{0, 0, 5}, {0, 0, -1}}, {});
+        QVERIFY(!q->selfShadowed);
+        for (const SpriteInstance& sp : q->sprites) QCOMPARE(sp.keyLight, 1.0f);
+    }
+
     void preparedTracersAreOrderedBackToFront() {
         auto s = makeSyntheticFire(20000, 7);
         const ViewKey views[] = {{{0, 0.5f, 3}, {0, 0, -1}},
