@@ -118,7 +118,7 @@ std::vector<float> keyLightTransmittance(const std::vector<pyro::Vec3>& points, 
         }
     });
 
-    // Per column, from the light's side down: the optical depth above each node, half its own.
+    // Per column, from the light's side down: the optical depth of the nodes above each node.
     std::vector<float> above(g.size(), 0.0f);
     const int columns = g.ni * g.nj;
     tbb::parallel_for(tbb::blocked_range<int>(0, columns, 16), [&](const tbb::blocked_range<int>& r) {
@@ -126,20 +126,19 @@ std::vector<float> keyLightTransmittance(const std::vector<pyro::Vec3>& points, 
             const std::size_t base = std::size_t(col) * std::size_t(g.nk);
             double sum = 0.0;
             for (int k = g.nk - 1; k >= 0; --k) {
-                float own = 0.0f;
-                for (const std::vector<float>& depth : partial) own += depth[base + std::size_t(k)];
-                above[base + std::size_t(k)] = float(sum + 0.5 * double(own));
-                sum += double(own);
+                above[base + std::size_t(k)] = float(sum);
+                for (const std::vector<float>& depth : partial) sum += double(depth[base + std::size_t(k)]);
             }
         }
     });
 
-    // Read it back at every point: past the grid's top or sides nothing shades; below its
-    // bottom the whole column does.
+    // Read it back a cell towards the light from every point, so that a point's own sprite and
+    // those level with it (which share its nodes) do not shade it: past the grid's top or sides
+    // nothing shades; below its bottom the whole column does.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
             if (!pyro::isFinite(points[i])) continue;
-            Cell c = locate(g, frame.of(points[i]));
+            Cell c = locate(g, frame.of(points[i]) + pyro::Vec3{0.0f, 0.0f, g.cell});
             if (c.i < 0 || c.j < 0 || c.i >= g.ni - 1 || c.j >= g.nj - 1 || c.k >= g.nk - 1) continue;
             if (c.k < 0) c = {c.i, c.j, 0, c.fx, c.fy, 0.0f};
             float tau = 0.0f;

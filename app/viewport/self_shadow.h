@@ -12,8 +12,11 @@
 // path s, so a slab of N sprites over the area S passes exp(-N sigma / S).
 //
 // The cross-sections are spread (trilinearly) over a grid whose third axis points at the light,
-// summed along that axis from the light's side, and read back (trilinearly) at each tracer:
-// one pass over the tracers each way and one over the cells.
+// summed along that axis from the light's side, and read back (trilinearly) a cell towards the
+// light from each tracer: one pass over the tracers each way and one over the cells. The grid
+// cannot tell a sprite from those level with it (they share its nodes), so a sprite is shaded only
+// by what lies more than a cell towards the light: the face of even the densest cloud that looks
+// at the light is lit, as the sunlit side of a thick cloud is.
 #pragma once
 
 #include <cstddef>

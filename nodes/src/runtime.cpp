@@ -342,12 +342,19 @@ void checkDeclaredRanges(const json& obj, const std::string& at, const char* typ
     const NodeDecl* decl = findNodeType(type);
     if (!decl || !obj.is_object()) return;
     for (const ParamDecl& p : decl->params) {
-        if (p.type != ParamType::Float && p.type != ParamType::Int) continue;
         const auto it = obj.find(p.id);
-        if (it == obj.end() || !it->is_number()) continue;
-        const double v = it->get<double>();
-        if (!(v >= p.min && v <= p.max))
-            throw Failure{at + "/" + p.id, "must lie in " + declaredRangeText(p) + ", got " + formatNumber(v)};
+        if (it == obj.end()) continue;
+        auto check = [&](const json& value, const std::string& path) {
+            if (!value.is_number()) return;
+            const double v = value.get<double>();
+            if (!(v >= p.min && v <= p.max))
+                throw Failure{path, "must lie in " + declaredRangeText(p) + ", got " + formatNumber(v)};
+        };
+        if (p.type == ParamType::Float || p.type == ParamType::Int) {
+            check(*it, at + "/" + p.id);
+        } else if ((p.type == ParamType::Vec3 || p.type == ParamType::Color) && it->is_array()) {
+            for (std::size_t k = 0; k < it->size(); ++k) check((*it)[k], at + "/" + p.id + "/" + std::to_string(k));
+        }
     }
 }
 

@@ -177,6 +177,15 @@ private Q_SLOTS:
         broken["output"]["key_light_direction"] = {0, 0, 0};
         expectLoadError(broken.dump(), "/output/key_light_direction: the key light needs a direction");
         broken = doc;
+        broken["output"]["key_light_direction"] = {0, 2, 0};  // each component within the node's range, as in a preset
+        expectLoadError(broken.dump(), "/output/key_light_direction/1: must lie in [-1, 1], got 2");
+        broken = doc;
+        broken["output"]["key_light_direction"] = {1e39, 1, 0};  // beyond a float: named as out of range
+        expectLoadError(broken.dump(), "/output/key_light_direction/0:");
+        broken = doc;
+        broken["layers"][0]["color"] = {-5, 0, 0};
+        expectLoadError(broken.dump(), "/layers/0/color/0: must lie in [0, 1000], got -5");
+        broken = doc;
         broken["output"]["ambient"] = 1.5;
         expectLoadError(broken.dump(), "/output/ambient: must lie in [0, 1], got 1.5");
         broken = doc;

@@ -74,6 +74,35 @@ private Q_SLOTS:
         QVERIFY2(std::fabs(depth / expected - 1.0) < 0.04, qPrintable(QString("depth %1, Beer-Lambert %2").arg(depth).arg(expected)));
     }
 
+    void aSpriteIsShadedByWhatLiesTowardsTheLightNotByWhatIsLevelWithIt() {
+        // Two dense layers of casters 0.5 m apart, each on a 0.02 m lattice over 2 m x 2 m; the
+        // points read: one in the upper layer (nothing above it), one in the lower layer (the upper
+        // layer above it: exp(-tau) with tau = N sigma / S of one layer), one below both.
+        std::vector<pyro::Vec3> points;
+        const int side = 100;
+        for (const float y : {0.5f, 0.0f})
+            for (int a = 0; a < side; ++a)
+                for (int b = 0; b < side; ++b) points.push_back({-1.0f + 0.02f * (a + 0.5f), y, -1.0f + 0.02f * (b + 0.5f)});
+        const float sigma = 1e-4f;  // tau = 10,000 * 1e-4 / 4 = 0.25 a layer
+        std::vector<float> cross(points.size(), sigma);
+        const std::size_t upper = std::size_t(side / 2) * side + side / 2;  // near the middle of each layer
+        const std::size_t lower = std::size_t(side) * side + upper;
+        points.push_back({0.01f, -0.5f, 0.01f});
+        cross.push_back(0.0f);
+        ShadowGridLimits limits;
+        limits.cell = 0.1f;
+        const auto t = keyLightTransmittance(points, cross, {0, 1, 0}, limits);
+        QVERIFY2(t[upper] > 0.999f, qPrintable(QString::number(t[upper])));  // level with its own layer: lit
+        QVERIFY2(std::fabs(t[lower] - std::exp(-0.25f)) < 0.01f, qPrintable(QString::number(t[lower])));
+        QVERIFY2(std::fabs(t.back() - std::exp(-0.5f)) < 0.01f, qPrintable(QString::number(t.back())));
+        // However dense the smoke, the layer facing the light stays lit.
+        std::vector<float> dense(cross.size(), 1.0f);
+        dense.back() = 0.0f;
+        const auto d = keyLightTransmittance(points, dense, {0, 1, 0}, limits);
+        QVERIFY2(d[upper] > 0.999f, qPrintable(QString::number(d[upper])));
+        QVERIFY(d[lower] < 1e-6f);
+    }
+
     void nothingShadesWhatLiesAboveOrBesideTheCloud() {
         const auto cloud = slab(5000, 0.5f, 0.2f, 3);
         std::vector<pyro::Vec3> points = cloud;
