@@ -6,7 +6,6 @@ add_library(pyrograph_viewport STATIC
   simulation_controller.cpp
   frame_cache.cpp
   frame_prep.cpp
-  self_shadow.cpp
   orbit_camera.cpp
   guides.cpp
   shaders.cpp

@@ -11,7 +11,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
-#include "self_shadow.h"
 
 namespace pyro::app {
 
@@ -39,12 +38,6 @@ std::uint32_t orderedBits(float f) {
     return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
 }
 
-// Stable per-index hash in [0,1).
-float hashUnit(std::uint32_t i) {
-    i ^= i >> 16; i *= 0x7feb352du; i ^= i >> 15; i *= 0x846ca68bu; i ^= i >> 16;
-    return float(i >> 8) * (1.0f / 16777216.0f);
-}
-
 // Blue -> cyan -> green -> yellow -> red, for the debug views.
 pyro::Vec3 heatMap(float t) {
     t = std::clamp(t, 0.0f, 1.0f);
@@ -55,8 +48,6 @@ pyro::Vec3 heatMap(float t) {
     const float f = x - float(k);
     return stops[k] * (1.0f - f) + stops[k + 1] * f;
 }
-
-// Largest brightness (additive) or opacity (blended) a layer can give a tracer of fraction 1.
 
 void buildVelocitySlice(const FrameSnapshot& s, PreparedFrame& out) {
     const auto& g = s.velocity;
@@ -101,67 +92,6 @@ void buildVelocitySlice(const FrameSnapshot& s, PreparedFrame& out) {
             vertex(q, c); vertex(q - dir * head + side * (0.5f * head), c);
             vertex(q, c); vertex(q - dir * head - side * (0.5f * head), c);
         }
-}
-
-}  // namespace
-
-float layerStrength(const pyro::nodes::RenderLayer& L, float f) {
-    f = std::clamp(f, 0.0f, 1.0f);
-    const float gain = std::isfinite(L.gain) ? L.gain : 0.0f;
-    if (L.blend == BlendMode::Alpha) return std::clamp(f * gain, 0.0f, 1.0f);
-    // The temperature ramp's brightest channel is 1.
-    const float c = L.colorMode == pyro::nodes::ColorMode::Constant ? std::max({L.color.r, L.color.g, L.color.b}) : 1.0f;
-    return std::max(0.0f, f * gain) * c;
-}
-
-float keyLightReaching(float t) {
-    t = std::clamp(std::isfinite(t) ? t : 1.0f, 0.0f, 1.0f);
-    // Octave i: extinction 2^-i, weight 2^-i (t^(2^-i) is exp(-tau 2^-i)), normalised to 1 at t = 1.
-    const float t1 = std::sqrt(t), t2 = std::sqrt(t1);
-    return (t + 0.5f * t1 + 0.25f * t2) / 1.75f;
-}
-
-float spriteSize(const pyro::nodes::RenderLayer& L, float seed) {
-    const float s = std::isfinite(L.particleSize) ? std::max(0.0f, L.particleSize) : 0.0f;
-    const float x = seed * 7.31f;
-    return s * (0.85f + 0.3f * (x - std::floor(x)));
-}
-
-namespace {
-
-// The key light's transmittance at every tracer of the snapshot (by tracer index), through the
-// blended layers' sprites, each absorbing its opacity over its disc times its layer's shadow
-// factor; empty when no layer shades or the ambient light fills the shadows anyway.
-std::vector<float> selfShadowing(const FrameSnapshot& s, const std::vector<pyro::nodes::RenderLayer>& layers,
-                                 const std::vector<std::uint8_t>& visibleIn) {
-    const pyro::nodes::Lighting& light = s.lighting;
-    if (!(light.ambient < 1.0f) || !pyro::usableDirection(light.keyDirection)) return {};
-    float largest = 0.0f;  // m, the largest casting sprite
-    for (const auto& L : layers)
-        if (L.blend == BlendMode::Alpha && L.shadow > 0.0f && std::isfinite(L.shadow))
-            largest = std::max(largest, 1.15f * (std::isfinite(L.particleSize) ? L.particleSize : 0.0f));
-    if (!(largest > 0.0f)) return {};
-    const std::size_t n = s.tracerPosition.size();
-    std::vector<float> crossSection(n, 0.0f);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            if (!visibleIn[i]) continue;
-            const float seed = hashUnit(std::uint32_t(i));
-            float sigma = 0.0f;
-            for (std::size_t l = 0; l < layers.size(); ++l) {
-                const auto& L = layers[l];
-                if (!(visibleIn[i] >> l & 1u) || L.blend != BlendMode::Alpha || !(L.shadow > 0.0f)) continue;
-                sigma += std::min(L.shadow, 100.0f) *
-                         spriteCrossSection(layerStrength(L, speciesFraction(s, L.species, i)), spriteSize(L, seed));
-            }
-            crossSection[i] = sigma;
-        }
-    });
-    ShadowGridLimits limits;
-    limits.cell = 0.5f * largest;  // half the largest sprite: the shadow is about as soft as the sprites
-    std::vector<float> t = keyLightTransmittance(s.tracerPosition, crossSection, light.keyDirection, limits);
-    for (float& v : t) v = keyLightReaching(v);
-    return t;
 }
 
 }  // namespace
@@ -215,7 +145,8 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     out->nearestDistance = std::sqrt(nearest2);
     tbb::parallel_sort(keys.begin(), keys.end());
 
-    const std::vector<float> keyLight = selfShadowing(s, out->layers, visibleIn);
+    const pyro::nodes::TracerArrays arrays{s.tracerPosition, s.tracerFuel, s.tracerFlame, s.tracerSmoke};
+    const std::vector<float> keyLight = pyro::nodes::tracerKeyLight(out->layers, s.lighting, arrays, kMaxRenderLayers);
     out->selfShadowed = !keyLight.empty();
 
     // The sorted tracers and their sprites: each tracer's first sprite from a prefix sum of the
@@ -232,7 +163,7 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
             const std::size_t i = std::size_t(keys[r] & 0xffffffffu);
             const pyro::Vec3 p = s.tracerPosition[i];
             const TracerInstance t{p.x, p.y, p.z, at(s.tracerFuel, i), at(s.tracerFlame, i), at(s.tracerSmoke, i),
-                                   at(s.tracerTemperature, i), hashUnit(std::uint32_t(i))};
+                                   at(s.tracerTemperature, i), pyro::nodes::spriteSeed(std::uint32_t(i))};
             out->tracers[r] = t;
             const float light = keyLight.empty() ? 1.0f : keyLight[i];
             SpriteInstance* sprite = out->sprites.data() + firstSprite[r];

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "pyrograph/nodes/render.h"
 #include "simulation_controller.h"
 
 namespace pyro::app {
@@ -33,28 +34,15 @@ static_assert(sizeof(TracerInstance) == 32);
 struct SpriteInstance {
     TracerInstance tracer;
     std::uint32_t layer;  // index into PreparedFrame::layers
-    float keyLight;       // transmittance of the key light at the tracer, (0, 1] (self_shadow.h)
+    float keyLight;       // the key light's share at the tracer, (0, 1] (nodes::tracerKeyLight)
 };
 static_assert(sizeof(SpriteInstance) == 40);
 
-// How visible a tracer with mass fraction f of the layer's species is in that layer, as the
-// vertex stage reckons it before drawing (shaders.cpp; the ramp's colour is taken at its
-// brightest, so a layer this calls invisible the shader would collapse too): the opacity of a
-// blended layer, the brightest channel of an additive layer's light.
-float layerStrength(const pyro::nodes::RenderLayer& layer, float f);
-// The share of the key light that lights a sprite whose key-light transmittance is t (Beer-Lambert,
-// self_shadow.h), single scattering plus an approximation of the light that smoke scatters on
-// inside itself: three octaves of transmittance with the extinction and the weight halved at
-// each (after Wrenninge, Kulla and Lundqvist, "Oz: The Great and Volumetric", SIGGRAPH 2013 talk),
-//     (t + t^(1/2) / 2 + t^(1/4) / 4) / 1.75.
-// 1 at t = 1, increasing, and above t inside the cloud, so deep smoke is dim and not black.
-float keyLightReaching(float t);
-// A tracer's sprite diameter in a layer (m): the layer's size varied by the tracer's seed, as the
-// vertex stage varies it (shaders.cpp).
-float spriteSize(const pyro::nodes::RenderLayer& layer, float seed);
-// Below this a layer's sprite is not drawn: the preparer leaves it out, and the vertex stage
-// (its uVisibleStrength) collapses it.
-inline constexpr float kVisibleStrength = 1.0f / 512.0f;
+// How visible a tracer is in a layer, and when a layer draws it at all: the rules a game's renderer
+// shares (pyrograph/nodes/render.h); the vertex stage reckons the same (shaders.cpp, its
+// uVisibleStrength).
+using pyro::nodes::kVisibleStrength;
+using pyro::nodes::layerStrength;
 
 // Where the camera is when the tracers are sorted.
 struct ViewKey {

@@ -38,7 +38,7 @@ layout(location = 1) in vec3 iPosition;   // m
 layout(location = 2) in vec3 iFraction;   // fuel, flame, smoke mass fractions
 layout(location = 3) in vec2 iTempSeed;   // temperature K, per-tracer seed [0,1)
 layout(location = 4) in uint iLayer;      // which of the layers this sprite draws
-layout(location = 5) in float iKeyLight;  // the key light's transmittance at the tracer (self_shadow.h)
+layout(location = 5) in float iKeyLight;  // the key light's share at the tracer (nodes/render.h)
 
 uniform mat4 uViewProj;
 uniform vec3 uCamRight;

@@ -7,6 +7,7 @@ set(PYRO_NODES_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/preset.cpp
   ${CMAKE_CURRENT_LIST_DIR}/runtime.cpp
   ${CMAKE_CURRENT_LIST_DIR}/docs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/render.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/emitter.cpp
   ${CMAKE_CURRENT_LIST_DIR}/types/initial_shape.cpp

@@ -66,7 +66,7 @@ private Q_SLOTS:
         // sigma_i = a pi (d_i / 2)^2 / 3 with the sprite diameters d_i = 0.1 m (0.85 + 0.3 u),
         // E[(0.85 + 0.3 u)^2] = 1.0075 for u uniform.
         const double tau = double(n) * 0.01 * 3.14159265 * 0.05 * 0.05 / 3.0 * 1.0075 / 1.0;
-        const double expected = keyLightReaching(float(std::exp(-tau)));
+        const double expected = pyro::nodes::keyLightReaching(float(std::exp(-tau)));
         const double below = sumBelow / probes;
         QVERIFY2(std::fabs(below / expected - 1.0) < 0.05,
                  qPrintable(QString("below the slab %1, Beer-Lambert %2").arg(below).arg(expected)));

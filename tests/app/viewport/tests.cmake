@@ -5,9 +5,6 @@ set(_vpdir ${CMAKE_CURRENT_LIST_DIR})
 # CPU side only (sorting, culling, light): no GL, no X server.
 pyrograph_add_test(NAME viewport_frame_prep SOURCES ${_vpdir}/test_frame_prep.cpp LIBS pyrograph_viewport
                    LABELS viewport)
-# The smoke's self-shadowing against Beer-Lambert's law (no GL either).
-pyrograph_add_test(NAME viewport_self_shadow_follows_beer_lambert SOURCES ${_vpdir}/test_self_shadow.cpp
-                   LIBS pyrograph_viewport LABELS viewport)
 # The automatic preview resolution's rule (no GL either).
 pyrograph_add_test(NAME viewport_preview_resolution SOURCES ${_vpdir}/test_preview_resolution.cpp
                    LIBS pyrograph_viewport LABELS viewport)

@@ -1,17 +1,19 @@
-// The smoke's self-shadowing (self_shadow.h) follows Beer-Lambert's law: a slab of N sprites of
+// The smoke's self-shadowing (pyrograph/nodes/render.h) follows Beer-Lambert's law: a slab of N sprites of
 // cross-section sigma over the area S passes exp(-N sigma / S) of the light straight through it,
 // and exp(-N sigma / (S cos theta)) at the angle theta from its normal; nothing shades what lies
 // above or beside the cloud. A sprite's cross-section is its opacity integrated over its disc.
 #include <QtTest/QtTest>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <stdexcept>
 
-#include "frame_prep.h"
-#include "self_shadow.h"
+#include "pyrograph/core/parallel.h"
+#include "pyrograph/nodes/render.h"
 
-using namespace pyro::app;
+using namespace pyro::nodes;
 
 namespace {
 
@@ -103,6 +105,40 @@ private Q_SLOTS:
         QVERIFY(d[lower] < 1e-6f);
     }
 
+    void theKeyLightOfAScenesTracersDoesNotDependOnTheThreadCount() {
+        // A smoke layer over 100,000 random tracers: the sums run in one fixed order, so one
+        // thread and two give the same bits.
+        RenderLayer smoke;
+        smoke.species = Species::Smoke;
+        smoke.gain = 0.5f;
+        smoke.particleSize = 0.1f;
+        smoke.shadow = 1.0f;
+        const std::vector<RenderLayer> layers{smoke};
+        const Lighting light;  // the default key light and ambient share
+        const std::vector<pyro::Vec3> position = slab(100000, 1.0f, 1.0f, 4);
+        std::vector<float> fraction(position.size());
+        for (std::size_t i = 0; i < fraction.size(); ++i) fraction[i] = float(i % 97) / 96.0f;
+        const TracerArrays tracers{position, {}, {}, fraction};
+        std::vector<float> one, two;
+        {
+            pyro::ThreadLimit limit(1);
+            one = tracerKeyLight(layers, light, tracers);
+        }
+        {
+            pyro::ThreadLimit limit(2);
+            two = tracerKeyLight(layers, light, tracers);
+        }
+        QCOMPARE(one.size(), position.size());
+        QVERIFY(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)) == 0);
+        // Some tracers lie in shadow, and none is darker than no light at all.
+        QVERIFY(*std::min_element(one.begin(), one.end()) < 0.5f);
+        QVERIFY(*std::min_element(one.begin(), one.end()) >= 0.0f);
+        // With the ambient share at 1 nothing is computed.
+        Lighting open;
+        open.ambient = 1.0f;
+        QVERIFY(tracerKeyLight(layers, open, tracers).empty());
+    }
+
     void nothingShadesWhatLiesAboveOrBesideTheCloud() {
         const auto cloud = slab(5000, 0.5f, 0.2f, 3);
         std::vector<pyro::Vec3> points = cloud;
@@ -125,10 +161,10 @@ private Q_SLOTS:
 
     void noCastersOrNoDirectionLeaveEverythingLit() {
         const std::vector<pyro::Vec3> points = {{0, 0, 0}, {0, -1, 0}};
-        for (float v : keyLightTransmittance(points, {0.0f, 0.0f}, {0, 1, 0})) QCOMPARE(v, 1.0f);
-        for (float v : keyLightTransmittance(points, {1.0f, 0.0f}, {0, 0, 0})) QCOMPARE(v, 1.0f);
+        for (float v : keyLightTransmittance(points, std::vector<float>{0.0f, 0.0f}, {0, 1, 0})) QCOMPARE(v, 1.0f);
+        for (float v : keyLightTransmittance(points, std::vector<float>{1.0f, 0.0f}, {0, 0, 0})) QCOMPARE(v, 1.0f);
         QVERIFY(keyLightTransmittance({}, {}, {0, 1, 0}).empty());
-        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, keyLightTransmittance(points, {1.0f}, {0, 1, 0}));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, keyLightTransmittance(points, std::vector<float>{1.0f}, {0, 1, 0}));
     }
 
     void aSpritesCrossSectionIsItsOpacityOverItsDisc() {
@@ -166,4 +202,4 @@ private Q_SLOTS:
 };
 
 QTEST_APPLESS_MAIN(SelfShadowTest)
-#include "test_self_shadow.moc"
+#include "self_shadowing_test.moc"
