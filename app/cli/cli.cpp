@@ -198,7 +198,14 @@ std::string issueLine(const std::string& file, const nodes::Issue& i) {
 
 std::string presetErrorLine(const std::string& file, const nodes::PresetError& e) {
     std::string where = e.jsonPath().empty() ? std::string() : e.jsonPath() + ": ";
-    return (e.file().empty() ? file : e.file()) + ": " + where + e.problem();
+    return (e.file().empty() ? file : e.file()) + ": error: " + where + e.problem();
+}
+
+// "FILE: error: <problem>" from a message that may already start with "FILE: " (the loaders').
+std::string errorLine(const std::string& file, const std::string& message) {
+    const std::string prefix = file + ": ";
+    const std::string rest = message.compare(0, prefix.size(), prefix) == 0 ? message.substr(prefix.size()) : message;
+    return prefix + "error: " + rest;
 }
 
 }  // namespace
@@ -210,7 +217,7 @@ bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::stri
     try {
         text = readFile(file);
     } catch (const Failure& f) {
-        errors.push_back(f.what());
+        errors.push_back(errorLine(file, f.what()));
         return false;
     }
     // The "format" field tells a runtime export from a preset. A document that does not
@@ -224,7 +231,7 @@ bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::stri
         out.runtime = true;
         nodes::RuntimeLoadResult r = nodes::loadRuntime(text, file);
         if (!r.ok) {
-            errors.push_back(r.error.empty() ? file + ": cannot load the runtime export" : r.error);
+            errors.push_back(errorLine(file, r.error.empty() ? "cannot load the runtime export" : r.error));
             return false;
         }
         out.scene = std::move(r.scene);
@@ -236,7 +243,7 @@ bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::stri
             errors.push_back(presetErrorLine(file, e));
             return false;
         } catch (const std::exception& e) {
-            errors.push_back(file + ": " + e.what());
+            errors.push_back(errorLine(file, e.what()));
             return false;
         }
         out.nodeCount = graph.nodes().size();
@@ -246,7 +253,7 @@ bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::stri
             else out.issues.push_back(i);
         }
         if (!r.scene) {
-            if (errors.empty()) errors.push_back(file + ": the graph does not compile");
+            if (errors.empty()) errors.push_back(errorLine(file, "the graph does not compile"));
             return false;
         }
         if (!errors.empty()) return false;
@@ -257,7 +264,7 @@ bool checkScene(const std::string& file, LoadedScene& out, std::vector<std::stri
     try {
         pyro::validateDescription(out.scene.simulation);
     } catch (const pyro::InvalidDescriptionError& e) {
-        errors.push_back(file + ": simulation: " + e.what());
+        errors.push_back(errorLine(file, std::string("simulation: ") + e.what()));
         return false;
     }
     return true;
