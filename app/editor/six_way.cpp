@@ -23,6 +23,7 @@ std::shared_ptr<app::FrameSnapshot> lightChannelSnapshot(const app::FrameSnapsho
     }
     out->lighting.keyDirection = toLight;
     out->lighting.ambient = 0.0f;
+    out->lighting.keyColor = {1.0f, 1.0f, 1.0f};  // the game colours the light itself
     return out;
 }
 

@@ -56,6 +56,8 @@ uniform float uLightIntensity;
 uniform float uLightRange;   // m
 uniform float uVisibleStrength;  // below it a layer's sprite is not drawn (kVisibleStrength)
 uniform float uAmbient;          // share of the key light that reaches fully shadowed sprites
+uniform vec3 uKeyColor;          // linear RGB of the key light
+uniform vec3 uSkyColor;          // linear RGB of the ambient (sky) light in the shadows
 #ifdef POINT_SPRITES
 uniform float uPixelsPerMetre;   // a sprite's pixels per metre of size at unit depth (m)
 uniform vec2 uGuardScale;        // the frame's share of the guard-banded viewport, per axis
@@ -110,8 +112,8 @@ void main() {
         float att = uLightIntensity / (1.0 + dot(d, d) / (uLightRange * uLightRange));
         // Lit by the key light through the sprites towards it (the ambient share fills the
         // shadows; unshadowed, the colour is the layer's own) and by the fire.
-        float key = uAmbient + (1.0 - uAmbient) * clamp(iKeyLight, 0.0, 1.0);
-        vColor = vec4(base * (vec3(key) + 0.6 * att * uLightColor), a);
+        vec3 key = uAmbient * uSkyColor + (1.0 - uAmbient) * clamp(iKeyLight, 0.0, 1.0) * uKeyColor;
+        vColor = vec4(base * (key + 0.6 * att * uLightColor), a);
         strength = a;
     }
     vAdditive = uAdditive[layer];
@@ -254,6 +256,8 @@ in vec3 vNormal;
 in float vTemperature;
 uniform vec3 uEye;
 uniform vec3 uKeyDir;   // unit, towards the key light (the Output node's)
+uniform vec3 uKeyColor; // its linear RGB
+uniform vec3 uSkyColor; // the sky's, tinting the ambient light
 uniform vec3 uLightPos;
 uniform vec3 uLightColor;
 uniform float uLightIntensity;
@@ -263,7 +267,8 @@ void main() {
     vec3 n = normalize(vNormal);
     vec3 albedo = vec3(0.72, 0.70, 0.68);
     vec3 ambient = mix(vec3(0.05, 0.045, 0.04), vec3(0.15, 0.16, 0.19), 0.5 + 0.5 * n.y);
-    vec3 key = vec3(0.22) * max(dot(n, uKeyDir), 0.0);
+    ambient *= uSkyColor;
+    vec3 key = vec3(0.22) * uKeyColor * max(dot(n, uKeyDir), 0.0);
     vec3 d = uLightPos - vWorld;
     float dist2 = dot(d, d);
     vec3 l = d * inversesqrt(max(dist2, 1e-8));

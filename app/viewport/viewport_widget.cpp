@@ -135,9 +135,12 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void destroyGL();
     void upload(const PreparedFrame& p);
     LightParams light() const;
-    // The drawn frame's key light (its scene's Output node): unit direction, ambient share.
+    // The drawn frame's key light (its scene's Output node): unit direction, ambient share, the
+    // key light's and the sky's colours (finite, at least 0).
     QVector3D keyDirection() const;
     float ambientLight() const;
+    QVector3D keyColor() const;
+    QVector3D skyColor() const;
     bool ensureTarget(HdrTarget& t, const QSize& px, int colors = 3);
     void releaseTarget(HdrTarget& t);
     // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry,
@@ -484,6 +487,21 @@ float ViewportWidget::Impl::ambientLight() const {
     return std::isfinite(a) ? std::clamp(a, 0.0f, 1.0f) : 1.0f;
 }
 
+namespace {
+QVector3D lightColor(const pyro::nodes::Color& c) {
+    auto channel = [](float v) { return std::isfinite(v) ? std::max(v, 0.0f) : 1.0f; };
+    return QVector3D(channel(c.r), channel(c.g), channel(c.b));
+}
+}  // namespace
+
+QVector3D ViewportWidget::Impl::keyColor() const {
+    return lightColor(uploaded && uploaded->snapshot ? uploaded->snapshot->lighting.keyColor : pyro::nodes::Color{});
+}
+
+QVector3D ViewportWidget::Impl::skyColor() const {
+    return lightColor(uploaded && uploaded->snapshot ? uploaded->snapshot->lighting.skyColor : pyro::nodes::Color{});
+}
+
 void ViewportWidget::Impl::drawGround(const QMatrix4x4& vp, const LightParams& L) {
     // Minor grid lines every 0.25 m, coarser by powers of 4 as the camera backs away.
     const float k = std::max(0.0f, std::ceil(std::log(camera.distance / 8.0f) / std::log(4.0f)));
@@ -509,6 +527,8 @@ void ViewportWidget::Impl::drawSpheres(const QMatrix4x4& vp, const LightParams& 
     sphereProg->setUniformValue("uViewProj", vp);
     sphereProg->setUniformValue("uEye", camera.eye());
     sphereProg->setUniformValue("uKeyDir", keyDirection());
+    sphereProg->setUniformValue("uKeyColor", keyColor());
+    sphereProg->setUniformValue("uSkyColor", skyColor());
     sphereProg->setUniformValue("uLightPos", L.position);
     sphereProg->setUniformValue("uLightColor", L.color);
     sphereProg->setUniformValue("uLightIntensity", L.intensity);
@@ -585,6 +605,8 @@ void ViewportWidget::Impl::drawParticles(const QMatrix4x4& vp, const QMatrix4x4&
     prog->setUniformValue("uLightRange", L.range);
     prog->setUniformValue("uVisibleStrength", kVisibleStrength);
     prog->setUniformValue("uAmbient", ambientLight());
+    prog->setUniformValue("uKeyColor", keyColor());
+    prog->setUniformValue("uSkyColor", skyColor());
 
     // Premultiplied "over" for colour in all three targets; alpha keeps the transmittance.
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};

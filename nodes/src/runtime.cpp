@@ -161,6 +161,7 @@ template <class V> void describe(V& v, OutputSettings& o) {
     v("flipbook_cell_size", o.flipbookCellSize);
     // Added after the first runtime exports: a file without them keeps the defaults.
     v("key_light_direction", o.lighting.keyDirection, kOptional); v("ambient", o.lighting.ambient, kOptional);
+    v("key_light_color", o.lighting.keyColor, kOptional); v("sky_color", o.lighting.skyColor, kOptional);
 }
 template <class V> void describe(V& v, CompiledScene& s) {
     v("simulation", s.simulation); v("layers", s.layers); v("output", s.output);

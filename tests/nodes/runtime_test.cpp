@@ -205,6 +205,8 @@ private Q_SLOTS:
         auto doc = nlohmann::ordered_json::parse(exportRuntime(compilePreset("campfire")));
         doc["output"].erase("key_light_direction");
         doc["output"].erase("ambient");
+        doc["output"].erase("key_light_color");
+        doc["output"].erase("sky_color");
         for (auto& layer : doc["layers"]) layer.erase("shadow");
         const RuntimeLoadResult r = loadRuntime(doc.dump());
         QVERIFY2(r.ok, r.error.c_str());

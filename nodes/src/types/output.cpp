@@ -37,6 +37,10 @@ NodeDecl declareOutput() {
     b.addFloat("ambient", "Ambient light").range(0, 1).softRange(0, 1).defaultValue(0.3)
         .tooltip("Share of the key light that still reaches smoke in full shadow: the light of the sky. "
                  "1 turns the shadows off.");
+    b.addColor("key_light_color", "Key light colour").range(0, 100).softRange(0, 2).defaultValue(Color{1.0f, 1.0f, 1.0f})
+        .tooltip("Linear RGB of the key light on the lit side of the smoke: warm for a low sun, white by day.");
+    b.addColor("sky_color", "Sky colour").range(0, 100).softRange(0, 2).defaultValue(Color{1.0f, 1.0f, 1.0f})
+        .tooltip("Linear RGB of the ambient light that fills the smoke's shadows: bluish under an open sky.");
     b.compile([](const Node& n, CompileContext& ctx) {
         OutputSettings& o = ctx.scene.output;
         o.voxelSize = f(n, "voxel_size");
@@ -50,6 +54,8 @@ NodeDecl declareOutput() {
         o.flipbookCellSize = static_cast<int>(n.getInt("flipbook_cell_size"));
         o.lighting.keyDirection = n.getVec3("key_light_direction");
         o.lighting.ambient = f(n, "ambient");
+        o.lighting.keyColor = n.getColor("key_light_color");
+        o.lighting.skyColor = n.getColor("sky_color");
         if (!pyro::usableDirection(o.lighting.keyDirection))
             ctx.issues.push_back({Severity::Error, n.id, "key_light_direction",
                                   "the key light needs a direction: this one is too short to give one (length at most 1e-10)"});

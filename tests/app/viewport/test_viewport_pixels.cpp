@@ -67,6 +67,29 @@ int largestDifference(const QImage& a, const QImage& b) {
     return worst;
 }
 
+// A dense cloud of a casting layer 3 m above the left of two smoke puffs, out of view, with the
+// key light straight above: the left puff is in full shadow, the right one in the open.
+constexpr float kShadowGain = 0.6f, kShadowGrey = 0.5f;
+const pyro::Vec3 kShaded{-0.4f, 0, 0}, kLit{0.4f, 0, 0};
+std::shared_ptr<FrameSnapshot> shadowScene(float ambient) {
+    auto s = std::make_shared<FrameSnapshot>();
+    RenderLayer caster = makeLayer(Species::Fuel, BlendMode::Alpha, {1, 1, 1}, 1.0f);
+    caster.shadow = 100.0f;
+    s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {kShadowGrey, kShadowGrey, kShadowGrey}, kShadowGain),
+                 caster};
+    s->lighting.keyDirection = {0, 2, 0};
+    s->lighting.ambient = ambient;
+    s->tracerPosition = {kShaded, kLit};
+    s->tracerSmoke = {1.0f, 1.0f};
+    s->tracerFuel = {0.0f, 0.0f};
+    for (int k = 0; k < 50; ++k) {
+        s->tracerPosition.push_back({-0.4f + 0.002f * float(k % 7), 3.0f + 0.01f * float(k), 0});
+        s->tracerSmoke.push_back(0.0f);
+        s->tracerFuel.push_back(1.0f);
+    }
+    return s;
+}
+
 }  // namespace
 
 class PixelTest : public QObject {
@@ -143,36 +166,36 @@ private Q_SLOTS:
     }
 
     void smokeInFullShadowIsLitByTheAmbientShareAlone() {
-        // A dense cloud of a casting layer 3 m above the left smoke puff, out of view, with the key
-        // light straight above: the left puff gets the ambient share of the light, the right one all.
-        const float gain = 0.6f, grey = 0.5f, ambient = 0.3f;
-        auto s = std::make_shared<FrameSnapshot>();
-        RenderLayer caster = makeLayer(Species::Fuel, BlendMode::Alpha, {1, 1, 1}, 1.0f);
-        caster.shadow = 100.0f;
-        s->layers = {makeLayer(Species::Smoke, BlendMode::Alpha, {grey, grey, grey}, gain), caster};
-        s->lighting.keyDirection = {0, 2, 0};
-        s->lighting.ambient = ambient;
-        const pyro::Vec3 shaded{-0.4f, 0, 0}, lit{0.4f, 0, 0};
-        s->tracerPosition = {shaded, lit};
-        s->tracerSmoke = {1.0f, 1.0f};
-        s->tracerFuel = {0.0f, 0.0f};
-        for (int k = 0; k < 50; ++k) {
-            s->tracerPosition.push_back({-0.4f + 0.002f * float(k % 7), 3.0f + 0.01f * float(k), 0});
-            s->tracerSmoke.push_back(0.0f);
-            s->tracerFuel.push_back(1.0f);
-        }
+        const float ambient = 0.3f;
+        auto s = shadowScene(ambient);
         const QImage img = render(s);
         save(img, "smoke_in_shadow");
-        const Rgb a = pixelAt(img, w->project(shaded, kSize)), b = pixelAt(img, w->project(lit, kSize));
-        const double full = 255.0 * grey * gain;
+        const Rgb a = pixelAt(img, w->project(kShaded, kSize)), b = pixelAt(img, w->project(kLit, kSize));
+        const double full = 255.0 * kShadowGrey * kShadowGain;
         QVERIFY2(near(b.r, full) && near(b.b, full), qPrintable(str(b) + QStringLiteral(" expected %1").arg(full)));
         QVERIFY2(near(a.r, full * ambient) && near(a.b, full * ambient),
                  qPrintable(str(a) + QStringLiteral(" expected %1").arg(full * ambient)));
         // With the ambient share at 1 the shadow is gone.
-        auto open = std::make_shared<FrameSnapshot>(*s);
-        open->lighting.ambient = 1.0f;
-        const Rgb c = pixelAt(render(open), w->project(shaded, kSize));
+        const Rgb c = pixelAt(render(shadowScene(1.0f)), w->project(kShaded, kSize));
         QVERIFY2(near(c.r, full), qPrintable(str(c)));
+    }
+
+    void theKeyLightAndTheSkyColourTheLitAndTheShadowedSmoke() {
+        // Lit: ambient * sky + (1 - ambient) * key; in full shadow: ambient * sky, per channel.
+        const float ambient = 0.3f;
+        const pyro::nodes::Color key{1.0f, 0.5f, 0.25f}, sky{0.25f, 0.5f, 1.0f};
+        auto s = shadowScene(ambient);
+        s->lighting.keyColor = key;
+        s->lighting.skyColor = sky;
+        const QImage img = render(s);
+        save(img, "smoke_coloured_light");
+        const Rgb a = pixelAt(img, w->project(kShaded, kSize)), b = pixelAt(img, w->project(kLit, kSize));
+        const double full = 255.0 * kShadowGrey * kShadowGain;
+        auto lit = [&](float k, float c) { return full * (ambient * c + (1.0f - ambient) * k); };
+        QVERIFY2(near(b.r, lit(key.r, sky.r)) && near(b.g, lit(key.g, sky.g)) && near(b.b, lit(key.b, sky.b)),
+                 qPrintable(str(b) + QStringLiteral(" expected %1 %2 %3").arg(lit(key.r, sky.r)).arg(lit(key.g, sky.g)).arg(lit(key.b, sky.b))));
+        QVERIFY2(near(a.r, full * ambient * sky.r) && near(a.g, full * ambient * sky.g) && near(a.b, full * ambient * sky.b),
+                 qPrintable(str(a)));
     }
 
     void blendedLayersAreDrawnBackToFront() {

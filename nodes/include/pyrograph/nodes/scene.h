@@ -32,6 +32,8 @@ struct RenderLayer {
 struct Lighting {
     pyro::Vec3 keyDirection{0.4f, 0.8f, 0.3f};  // towards the key light (normalised where used)
     float ambient = 0.3f;   // share of the key light that reaches fully shadowed smoke, 0..1
+    Color keyColor{1.0f, 1.0f, 1.0f};  // linear RGB of the key light (the sun)
+    Color skyColor{1.0f, 1.0f, 1.0f};  // linear RGB of the ambient light (the sky) in the shadows
 };
 
 struct OutputSettings {
