@@ -1,12 +1,12 @@
 #include "main_window.h"
 
 #include <QActionGroup>
-#include <QComboBox>
 #include <QApplication>
 #include <QPushButton>
 #include <QThread>
 #include <QCheckBox>
 #include <QCloseEvent>
+#include <QComboBox>
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -45,12 +45,12 @@
 #include "document.h"
 #include "file_actions.h"
 #include "flipbook.h"
-#include "six_way.h"
 #include "guides.h"
 #include "help.h"
 #include "inspector.h"
 #include "node_canvas.h"
 #include "presets_browser.h"
+#include "six_way.h"
 #include "timeline.h"
 #include "pyrograph/nodes/preset.h"
 #include "pyrograph/nodes/runtime.h"
@@ -75,8 +75,8 @@ struct ChoiceMenu {
     QActionGroup* group;
 };
 ChoiceMenu addChoiceMenu(QMenu* parent, const QString& title, const QString& name, const QString& toolTip,
-                            std::initializer_list<std::pair<QString, QString>> choices,
-                            std::function<void(const QString&)> apply) {
+                         std::initializer_list<std::pair<QString, QString>> choices,
+                         std::function<void(const QString&)> apply) {
     QMenu* menu = parent->addMenu(title);
     menu->setObjectName(name + QStringLiteral("Menu"));
     menu->setToolTip(toolTip);
