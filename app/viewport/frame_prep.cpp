@@ -15,17 +15,6 @@
 namespace pyro::app {
 
 using pyro::nodes::BlendMode;
-using pyro::nodes::Species;
-
-float speciesFraction(const FrameSnapshot& s, Species species, std::size_t i) {
-    const std::vector<float>* v = nullptr;
-    switch (species) {
-        case Species::Fuel: v = &s.tracerFuel; break;
-        case Species::Flame: v = &s.tracerFlame; break;
-        case Species::Smoke: v = &s.tracerSmoke; break;
-    }
-    return (v && i < v->size()) ? (*v)[i] : 0.0f;
-}
 
 namespace {
 
@@ -109,6 +98,7 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     const std::size_t n = s.tracerPosition.size();
     static_assert(kMaxRenderLayers <= 8, "a tracer's visible layers are the bits of a byte");
 
+    const pyro::nodes::TracerArrays arrays{s.tracerPosition, s.tracerFuel, s.tracerFlame, s.tracerSmoke};
     // Visibility, bounds and the emission-weighted light, in one pass.
     std::vector<std::uint64_t> keys;
     keys.reserve(n);
@@ -122,7 +112,7 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
         std::uint8_t mask = 0;
         for (std::size_t l = 0; l < out->layers.size(); ++l) {
             const auto& L = out->layers[l];
-            const float v = layerStrength(L, speciesFraction(s, L.species, i));
+            const float v = layerStrength(L, pyro::nodes::speciesFraction(arrays, L.species, i));
             if (v >= kVisibleStrength) mask |= std::uint8_t(1u << l);
             if (L.blend == BlendMode::Additive) emission += v;
         }
@@ -145,7 +135,6 @@ std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot>
     out->nearestDistance = std::sqrt(nearest2);
     tbb::parallel_sort(keys.begin(), keys.end());
 
-    const pyro::nodes::TracerArrays arrays{s.tracerPosition, s.tracerFuel, s.tracerFlame, s.tracerSmoke};
     const std::vector<float> keyLight = pyro::nodes::tracerKeyLight(out->layers, s.lighting, arrays, kMaxRenderLayers);
     out->selfShadowed = !keyLight.empty();
 

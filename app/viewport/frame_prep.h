@@ -81,9 +81,6 @@ struct PreparedFrame {
     double prepMs = 0.0;   // wall time of prepareFrame
 };
 
-// Mass fraction of `species` for tracer i (0 where the snapshot lacks the array).
-float speciesFraction(const FrameSnapshot& s, pyro::nodes::Species species, std::size_t i);
-
 // Pure function of its inputs; deterministic (ties in depth are broken by tracer index).
 std::shared_ptr<PreparedFrame> prepareFrame(std::shared_ptr<const FrameSnapshot> snapshot, const ViewKey& view,
                                             const PrepOptions& options);

@@ -56,15 +56,6 @@ struct LightFrame {
     pyro::Vec3 of(pyro::Vec3 p) const { return {pyro::dot(p, e1), pyro::dot(p, e2), pyro::dot(p, toLight)}; }
 };
 
-struct Extent {
-    pyro::Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-    void include(pyro::Vec3 q) {
-        lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
-        hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
-    }
-    bool empty() const { return !(lo.x <= hi.x); }
-};
-
 // Nodes at origin + (i, j, k) * cell, k along the light; a column (i, j) is contiguous.
 struct ColumnGrid {
     pyro::Vec3 origin;
@@ -111,26 +102,26 @@ std::vector<float> keyLightTransmittance(std::span<const pyro::Vec3> points, std
     };
 
     // The casters' extent in the light's frame.
-    const Extent extent = pyro::parallelReduce(
-        n, Extent{},
+    const pyro::Box extent = pyro::parallelReduce(
+        n, pyro::Box{},
         [&](std::size_t b, std::size_t e) {
-            Extent x;
+            pyro::Box x;
             for (std::size_t i = b; i < e; ++i)
                 if (casts(i)) x.include(frame.of(points[i]));
             return x;
         },
-        [](Extent a, const Extent& b) {
-            if (!b.empty()) { a.include(b.lo); a.include(b.hi); }
+        [](pyro::Box a, const pyro::Box& b) {
+            a.include(b);
             return a;
         });
     if (extent.empty()) return transmittance;
 
     // One empty node of margin on every side, so every caster's eight nodes lie inside.
     ColumnGrid g;
-    const pyro::Vec3 span = extent.hi - extent.lo;
+    const pyro::Vec3 span = extent.extent();
     const float largest = std::max({span.x, span.y, span.z});
     g.cell = std::max({limits.cell, largest / float(std::max(limits.maxCellsPerAxis, 2)), 1e-6f});
-    g.origin = extent.lo - pyro::Vec3{g.cell, g.cell, g.cell};
+    g.origin = extent.min - pyro::Vec3{g.cell, g.cell, g.cell};
     auto nodes = [&](float s) { return int(std::ceil(s / g.cell)) + 3; };
     g.ni = nodes(span.x);
     g.nj = nodes(span.y);
