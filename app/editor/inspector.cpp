@@ -50,13 +50,21 @@ bool needsScientific(const nodes::ParamDecl& d) {
 // A QDoubleSpinBox that shows "2e-11" instead of "0.000000": four significant digits, any
 // exponent, and it keeps the value exactly (no rounding to a number of decimals). Steps adapt to
 // the value's magnitude (a tenth of its leading digit).
+//
+// With fixedDecimals >= 0 it shows that many decimals, as a plain QDoubleSpinBox would, except for
+// a value those decimals would show as 0 (a valid 1e-9 component of a vector), which it writes in
+// scientific notation; its steps are then the caller's.
 class ScientificSpinBox : public QDoubleSpinBox {
 public:
-    ScientificSpinBox() {
+    explicit ScientificSpinBox(int fixedDecimals = -1) : fixedDecimals_(fixedDecimals) {
         setDecimals(323);  // Qt's most: the value is not rounded
-        setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+        if (fixedDecimals_ < 0) setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
     }
-    QString textFromValue(double v) const override { return locale().toString(v, 'g', 4); }
+    QString textFromValue(double v) const override {
+        if (fixedDecimals_ >= 0 && (v == 0.0 || std::fabs(v) >= 0.5 * std::pow(10.0, -fixedDecimals_)))
+            return locale().toString(v, 'f', fixedDecimals_);
+        return locale().toString(v, 'g', 4);
+    }
     double valueFromText(const QString& text) const override {
         bool ok = false;
         const double v = locale().toDouble(strip(text), &ok);
@@ -74,6 +82,7 @@ public:
     }
 
 private:
+    int fixedDecimals_;
     QString strip(QString t) const {
         if (!prefix().isEmpty() && t.startsWith(prefix())) t.remove(0, prefix().size());
         if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
@@ -464,10 +473,9 @@ QWidget* Inspector::makeEditor(const nodes::ParamDecl& d) {
         QDoubleSpinBox* comps[3];
         const char* names[3] = {"x ", "y ", "z "};
         for (int i = 0; i < 3; ++i) {
-            comps[i] = new QDoubleSpinBox;
+            comps[i] = new ScientificSpinBox(decimalsFor(d));  // a tiny component is not shown as 0
             comps[i]->setObjectName(QStringLiteral("param_%1_%2").arg(pid).arg(i));
             comps[i]->setPrefix(names[i]);
-            comps[i]->setDecimals(decimalsFor(d));
             comps[i]->setRange(d.min, d.max);
             comps[i]->setSingleStep((d.softMax - d.softMin) / 100.0);
             comps[i]->setSuffix(unitSuffix(d));

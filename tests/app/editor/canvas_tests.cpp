@@ -414,6 +414,22 @@ private Q_SLOTS:
         QCOMPARE(spin->value(), d->softMax);
     }
 
+    // A valid but tiny component of a vector (a light direction of (-1e-9, 0.8, 0.3)) is shown as
+    // that number, not as 0.0000; ordinary components keep their decimals.
+    void aTinyVectorComponentShowsAsANumberNotAsZero() {
+        const QString o = doc->addNode("output", {0, 0});
+        QVERIFY(doc->setParam(o, "key_light_direction", nodes::ParamValue(pyro::Vec3{-1e-9f, 0.8f, 0.3f})));
+        Inspector insp(doc.get());
+        insp.show();
+        insp.setNode(o);
+        auto* x = insp.widget()->findChild<QDoubleSpinBox*>("param_key_light_direction_0");
+        auto* y = insp.widget()->findChild<QDoubleSpinBox*>("param_key_light_direction_1");
+        QVERIFY(x && y);
+        QVERIFY2(x->text().contains("e-09"), qPrintable(x->text()));
+        QCOMPARE(x->value(), double(-1e-9f));  // not rounded away
+        QCOMPARE(y->text(), QStringLiteral("y 0.8000"));
+    }
+
     // A node's parameter groups are sections under headers, in declared order; a click folds or
     // opens one, and a folded section stays folded when the node is shown again.
     void theInspectorFoldsEachParameterGroupUnderItsHeader() {
