@@ -159,19 +159,15 @@ private Q_SLOTS:
         broken["output"]["bake_end"] = 10;
         expectLoadError(broken.dump(), "/output/bake_end: bake end (10) is before bake start (50)");
         // A list whose stage is missing would do nothing: refused, naming the list and the stage.
-        broken = nlohmann::ordered_json::parse(exportRuntime(compilePreset("fire-whirl")));
-        {
-            auto& st = broken["simulation"]["stages"];
+        auto withoutStage = [](nlohmann::ordered_json d, const char* stage) {
+            auto& st = d["simulation"]["stages"];
             for (auto it = st.begin(); it != st.end(); ++it)
-                if (*it == "forces") { st.erase(it); break; }
-        }
+                if (*it == stage) { st.erase(it); break; }
+            return d;
+        };
+        broken = withoutStage(nlohmann::ordered_json::parse(exportRuntime(compilePreset("fire-whirl"))), "forces");
         expectLoadError(broken.dump(), "/simulation/vortex_forces: 1 entry but /simulation/stages lacks 'forces'");
-        broken = doc;
-        {
-            auto& st = broken["simulation"]["stages"];
-            for (auto it = st.begin(); it != st.end(); ++it)
-                if (*it == "emit") { st.erase(it); break; }
-        }
+        broken = withoutStage(doc, "emit");
         expectLoadError(broken.dump(), "/simulation/emitters: 1 entry but /simulation/stages lacks 'emit'");
         broken = doc;
         broken["output"]["key_light_direction"] = {0, 0, 0};

@@ -15,6 +15,7 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
+#include <functional>
 
 #include "editor_test_util.h"
 #include "main_window.h"
@@ -65,6 +66,50 @@ QPointF centroid(const QImage& sheet, QRect cell, int channel, const QImage& alp
     return sw > 0 ? QPointF(sx / sw, sy / sw) : QPointF(-1, -1);
 }
 
+// The campfire in a shown main window whose viewport has its OpenGL context.
+void openCampfire(MainWindow& w) {
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QTRY_VERIFY(w.viewport()->context() != nullptr);
+    QVERIFY2(w.viewport()->stats().glOk, "no OpenGL 3.3 core context (run under xvfb-run with xcb)");
+    QVERIFY(w.openFile(PYROGRAPH_SOURCE_DIR "/presets/campfire.json"));
+}
+
+// What the flipbook dialog is filled with.
+struct FlipbookRequest {
+    QString path;
+    int rows = 1, columns = 1, cell = 64, framesPerCell = 1, warmup = 0;
+    QString lighting = QStringLiteral("previewed");  // the Lighting combo's choice
+    std::function<void(QWidget* dialog)> checkDialog;  // more checks on the filled dialog
+};
+
+// File > Export Flipbook through its dialog's widgets; the export must report what it wrote.
+void exportFlipbook(MainWindow& w, const FlipbookRequest& r) {
+    ModalScript script;
+    script.step("the flipbook dialog", [] { return modal("flipbookDialog") != nullptr; }, [&] {
+        QWidget* dlg = modal("flipbookDialog");
+        auto* file = dlg->findChild<QLineEdit*>("flipbookFile");
+        QVERIFY(file);
+        file->selectAll();
+        QTest::keyClicks(file, r.path);
+        dlg->findChild<QSpinBox*>("flipbookRows")->setValue(r.rows);
+        dlg->findChild<QSpinBox*>("flipbookColumns")->setValue(r.columns);
+        dlg->findChild<QSpinBox*>("flipbookCellSize")->setValue(r.cell);
+        dlg->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(r.framesPerCell);
+        dlg->findChild<QSpinBox*>("flipbookWarmup")->setValue(r.warmup);
+        auto* lighting = dlg->findChild<QComboBox*>("flipbookLighting");
+        QVERIFY(lighting && lighting->findData(r.lighting) >= 0);
+        lighting->setCurrentIndex(lighting->findData(r.lighting));
+        if (r.checkDialog) r.checkDialog(dlg);
+        testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok));
+    });
+    script.start();
+    w.findChild<QAction*>("flipbookAction")->trigger();
+    QVERIFY2(script.finished(), qPrintable(script.failure()));
+    QVERIFY2(w.statusBar()->currentMessage().startsWith("Wrote"), qPrintable(w.statusBar()->currentMessage()));
+}
+
 }  // namespace
 
 class FlipbookTests : public QObject {
@@ -74,35 +119,16 @@ private Q_SLOTS:
 
     void aFlipbookExportWritesTheChosenCellsWithATransparentBackgroundAndOpaqueFire() {
         MainWindow w(testutil::noAutosave());
-        w.resize(1280, 800);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_VERIFY(w.viewport()->context() != nullptr);
-        QVERIFY2(w.viewport()->stats().glOk, "no OpenGL 3.3 core context (run under xvfb-run with xcb)");
-        QVERIFY(w.openFile(PYROGRAPH_SOURCE_DIR "/presets/campfire.json"));
+        openCampfire(w);
+        if (QTest::currentTestFailed()) return;
 
         QTemporaryDir tmp;
         const QString path = tmp.filePath("campfire sheet.png");
         constexpr int kRows = 2, kCols = 3, kCell = 96;
-        ModalScript script;
-        script.step("the flipbook dialog", [] { return modal("flipbookDialog") != nullptr; }, [&] {
-            QWidget* dlg = modal("flipbookDialog");
-            auto* file = dlg->findChild<QLineEdit*>("flipbookFile");
-            QVERIFY(file);
-            file->selectAll();
-            QTest::keyClicks(file, path);
-            dlg->findChild<QSpinBox*>("flipbookRows")->setValue(kRows);
-            dlg->findChild<QSpinBox*>("flipbookColumns")->setValue(kCols);
-            dlg->findChild<QSpinBox*>("flipbookCellSize")->setValue(kCell);
-            dlg->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(3);
-            dlg->findChild<QSpinBox*>("flipbookWarmup")->setValue(20);
-            QVERIFY(dlg->findChild<QCheckBox*>("flipbookTransparent")->isChecked());
-            testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok));
-        });
-        script.start();
-        w.findChild<QAction*>("flipbookAction")->trigger();
-        QVERIFY2(script.finished(), qPrintable(script.failure()));
-        QVERIFY2(w.statusBar()->currentMessage().startsWith("Wrote"), qPrintable(w.statusBar()->currentMessage()));
+        FlipbookRequest request{path, kRows, kCols, kCell, 3, 20};
+        request.checkDialog = [](QWidget* dlg) { QVERIFY(dlg->findChild<QCheckBox*>("flipbookTransparent")->isChecked()); };
+        exportFlipbook(w, request);
+        if (QTest::currentTestFailed()) return;
 
         // Only the sheet is left in the folder (the atomic save's temporary was renamed).
         QCOMPARE(QDir(tmp.path()).entryList(QDir::Files | QDir::Hidden), QStringList{"campfire sheet.png"});
@@ -134,37 +160,17 @@ private Q_SLOTS:
 
     void sixWayLightmapsAreBrightOnTheSideFacingEachLight() {
         MainWindow w(testutil::noAutosave());
-        w.resize(1280, 800);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_VERIFY(w.viewport()->context() != nullptr);
-        QVERIFY2(w.viewport()->stats().glOk, "no OpenGL 3.3 core context (run under xvfb-run with xcb)");
-        QVERIFY(w.openFile(PYROGRAPH_SOURCE_DIR "/presets/campfire.json"));
+        openCampfire(w);
+        if (QTest::currentTestFailed()) return;
 
         QTemporaryDir tmp;
-        const QString path = tmp.filePath("fire.png");
         constexpr int kRows = 1, kCols = 2, kCell = 128;
-        ModalScript script;
-        script.step("the flipbook dialog", [] { return modal("flipbookDialog") != nullptr; }, [&] {
-            QWidget* dlg = modal("flipbookDialog");
-            auto* file = dlg->findChild<QLineEdit*>("flipbookFile");
-            file->selectAll();
-            QTest::keyClicks(file, path);
-            dlg->findChild<QSpinBox*>("flipbookRows")->setValue(kRows);
-            dlg->findChild<QSpinBox*>("flipbookColumns")->setValue(kCols);
-            dlg->findChild<QSpinBox*>("flipbookCellSize")->setValue(kCell);
-            dlg->findChild<QSpinBox*>("flipbookFramesPerCell")->setValue(10);
-            dlg->findChild<QSpinBox*>("flipbookWarmup")->setValue(90);
-            auto* lighting = dlg->findChild<QComboBox*>("flipbookLighting");
-            QVERIFY(lighting);
-            lighting->setCurrentIndex(lighting->findData(QStringLiteral("six_way")));
+        FlipbookRequest request{tmp.filePath("fire.png"), kRows, kCols, kCell, 10, 90, QStringLiteral("six_way")};
+        request.checkDialog = [](QWidget* dlg) {
             QVERIFY(!dlg->findChild<QCheckBox*>("flipbookTransparent")->isEnabled());  // always transparent
-            testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok));
-        });
-        script.start();
-        w.findChild<QAction*>("flipbookAction")->trigger();
-        QVERIFY2(script.finished(), qPrintable(script.failure()));
-        QVERIFY2(w.statusBar()->currentMessage().startsWith("Wrote"), qPrintable(w.statusBar()->currentMessage()));
+        };
+        exportFlipbook(w, request);
+        if (QTest::currentTestFailed()) return;
 
         QCOMPARE(QDir(tmp.path()).entryList(QDir::Files | QDir::Hidden),
                  (QStringList{"fire-left-bottom-front-emission.png", "fire-right-top-back-alpha.png"}));
