@@ -115,7 +115,7 @@ void showShortcuts(QWidget* parent, const QList<QAction*>& actions) {
                                "canvas has the focus.</p>") +
                    shortcutsHtml(actions) +
                    QObject::tr("<p>In the viewport: drag to orbit, middle-drag or Shift+drag to pan, wheel or "
-                               "right-drag to zoom. On the timeline's slider: arrows, Page Up/Down, Home and End.</p>"));
+                               "right-drag to zoom, Ctrl+drag to turn the key light. On the timeline's slider: arrows, Page Up/Down, Home and End.</p>"));
     });
 }
 

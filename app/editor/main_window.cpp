@@ -177,6 +177,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
         updateGuides();
     });
     connect(doc_, &Document::graphChanged, this, [this] { updateGuides(); });
+    connectKeyLightDrag();
     connect(doc_, &Document::graphReset, this, [this] {
         previewIsThisGraphs_ = false;
         updateGuides();
@@ -969,6 +970,7 @@ void MainWindow::setGuides(const QString& choice) {
 
 void MainWindow::updateGuides() {
     std::vector<float> lines;
+    bool keyLight = false;
     if (guides_ != QLatin1String("none")) {
         const QStringList selected = canvas_->nodeScene()->selectedNodeIds();
         const nodes::Graph& g = doc_->graph();
@@ -976,6 +978,7 @@ void MainWindow::updateGuides() {
             const bool isSelected = selected.contains(q(n.id));
             if (n.muted || (guides_ == QLatin1String("selected") && !isSelected)) continue;
             const std::string& type = n.decl().type;
+            if (type == "output") keyLight = true;
             if (type != "emitter" && type != "initial_shape" && type != "vortex" && type != "turbulence") continue;
             // What the node itself compiles to: its declaration is the one source of its shape.
             nodes::CompileContext ctx{g, {}, {}, {}};
@@ -988,6 +991,38 @@ void MainWindow::updateGuides() {
         }
     }
     viewport_->setGuideLines(std::move(lines));
+    viewport_->setShowKeyLightGuide(keyLight);
+    const nodes::Node* output = activeOutput();
+    viewport_->setEditedKeyLight(output ? output->getVec3("key_light_direction") : pyro::Vec3{});
+}
+
+const nodes::Node* MainWindow::activeOutput() const {
+    // The one the compiler reads (nodes/src/compile.cpp): the first that is not muted.
+    for (const nodes::Node& n : doc_->graph().nodes())
+        if (n.type == "output" && !n.muted) return &n;
+    return nullptr;
+}
+
+void MainWindow::connectKeyLightDrag() {
+    connect(viewport_, &app::ViewportWidget::keyLightDragStarted, this, [this] {
+        const nodes::Node* output = activeOutput();
+        keyLightNode_ = output ? q(output->id) : QString();
+        keyLightMerge_ = Document::nextMergeId();
+        if (keyLightNode_.isEmpty())
+            statusBar()->showMessage(tr("The key light is the Output node's: add one to turn it"), 6000);
+    });
+    connect(viewport_, &app::ViewportWidget::keyLightDragged, this, [this](QVector3D d) {
+        if (keyLightNode_.isEmpty()) return;
+        QString reason;
+        // Every step of one drag merges into one undo step.
+        if (!doc_->setParam(keyLightNode_, QStringLiteral("key_light_direction"),
+                            nodes::ParamValue(pyro::Vec3{d.x(), d.y(), d.z()}), keyLightMerge_, &reason))
+            statusBar()->showMessage(tr("Key light not turned: %1").arg(reason), 6000);
+    });
+    connect(viewport_, &app::ViewportWidget::keyLightDragFinished, this, [this] {
+        keyLightMerge_ = 0;
+        keyLightNode_.clear();
+    });
 }
 
 void MainWindow::setPreviewResolution(const QString& choice) {

@@ -108,8 +108,14 @@ private:
     QActionGroup* guidesGroup_ = nullptr;
     // The viewport's guide lines for the emitters and forces the View ▸ Guides choice shows.
     void updateGuides();
+    // Ctrl+drag in the viewport turns the key light: the viewport's drag signals become one undo
+    // step of the active Output node's Key light direction.
+    void connectKeyLightDrag();
+    const nodes::Node* activeOutput() const;  // the Output node the scene's lighting comes from
     void setGuides(const QString& choice);  // "selected", "all" or "none"
     QString guides_ = QStringLiteral("selected");
+    QString keyLightNode_;  // the Output node a key-light drag is turning ("" when none)
+    int keyLightMerge_ = 0;
     // False from a new graph (File ▸ New, Open, a recovery) until it first compiles: the preview
     // then shows nothing rather than the previous document's fire.
     bool previewIsThisGraphs_ = false;

@@ -1,6 +1,9 @@
 #include "guides.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "pyrograph/nodes/scene.h"
 
 namespace pyro::app {
 
@@ -124,6 +127,41 @@ void addTurbulenceGuide(std::vector<float>& lines, const pyro::TurbulenceDesc& t
         d[axis] = s;
         segment(lines, t.center - d, t.center + d, c);
     }
+}
+
+void addKeyLightGuide(std::vector<float>& lines, pyro::Vec3 center, pyro::Vec3 towardsLight, float distance,
+                      GuideColor c) {
+    if (!pyro::usableDirection(towardsLight) || !(distance > 0.0f) || !std::isfinite(distance)) return;
+    const pyro::Vec3 d = pyro::normalized(towardsLight);
+    pyro::Vec3 e1, e2;
+    pyro::basisAround(d, e1, e2);
+    const pyro::Vec3 sun = center + d * distance;
+    const float r = kKeyLightSunRadius * distance;
+    circle(lines, sun, e1, e2, r, c);
+    for (int i = 0; i < 8; ++i) {
+        const float a = kTwoPi * float(i) / 8.0f;
+        const pyro::Vec3 out = e1 * std::cos(a) + e2 * std::sin(a);
+        segment(lines, sun + out * (1.3f * r), sun + out * (1.8f * r), c);
+    }
+    // The shaft leaves the sun's disc at its centre; the head is four strokes back along it.
+    const pyro::Vec3 tip = center + d * (kKeyLightArrowStop * distance);
+    segment(lines, sun, tip, c);
+    const float head = 0.08f * distance;
+    for (const pyro::Vec3 side : {e1, e1 * -1.0f, e2, e2 * -1.0f}) segment(lines, tip, tip + d * head + side * (0.5f * head), c);
+}
+
+pyro::Vec3 turnKeyLight(pyro::Vec3 towardsLight, float yawDeg, float pitchDeg) {
+    constexpr float kDeg = kTwoPi / 360.0f;
+    const pyro::Vec3 d = pyro::usableDirection(towardsLight) ? pyro::normalized(towardsLight)
+                                                              : pyro::normalized(pyro::nodes::Lighting{}.keyDirection);
+    // Azimuth phi = atan2(z, x); a right-handed turn about +y lowers it.
+    const float phi = std::atan2(d.z, d.x) - (std::isfinite(yawDeg) ? yawDeg : 0.0f) * kDeg;
+    const float limit = kKeyLightMaxElevationDeg * kDeg;
+    const float theta = std::clamp(std::asin(std::clamp(d.y, -1.0f, 1.0f)) + (std::isfinite(pitchDeg) ? pitchDeg : 0.0f) * kDeg,
+                                   -limit, limit);
+    const float c = std::cos(theta);
+    return {std::clamp(c * std::cos(phi), -1.0f, 1.0f), std::clamp(std::sin(theta), -1.0f, 1.0f),
+            std::clamp(c * std::sin(phi), -1.0f, 1.0f)};
 }
 
 }  // namespace pyro::app

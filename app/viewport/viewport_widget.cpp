@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "frame_prep.h"
+#include "guides.h"
 #include "orbit_camera.h"
 #include "shaders.h"
 #include "simulation_controller.h"
@@ -118,6 +119,11 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     bool guidesDirty = false, paintingWidget = false;
     GLuint guideVao = 0, guideVbo = 0;
     GLsizei guideVertexCount = 0;
+    bool keyLightGuide = false;          // setShowKeyLightGuide
+    bool lightGuideUploaded = false;     // the guide buffer holds the key light's guide
+    bool draggingLight = false;          // a Ctrl+left drag is turning the key light
+    pyro::Vec3 dragLight;                // its direction, unit
+    pyro::Vec3 editedLight;              // setEditedKeyLight; zero: none
     GLuint pointVao = 0, pointVbo = 0;
     GLsizei pointCount = 0;
     GLuint timerQuery[2] = {0, 0};
@@ -141,6 +147,12 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     float ambientLight() const;
     QVector3D keyColor() const;
     QVector3D skyColor() const;
+    pyro::Vec3 lightGuideDirection() const {
+        if (draggingLight) return dragLight;
+        if (pyro::usableDirection(editedLight)) return pyro::normalized(editedLight);
+        const QVector3D d = keyDirection();
+        return {d.x(), d.y(), d.z()};
+    }
     bool ensureTarget(HdrTarget& t, const QSize& px, int colors = 3);
     void releaseTarget(HdrTarget& t);
     // Draws into `target` (resized to px), then resolves into the framebuffer bound on entry,
@@ -660,10 +672,23 @@ void ViewportWidget::Impl::drawDebug(const QMatrix4x4& vp, float scale) {
 }
 
 void ViewportWidget::Impl::drawGuides(const QMatrix4x4& vp) {
-    if (guidesDirty) {
+    // The key light's guide follows the camera (it sits at the target, sized by the distance), so
+    // it is rebuilt each frame it is drawn: a few hundred floats.
+    std::vector<float> light;
+    if (keyLightGuide || draggingLight) {
+        const QVector3D c = keyColor();
+        const float peak = std::max({c.x(), c.y(), c.z()});
+        const GuideColor color = peak > 0.0f && std::isfinite(peak) ? GuideColor{c.x() / peak, c.y() / peak, c.z() / peak}
+                                                                    : GuideColor{};
+        const QVector3D t = camera.target;
+        addKeyLightGuide(light, {t.x(), t.y(), t.z()}, lightGuideDirection(), 0.3f * camera.distance, color);
+    }
+    if (guidesDirty || !light.empty() || lightGuideUploaded) {
+        light.insert(light.begin(), guides.begin(), guides.end());
         glBindBuffer(GL_ARRAY_BUFFER, guideVbo);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(guides.size() * sizeof(float)), guides.data(), GL_DYNAMIC_DRAW);
-        guideVertexCount = GLsizei(guides.size() / 6);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(light.size() * sizeof(float)), light.data(), GL_DYNAMIC_DRAW);
+        guideVertexCount = GLsizei(light.size() / 6);
+        lightGuideUploaded = light.size() > guides.size();
         guidesDirty = false;
     }
     if (guideVertexCount == 0) return;
@@ -806,6 +831,12 @@ void ViewportWidget::Impl::drawOverlay(QPainter& p) {
             lines << QStringLiteral("velocity slice z = mid, max %1 m/s").arg(uploaded->maxSliceSpeed, 0, 'g', 3);
         for (const auto& w : s.diagnostics.warnings) lines << QString::fromStdString(w);
     }
+    if (draggingLight) {
+        constexpr double kDeg = 57.29577951308232;
+        lines << QStringLiteral("key light: azimuth %1°, elevation %2°")
+                     .arg(std::lround(std::atan2(double(dragLight.z), double(dragLight.x)) * kDeg))
+                     .arg(std::lround(std::asin(std::clamp(double(dragLight.y), -1.0, 1.0)) * kDeg));
+    }
     QFont font = p.font();
     font.setPointSizeF(9.0);
     p.setFont(font);
@@ -931,6 +962,22 @@ void ViewportWidget::setGuideLines(std::vector<float> lines) {
 }
 
 const std::vector<float>& ViewportWidget::guideLines() const { return d_->guides; }
+
+void ViewportWidget::setShowKeyLightGuide(bool show) {
+    if (show == d_->keyLightGuide) return;
+    d_->keyLightGuide = show;
+    update();
+}
+
+bool ViewportWidget::showKeyLightGuide() const { return d_->keyLightGuide; }
+
+void ViewportWidget::setEditedKeyLight(pyro::Vec3 towardsLight) {
+    if (towardsLight == d_->editedLight) return;
+    d_->editedLight = towardsLight;
+    if (d_->keyLightGuide) update();
+}
+pyro::Vec3 ViewportWidget::keyLightGuideDirection() const { return d_->lightGuideDirection(); }
+bool ViewportWidget::draggingKeyLight() const { return d_->draggingLight; }
 
 void ViewportWidget::setShowBodies(bool show) {
     d_->bodies = show;
@@ -1154,15 +1201,33 @@ QImage ViewportWidget::renderImage(const QSize& size, bool transparentBackground
 void ViewportWidget::mousePressEvent(QMouseEvent* e) {
     d_->lastMouse = e->position();
     setFocus();
+    if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier) && !d_->draggingLight) {
+        d_->dragLight = d_->lightGuideDirection();  // before the drag is under way: its start
+        d_->draggingLight = true;
+        Q_EMIT keyLightDragStarted();
+        update();
+    }
     e->accept();
 }
 
-// Left drag orbits (with Shift: pans), middle drag pans, right drag zooms.
+// Left drag orbits (with Shift: pans; with Ctrl: turns the key light), middle drag pans, right
+// drag zooms.
 void ViewportWidget::mouseMoveEvent(QMouseEvent* e) {
     const QPointF pos = e->position();
     const QPointF delta = pos - d_->lastMouse;
     d_->lastMouse = pos;
     const Qt::MouseButtons b = e->buttons();
+    if (d_->draggingLight) {
+        if (!(b & Qt::LeftButton) || delta.isNull()) return;
+        // 0.4° a pixel, as the orbit. The camera orbits right-handed about +y under a drag to the
+        // left (orbit_camera.cpp), so the scene turns right-handed under a drag to the right, and
+        // the light turns with it.
+        d_->dragLight = turnKeyLight(d_->dragLight, 0.4f * float(delta.x()), -0.4f * float(delta.y()));
+        Q_EMIT keyLightDragged(QVector3D(d_->dragLight.x, d_->dragLight.y, d_->dragLight.z));
+        update();
+        e->accept();
+        return;
+    }
     if ((b & Qt::MiddleButton) || ((b & Qt::LeftButton) && (e->modifiers() & Qt::ShiftModifier))) {
         d_->camera.pan(float(delta.x()), float(delta.y()), float(height()));
     } else if (b & Qt::LeftButton) {
@@ -1176,7 +1241,14 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* e) {
     e->accept();
 }
 
-void ViewportWidget::mouseReleaseEvent(QMouseEvent* e) { e->accept(); }
+void ViewportWidget::mouseReleaseEvent(QMouseEvent* e) {
+    if (d_->draggingLight && e->button() == Qt::LeftButton) {
+        d_->draggingLight = false;
+        Q_EMIT keyLightDragFinished();
+        update();
+    }
+    e->accept();
+}
 
 void ViewportWidget::mouseDoubleClickEvent(QMouseEvent* e) {
     frameScene();

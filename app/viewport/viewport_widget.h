@@ -59,6 +59,20 @@ public:
     // images (flipbooks, thumbnails). Empty draws none.
     void setGuideLines(std::vector<float> lines);
     const std::vector<float>& guideLines() const;
+    // The key light's guide (guides.h, addKeyLightGuide): a sun towards the drawn frame's key
+    // light, 0.3 × the camera's distance from its target, with an arrow the way the light
+    // travels. Drawn while `show` is on (the editor turns it on with the Output node's guides)
+    // and always during a key-light drag, in the widget only.
+    void setShowKeyLightGuide(bool show);
+    bool showKeyLightGuide() const;
+    // The key light as its owner edits it (the editor: its active Output node's direction),
+    // which may be ahead of the drawn frame's. The guide points along it and a drag starts from
+    // it; until one is set, or when it is too short to be a direction, both use the drawn frame's.
+    void setEditedKeyLight(pyro::Vec3 towardsLight);
+    // The direction the key light's guide points: the drag's while one is under way, else the
+    // edited or the drawn frame's key light (unit length).
+    pyro::Vec3 keyLightGuideDirection() const;
+    bool draggingKeyLight() const;  // between a Ctrl+left press and its release
     void setShowBodies(bool show);     // shaded spheres (default on)
     // Sprites as GL points whenever every sprite fits in the implementation's largest point (the
     // default; otherwise one triangle each, as with this off). Both draw the same picture.
@@ -122,6 +136,14 @@ public:
 
 Q_SIGNALS:
     void statsUpdated();
+    // Ctrl+left-drag turns the key light (guides.h, turnKeyLight): 0.4° a pixel, a drag to the
+    // right turning it with the scene as an orbit does, a drag up raising it. Started on the press
+    // (from the drawn frame's key light), then the new unit direction towards the light on each
+    // move, finished on the release. The viewport changes no scene itself: its owner sets the
+    // Output node's Key light direction.
+    void keyLightDragStarted();
+    void keyLightDragged(QVector3D towardsLight);
+    void keyLightDragFinished();
 
 protected:
     void initializeGL() override;

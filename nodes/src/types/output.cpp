@@ -33,7 +33,7 @@ NodeDecl declareOutput() {
     b.group("Lighting");
     b.addVec3("key_light_direction", "Key light direction").range(-1, 1).defaultValue(pyro::Vec3{0.4f, 0.8f, 0.3f})
         .tooltip("Direction towards the key light (the sun or the sky above), normalised. It lights the "
-                 "blended layers, which shadow themselves along it, and the bodies.");
+                 "blended layers, which shadow themselves along it, and the bodies. Ctrl+drag in the viewport turns it.");
     b.addFloat("ambient", "Ambient light").range(0, 1).softRange(0, 1).defaultValue(0.3)
         .tooltip("Share of the key light that still reaches smoke in full shadow: the light of the sky. "
                  "1 turns the shadows off.");

@@ -63,6 +63,17 @@ inline void drag(QGraphicsView* view, QPointF fromScene, QPointF toScene, int st
     if (release) send(QEvent::MouseButtonRelease, b, Qt::NoButton);
 }
 
+// Sends a real left-button drag with these modifiers to a widget, in widget pixels.
+inline void dragWidget(QWidget* w, QPoint a, QPoint b, Qt::KeyboardModifiers modifiers, int steps = 5) {
+    auto send = [&](QEvent::Type t, QPoint p, Qt::MouseButtons buttons) {
+        QMouseEvent e(t, QPointF(p), w->mapToGlobal(QPointF(p)), Qt::LeftButton, buttons, modifiers);
+        QApplication::sendEvent(w, &e);
+    };
+    send(QEvent::MouseButtonPress, a, Qt::LeftButton);
+    for (int i = 1; i <= steps; ++i) send(QEvent::MouseMove, a + (b - a) * (double(i) / steps), Qt::LeftButton);
+    send(QEvent::MouseButtonRelease, b, Qt::NoButton);
+}
+
 inline void release(QGraphicsView* view, QPointF atScene) {
     QWidget* vp = view->viewport();
     const QPoint p = view->mapFromScene(atScene);

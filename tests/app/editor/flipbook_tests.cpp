@@ -125,7 +125,7 @@ private Q_SLOTS:
         QTemporaryDir tmp;
         const QString path = tmp.filePath("campfire sheet.png");
         constexpr int kRows = 2, kCols = 3, kCell = 96;
-        FlipbookRequest request{path, kRows, kCols, kCell, 3, 20};
+        FlipbookRequest request{path, kRows, kCols, kCell, 3, 20, QStringLiteral("previewed"), {}};
         request.checkDialog = [](QWidget* dlg) { QVERIFY(dlg->findChild<QCheckBox*>("flipbookTransparent")->isChecked()); };
         exportFlipbook(w, request);
         if (QTest::currentTestFailed()) return;
@@ -165,7 +165,7 @@ private Q_SLOTS:
 
         QTemporaryDir tmp;
         constexpr int kRows = 1, kCols = 2, kCell = 128;
-        FlipbookRequest request{tmp.filePath("fire.png"), kRows, kCols, kCell, 10, 90, QStringLiteral("six_way")};
+        FlipbookRequest request{tmp.filePath("fire.png"), kRows, kCols, kCell, 10, 90, QStringLiteral("six_way"), {}};
         request.checkDialog = [](QWidget* dlg) {
             QVERIFY(!dlg->findChild<QCheckBox*>("flipbookTransparent")->isEnabled());  // always transparent
         };

@@ -1,5 +1,6 @@
 // GUI tests of the View menu's viewer preferences.
 #include <QAction>
+#include <cmath>
 #include <set>
 #include <tuple>
 #include <QApplication>
@@ -114,6 +115,68 @@ private Q_SLOTS:
         MainWindow w(testutil::noAutosave());  // a new session reads the choice back
         QVERIFY(guide(w, "none")->isChecked());
         guide(w, "selected")->trigger();
+    }
+
+    // Ctrl+drag in the viewport turns the active Output's key light at 0.4° a pixel: a drag up
+    // raises it, a drag to the right turns it right-handed about +y (azimuth atan2(z, x) falls).
+    // The whole drag is one undo step, and undo gives the direction back exactly. The key light's
+    // guide is shown with the Output node's guides and while dragging, and points along the edit.
+    void aCtrlDragInTheViewportTurnsTheKeyLightAsOneUndoStep() {
+        MainWindow w(testutil::noAutosave());
+        QString error;
+        QVERIFY2(w.document()->load(PYROGRAPH_SOURCE_DIR "/presets/campfire.json", &error), qPrintable(error));
+        const nodes::Graph& g = w.document()->graph();
+        QString output;
+        for (const auto& n : g.nodes())
+            if (n.type == "output") output = QString::fromStdString(n.id);
+        QVERIFY(!output.isEmpty());
+        const Vec3 start{-0.6f, 0.5f, 0.2f};
+        QVERIFY(w.document()->setParam(output, "key_light_direction", nodes::ParamValue(start)));
+        const auto before = nodes::graphToString(g);
+        const int steps = w.document()->undoStack()->count();
+
+        QVERIFY(!w.viewport()->showKeyLightGuide());  // nothing selected
+        w.canvas()->nodeScene()->selectNodes({output});
+        QVERIFY(w.viewport()->showKeyLightGuide());
+        const Vec3 unit = normalized(start);
+        QVERIFY(length(w.viewport()->keyLightGuideDirection() - unit) < 1e-6f);  // the edit, not the drawn frame
+
+        auto degrees = [](double r) { return r * 180.0 / 3.14159265358979323846; };
+        const double azimuth0 = degrees(std::atan2(double(unit.z), double(unit.x)));
+        const double elevation0 = degrees(std::asin(double(unit.y)));
+        w.viewport()->resize(640, 480);
+        bool draggingSeen = false;
+        QObject::connect(w.viewport(), &app::ViewportWidget::keyLightDragged, &w,
+                         [&] { draggingSeen = draggingSeen || w.viewport()->draggingKeyLight(); });
+        // 25 px to the right and 50 px up: the azimuth falls by 10°, the elevation rises by 20°.
+        testutil::dragWidget(w.viewport(), QPoint(300, 300), QPoint(325, 250), Qt::ControlModifier);
+        QVERIFY(draggingSeen);
+        QVERIFY(!w.viewport()->draggingKeyLight());
+        const Vec3 turned = g.findNode(output.toStdString())->getVec3("key_light_direction");
+        QVERIFY2(std::fabs(length(turned) - 1.0f) < 1e-5f, "the turned direction is not unit length");
+        const double azimuth = degrees(std::atan2(double(turned.z), double(turned.x)));
+        const double elevation = degrees(std::asin(double(turned.y)));
+        QVERIFY2(std::fabs(azimuth - (azimuth0 - 10.0)) < 0.01, qPrintable(QString::number(azimuth)));
+        QVERIFY2(std::fabs(elevation - (elevation0 + 20.0)) < 0.01, qPrintable(QString::number(elevation)));
+        QVERIFY(length(w.viewport()->keyLightGuideDirection() - turned) < 1e-6f);
+        QCOMPARE(w.document()->undoStack()->count(), steps + 1);
+
+        // A drag far up stops short of the zenith, where the azimuth would be lost.
+        testutil::dragWidget(w.viewport(), QPoint(300, 400), QPoint(300, 0), Qt::ControlModifier);
+        const Vec3 high = g.findNode(output.toStdString())->getVec3("key_light_direction");
+        QVERIFY(std::fabs(degrees(std::asin(double(high.y))) - app::kKeyLightMaxElevationDeg) < 0.01);
+        QCOMPARE(w.document()->undoStack()->count(), steps + 2);
+
+        w.document()->undoStack()->undo();
+        w.document()->undoStack()->undo();
+        QCOMPARE(nodes::graphToString(g), before);
+
+        // A drag without Ctrl orbits the camera and leaves the light alone.
+        const float yaw = w.viewport()->cameraAxes().right.x();
+        testutil::dragWidget(w.viewport(), QPoint(300, 300), QPoint(400, 300), Qt::NoModifier);
+        QCOMPARE(nodes::graphToString(g), before);
+        QVERIFY(w.viewport()->cameraAxes().right.x() != yaw);
+        w.document()->undoStack()->setClean();
     }
 };
 

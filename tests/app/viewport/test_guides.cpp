@@ -128,6 +128,67 @@ private Q_SLOTS:
         addTurbulenceGuide(lines, t, forceGuideColor(false));
         QCOMPARE(vertexCount(lines), std::size_t(6));
     }
+
+    // The key light's guide: a sun of radius 0.12 × distance, facing the centre, at the
+    // distance along the direction; its rays outside the disc; the shaft along the direction
+    // from the sun to a quarter of the distance; the head's strokes leaning back towards the sun.
+    void theKeyLightsGuideIsASunTowardsTheLightWithAnArrowToTheScene() {
+        const Vec3 center{0.2f, 0.7f, -0.1f}, towards{0.0f, 2.0f, 2.0f};  // 45° up, towards +z
+        const float distance = 1.5f;
+        std::vector<float> lines;
+        addKeyLightGuide(lines, center, towards, distance, GuideColor{1.0f, 0.9f, 0.7f});
+        const Vec3 d = normalized(towards), sun = center + d * distance;
+        const float r = kKeyLightSunRadius * distance;
+        const std::size_t disc = 2 * kGuideCircleSegments, rays = 2 * 8;
+        QCOMPARE(vertexCount(lines), disc + rays + 2 + 2 * 4);
+        for (std::size_t i = 0; i < disc; ++i) {
+            const Vec3 p = guideVertex(lines, i) - sun;
+            QVERIFY(std::fabs(length(p) - r) < 1e-5f);
+            QVERIFY(std::fabs(dot(p, d)) < 1e-5f);  // the disc faces along the direction
+        }
+        for (std::size_t i = disc; i < disc + rays; ++i) {
+            const Vec3 p = guideVertex(lines, i) - sun;
+            QVERIFY(length(p) > r && std::fabs(dot(p, d)) < 1e-5f);
+        }
+        const Vec3 from = guideVertex(lines, disc + rays), tip = guideVertex(lines, disc + rays + 1);
+        QVERIFY(length(from - sun) < 1e-5f);
+        QVERIFY(length(tip - (center + d * (kKeyLightArrowStop * distance))) < 1e-5f);
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::size_t i = disc + rays + 2 + 2 * k;
+            QVERIFY(length(guideVertex(lines, i) - tip) < 1e-6f);
+            QVERIFY(dot(guideVertex(lines, i + 1) - tip, d) > 0.0f);  // back along the shaft
+        }
+        QCOMPARE(lines[3], 1.0f);
+        QCOMPARE(lines[4], 0.9f);
+        QCOMPARE(lines[5], 0.7f);
+        const std::size_t n = lines.size();
+        addKeyLightGuide(lines, center, Vec3{}, distance, GuideColor{});                       // no direction
+        addKeyLightGuide(lines, center, towards, 0.0f, GuideColor{});                          // no size
+        addKeyLightGuide(lines, center, Vec3{std::nanf(""), 1.0f, 0.0f}, distance, GuideColor{});  // not a number
+        QCOMPARE(lines.size(), n);
+    }
+
+    // Turning the key light: right-handed about +y by the yaw (a quarter turn takes +x to -z),
+    // up by the pitch, unit length always, its elevation held within ±89°.
+    void turningTheKeyLightRotatesItAboutUpAndRaisesIt() {
+        auto near = [](Vec3 a, Vec3 b) { return length(a - b) < 1e-5f; };
+        QVERIFY(near(turnKeyLight({1, 0, 0}, 90.0f, 0.0f), {0, 0, -1}));
+        QVERIFY(near(turnKeyLight({0, 0, -1}, 90.0f, 0.0f), {-1, 0, 0}));
+        QVERIFY(near(turnKeyLight({2, 0, 0}, 0.0f, 30.0f), {std::cos(0.5235988f), 0.5f, 0.0f}));
+        const Vec3 high = turnKeyLight({1, 0, 0}, 0.0f, 500.0f), low = turnKeyLight({1, 0, 0}, 0.0f, -500.0f);
+        const float s89 = std::sin(kKeyLightMaxElevationDeg * 3.14159265f / 180.0f);
+        QVERIFY(std::fabs(high.y - s89) < 1e-5f && std::fabs(low.y + s89) < 1e-5f);
+        QVERIFY(high.x > 0.0f);  // the azimuth survives the clamp
+        for (const Vec3 v : {Vec3{0.3f, -0.2f, 0.9f}, Vec3{-5, 1, 2}, Vec3{0, 1, 0}}) {
+            const Vec3 t = turnKeyLight(v, 37.0f, -12.0f);
+            QVERIFY(std::fabs(length(t) - 1.0f) < 1e-5f);
+        }
+        // A yaw leaves the elevation alone; NaN angles leave the direction alone.
+        const Vec3 v = normalized(Vec3{0.4f, 0.8f, 0.3f});
+        QVERIFY(std::fabs(turnKeyLight(v, 123.0f, 0.0f).y - v.y) < 1e-5f);
+        QVERIFY(near(turnKeyLight(v, std::nanf(""), std::nanf("")), v));
+        QVERIFY(near(turnKeyLight(Vec3{}, 0.0f, 0.0f), v));  // no direction: the default's
+    }
 };
 
 QTEST_APPLESS_MAIN(Guides)
