@@ -13,6 +13,7 @@
 #include "node_canvas.h"
 #include "document.h"
 #include "main_window.h"
+#include "simulation_controller.h"
 #include "viewport_widget.h"
 
 using namespace pyro;
@@ -160,6 +161,10 @@ private Q_SLOTS:
         QVERIFY2(std::fabs(elevation - (elevation0 + 20.0)) < 0.01, qPrintable(QString::number(elevation)));
         QVERIFY(length(w.viewport()->keyLightGuideDirection() - turned) < 1e-6f);
         QCOMPARE(w.document()->undoStack()->count(), steps + 1);
+        // The preview's next frame is lit from there: the drag is an edit like any other.
+        w.pushSceneNow(false);
+        QVERIFY(w.controller()->runFramesBlocking(1));
+        QVERIFY(w.controller()->latest() && w.controller()->latest()->lighting.keyDirection == turned);
 
         // A drag far up stops short of the zenith, where the azimuth would be lost.
         testutil::dragWidget(w.viewport(), QPoint(300, 400), QPoint(300, 0), Qt::ControlModifier);
