@@ -196,6 +196,30 @@ bool Document::setParam(const QString& nodeId, const QString& param, const nodes
     return true;
 }
 
+bool Document::isDefault(const QString& nodeId, const QString& param) const {
+    const nodes::Node* n = graph_.findNode(nodeId.toStdString());
+    const nodes::ParamDecl* d = n ? n->decl().param(param.toStdString()) : nullptr;
+    if (!d) return false;
+    const auto it = n->params.find(d->id);
+    return it != n->params.end() && it->second == d->defaultValue;
+}
+
+int Document::resetParams(const QString& nodeId, const QStringList& params) {
+    const nodes::Node* n = graph_.findNode(nodeId.toStdString());
+    if (!n) return 0;
+    std::vector<const nodes::ParamDecl*> todo;
+    for (const nodes::ParamDecl& d : n->decl().params)
+        if ((params.isEmpty() || params.contains(toQ(d.id))) && !isDefault(nodeId, toQ(d.id))) todo.push_back(&d);
+    if (todo.empty()) return 0;
+    const ChangeBatch batch(this);  // its first execution revalidates once
+    undo_.beginMacro(todo.size() == 1 ? tr("Reset %1").arg(toQ(todo.front()->label))
+                                      : tr("Reset %1's parameters").arg(nodeId));
+    int changed = 0;
+    for (const nodes::ParamDecl* d : todo) changed += setParam(nodeId, toQ(d->id), d->defaultValue) ? 1 : 0;
+    undo_.endMacro();
+    return changed;
+}
+
 void Document::setMuted(const QStringList& ids, bool muted) {
     std::map<std::string, std::pair<bool, bool>> states;
     for (const auto& id : ids) {

@@ -62,6 +62,12 @@ public:
     // or Inf, so saving it would write a file that does not open again.
     bool setParam(const QString& nodeId, const QString& param, const nodes::ParamValue& value,
                   int mergeId = 0, QString* reason = nullptr);
+    // Sets the node's named parameters (every one when `params` is empty) back to their declared
+    // defaults, as one undo step (a QUndoStack macro, "Reset …"). Parameters already at their
+    // default, and names the node does not declare, are left out; returns how many changed.
+    int resetParams(const QString& nodeId, const QStringList& params = {});
+    // True when the node's parameter holds its declared default (false for an unknown one).
+    bool isDefault(const QString& nodeId, const QString& param) const;
     void setMuted(const QStringList& ids, bool muted);
     void toggleMuted(const QStringList& ids);
     void renameGraph(const QString& name);

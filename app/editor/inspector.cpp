@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSettings>
@@ -90,6 +91,25 @@ private:
     }
 };
 
+// A parameter's value as the inspector writes it in a menu or a tooltip: "0.08 m", "on",
+// an option's label, "(0.4, 0.8, 0.3)".
+QString valueText(const nodes::ParamDecl& d, const nodes::ParamValue& v) {
+    auto triple = [](float a, float b, float c) {
+        return QStringLiteral("(%1, %2, %3)").arg(QString::number(a, 'g', 4), QString::number(b, 'g', 4), QString::number(c, 'g', 4));
+    };
+    if (const auto* x = std::get_if<double>(&v)) return QString::number(*x, 'g', 6) + unitSuffix(d);
+    if (const auto* i = std::get_if<long long>(&v)) return QString::number(*i) + unitSuffix(d);
+    if (const auto* b = std::get_if<bool>(&v)) return *b ? Inspector::tr("on") : Inspector::tr("off");
+    if (const auto* e = std::get_if<std::string>(&v)) {
+        for (const auto& o : d.options)
+            if (o.id == *e) return q(o.label);
+        return q(*e);
+    }
+    if (const auto* c = std::get_if<nodes::Color>(&v)) return triple(c->r, c->g, c->b);
+    if (const auto* w = std::get_if<pyro::Vec3>(&v)) return triple(w->x, w->y, w->z) + unitSuffix(d);
+    return {};
+}
+
 QString swatchStyle(const nodes::Color& c) {
     auto to8 = [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
     return QStringLiteral("background-color: rgb(%1,%2,%3); border: 1px solid #222; min-width: 40px;")
@@ -118,7 +138,9 @@ Inspector::Inspector(Document* doc, QWidget* parent) : QScrollArea(parent), doc_
     setMinimumWidth(420);
     setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     connect(doc_, &Document::paramChanged, this, [this](const QString& id, const QString& param) {
-        if (id == node_) refreshParam(param.toStdString());
+        if (id != node_) return;
+        refreshParam(param.toStdString());
+        updateResetAll();
     });
     connect(doc_, &Document::mutedChanged, this, [this](const QString& id) {
         if (id == node_ && mute_) {
@@ -162,6 +184,7 @@ QString Inspector::tooltipFor(const nodes::ParamDecl& d) const {
 void Inspector::rebuild() {
     refreshers_.clear();
     mute_ = nullptr;
+    resetAll_ = nullptr;
     graphName_ = nullptr;
     // The old page may be the sender of the signal that got us here: delete it later.
     if (QWidget* old = takeWidget()) old->deleteLater();
@@ -206,7 +229,18 @@ void Inspector::rebuild() {
     mute_->setObjectName("mute");
     mute_->setChecked(n->muted);
     connect(mute_, &QCheckBox::toggled, this, [this](bool on) { doc_->setMuted({node_}, on); });
-    outer->addWidget(mute_);
+    auto* muteRow = new QHBoxLayout;
+    muteRow->addWidget(mute_);
+    muteRow->addStretch(1);
+    if (decl && !decl->params.empty()) {
+        resetAll_ = new QPushButton(tr("Reset All"));
+        resetAll_->setObjectName("resetAllParams");
+        resetAll_->setToolTip(tr("Sets every parameter of this node back to its default, in one undo step. The "
+                                 "parameters in bold differ from their defaults; right-click one to reset it alone."));
+        connect(resetAll_, &QPushButton::clicked, this, [this] { doc_->resetParams(node_); });
+        muteRow->addWidget(resetAll_);
+    }
+    outer->addLayout(muteRow);
     for (const auto& issue : doc_->issuesFor(n->id)) {
         auto* l = new QLabel((issue.severity == nodes::Severity::Error ? tr("⚠ Error: ") : tr("⚠ Warning: ")) +
                              q(issue.message));
@@ -252,6 +286,7 @@ void Inspector::rebuild() {
         for (const auto& p : decl->params) {
             if (!form || q(p.group) != section) startSection(q(p.group));
             auto* label = new QLabel(p.unit.empty() ? q(p.label) : QStringLiteral("%1 (%2)").arg(q(p.label), q(p.unit)));
+            label->setObjectName(QStringLiteral("paramLabel_") + q(p.id));
             label->setToolTip(tooltipFor(p));
             QWidget* editor = makeEditor(p);
             editor->setToolTip(tooltipFor(p));
@@ -259,12 +294,61 @@ void Inspector::rebuild() {
                 if (child->toolTip().isEmpty()) child->setToolTip(tooltipFor(p));
             form->addRow(label, editor);
             labels.push_back(label);
+            markDefaults(p, label, editor);
         }
     }
+    // One width for the labels, bold ones included (a label turns bold when its value is edited).
     int labelWidth = 0;
-    for (QLabel* l : labels) labelWidth = std::max(labelWidth, l->sizeHint().width());
+    for (QLabel* l : labels) {
+        QFont bold = l->font();
+        bold.setBold(true);
+        labelWidth = std::max({labelWidth, l->sizeHint().width(),
+                               QFontMetrics(bold).horizontalAdvance(l->text()) + l->sizeHint().width() -
+                                   QFontMetrics(l->font()).horizontalAdvance(l->text())});
+    }
     for (QLabel* l : labels) l->setMinimumWidth(labelWidth);
+    updateResetAll();
     outer->addStretch(1);
+}
+
+void Inspector::markDefaults(const nodes::ParamDecl& p, QLabel* label, QWidget* editor) {
+    const QString pid = q(p.id), tip = tooltipFor(p), def = valueText(p, p.defaultValue);
+    // A parameter that differs from its default has a bold label that says so.
+    auto mark = [this, label, pid, tip, def] {
+        const bool changed = !doc_->isDefault(node_, pid);
+        QFont f = label->font();
+        f.setBold(changed);
+        label->setFont(f);
+        label->setToolTip(changed ? tip + tr("\nChanged from its default, %1: right-click to reset it.").arg(def) : tip);
+    };
+    mark();
+    std::function<void()>& refresh = refreshers_[p.id];
+    refresh = [previous = refresh, mark] {
+        if (previous) previous();
+        mark();
+    };
+    // Right-click on the label, or on the row where its widgets have no menu of their own (a
+    // slider, a swatch): Reset to Default.
+    for (QWidget* w : {static_cast<QWidget*>(label), editor}) {
+        w->setContextMenuPolicy(Qt::CustomContextMenu);
+        connect(w, &QWidget::customContextMenuRequested, this, [this, w, pid, def](QPoint at) {
+            QMenu menu;
+            menu.setObjectName("paramMenu");
+            QAction* reset = menu.addAction(tr("Reset to Default (%1)").arg(def));
+            reset->setObjectName("resetParam");
+            reset->setEnabled(!doc_->isDefault(node_, pid));
+            if (menu.exec(w->mapToGlobal(at)) == reset) doc_->resetParams(node_, {pid});
+        });
+    }
+}
+
+void Inspector::updateResetAll() {
+    if (!resetAll_) return;
+    const nodes::Node* n = doc_->graph().findNode(node_.toStdString());
+    bool any = false;
+    if (n)
+        for (const auto& d : n->decl().params) any = any || !doc_->isDefault(node_, q(d.id));
+    resetAll_->setEnabled(any);
 }
 
 void Inspector::buildGraphPage() {

@@ -15,6 +15,7 @@ class QFormLayout;
 class QLabel;
 class QCheckBox;
 class QLineEdit;
+class QPushButton;
 
 namespace pyro::editor {
 
@@ -40,11 +41,16 @@ private:
     void refreshParam(const std::string& param);
     QWidget* makeEditor(const nodes::ParamDecl& d);
     QString tooltipFor(const nodes::ParamDecl& d) const;
+    // The row's label turns bold while the value differs from its default, and right-clicking
+    // the label or the row offers Reset to Default.
+    void markDefaults(const nodes::ParamDecl& p, QLabel* label, QWidget* editor);
+    void updateResetAll();  // "Reset All" is enabled while some parameter differs from its default
 
     Document* doc_;
     QString node_;
     QWidget* page_ = nullptr;
     QCheckBox* mute_ = nullptr;
+    QPushButton* resetAll_ = nullptr;
     QLineEdit* graphName_ = nullptr;
     std::map<std::string, std::function<void()>> refreshers_;
 };

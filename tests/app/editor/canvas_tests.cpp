@@ -5,6 +5,9 @@
 #include <map>
 #include <QClipboard>
 #include <QComboBox>
+#include <QContextMenuEvent>
+#include <QMenu>
+#include <QPushButton>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -428,6 +431,78 @@ private Q_SLOTS:
         QVERIFY2(x->text().contains("e-09"), qPrintable(x->text()));
         QCOMPARE(x->value(), double(-1e-9f));  // not rounded away
         QCOMPARE(y->text(), QStringLiteral("y 0.8000"));
+    }
+
+    // A parameter that differs from its declared default has a bold label that names the
+    // default; right-clicking it offers Reset to Default, which sets that one parameter back as one
+    // undo step. Reset All sets every parameter back as one undo step, and is disabled when there
+    // is nothing to reset. Undo gives the edited values back.
+    void anEditedParameterIsMarkedAndResetsToItsDefaultAsOneUndoStep() {
+        const QString e = doc->addNode("emitter", {0, 0});
+        const nodes::ParamDecl* temperature = nodes::findNodeType("emitter")->param("temperature");
+        QVERIFY(temperature);
+        Inspector insp(doc.get());
+        insp.resize(420, 1400);
+        insp.show();
+        insp.setNode(e);
+        QApplication::processEvents();
+        auto label = [&](const char* id) { return insp.widget()->findChild<QLabel*>(QStringLiteral("paramLabel_") + id); };
+        auto* all = insp.widget()->findChild<QPushButton*>("resetAllParams");
+        QVERIFY(label("temperature") && label("jitter") && all);
+        QVERIFY(!label("temperature")->font().bold());
+        QVERIFY(!all->isEnabled());
+
+        const double defaultTemperature = std::get<double>(temperature->defaultValue);
+        QVERIFY(doc->setParam(e, "temperature", nodes::ParamValue(defaultTemperature + 250.0)));
+        QVERIFY(doc->setParam(e, "jitter", nodes::ParamValue(0.77)));
+        QVERIFY(doc->setParam(e, "center", nodes::ParamValue(pyro::Vec3{0.5f, 0.25f, -1.0f})));
+        const std::string edited = nodes::graphToString(doc->graph());
+        QVERIFY(label("temperature")->font().bold() && label("jitter")->font().bold() && label("center")->font().bold());
+        QVERIFY(!label("fuel")->font().bold());
+        const QString defaultText = QString::number(defaultTemperature, 'g', 6) + " K";
+        QVERIFY2(label("temperature")->toolTip().contains("Changed from its default, " + defaultText),
+                 qPrintable(label("temperature")->toolTip()));
+        QVERIFY(all->isEnabled());
+
+        // Right-click the label: the menu names the default, and choosing it resets that one.
+        const int before = doc->undoStack()->count();
+        testutil::ModalScript script;
+        QString offered;
+        script.step("the parameter's menu", [] { return qobject_cast<QMenu*>(QApplication::activePopupWidget()) != nullptr; },
+                    [&] {
+                        auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+                        QAction* reset = menu->findChild<QAction*>("resetParam");
+                        QVERIFY(reset && reset->isEnabled());
+                        offered = reset->text();
+                        menu->setActiveAction(reset);
+                        QTest::keyClick(menu, Qt::Key_Return);
+                    });
+        script.start();
+        QLabel* t = label("temperature");
+        QContextMenuEvent menuEvent(QContextMenuEvent::Mouse, QPoint(5, 5), t->mapToGlobal(QPoint(5, 5)));
+        QApplication::sendEvent(t, &menuEvent);
+        QTRY_VERIFY2(script.finished(), qPrintable(script.failure()));
+        QVERIFY2(offered.contains(defaultText), qPrintable(offered));
+        const nodes::Node* n = doc->graph().findNode(e.toStdString());
+        QCOMPARE(n->getFloat("temperature"), defaultTemperature);
+        QCOMPARE(n->getFloat("jitter"), 0.77);  // only that one
+        QCOMPARE(doc->undoStack()->count(), before + 1);
+        QVERIFY(!label("temperature")->font().bold());
+        QVERIFY(label("jitter")->font().bold());
+
+        // Reset All: every parameter at its default, in one step; nothing left to reset.
+        testutil::click(all);
+        QCOMPARE(doc->undoStack()->count(), before + 2);
+        for (const auto& d : n->decl().params) QVERIFY2(n->params.at(d.id) == d.defaultValue, d.id.c_str());
+        QVERIFY(!all->isEnabled());
+        QVERIFY(!label("jitter")->font().bold() && !label("center")->font().bold());
+        QCOMPARE(doc->resetParams(e), 0);  // no empty undo step either
+        QCOMPARE(doc->undoStack()->count(), before + 2);
+
+        doc->undoStack()->undo();
+        doc->undoStack()->undo();
+        QCOMPARE(nodes::graphToString(doc->graph()), edited);
+        QVERIFY(label("temperature")->font().bold() && all->isEnabled());
     }
 
     // A node's parameter groups are sections under headers, in declared order; a click folds or

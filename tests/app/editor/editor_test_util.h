@@ -147,6 +147,10 @@ private:
         }
     }
     static void unwind() {
+        if (QWidget* popup = QApplication::activePopupWidget()) {  // a context menu in exec()
+            popup->close();
+            return;
+        }
         QWidget* w = QApplication::activeModalWidget();
         if (!w) return;
         for (QAbstractButton* b : w->findChildren<QAbstractButton*>())
