@@ -13,6 +13,7 @@ set(PYRO_EDITOR_SOURCES
   file_actions.cpp
   flipbook.cpp
   six_way.cpp
+  motion_vectors.cpp
   presets_browser.cpp
   timeline.cpp
   help.cpp

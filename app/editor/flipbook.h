@@ -19,7 +19,10 @@ struct FlipbookLayout {
 inline QPoint flipbookCell(int i, const FlipbookLayout& l) { return {i % l.columns, i / l.columns}; }
 
 // Composes frames (each scaled to the cell size if needed) into a transparent sheet of
-// columns*cell.width x rows*cell.height. Frames beyond rows*columns are ignored.
+// columns*cell.width x rows*cell.height. Frames beyond rows*columns are ignored. The cells are
+// copied pixel for pixel: frames with straight (not premultiplied) alpha, as the first one's
+// format says, make a straight sheet (Format_ARGB32) whose colour is kept where the alpha is low or
+// 0 (six-way lightmaps, motion vectors); others a premultiplied one.
 QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayout& layout);
 
 }  // namespace pyro::editor

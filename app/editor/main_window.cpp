@@ -50,6 +50,7 @@
 #include "inspector.h"
 #include "node_canvas.h"
 #include "presets_browser.h"
+#include "motion_vectors.h"
 #include "six_way.h"
 #include "timeline.h"
 #include "pyrograph/nodes/preset.h"
@@ -725,8 +726,25 @@ void MainWindow::exportFlipbook() {
     form->addRow(tr("Cell size"), cell);
     form->addRow(tr("Frames per cell"), step);
     form->addRow(tr("Warm-up frames"), warmup);
+    auto* motion = new QCheckBox(tr("Motion vectors (one more sheet)"));
+    motion->setObjectName("flipbookMotion");
+    motion->setToolTip(tr("Also writes NAME-motion.png: how far the effect moves on screen from each cell to the "
+                          "next, measured from the simulation, so a game can blend the cells smoothly instead of "
+                          "cross-fading them. Red is the motion to the right, green the motion up or down (below), "
+                          "0.5 none, alpha the coverage; the status bar and the PNG's MotionScale text give the "
+                          "scale of the full range, in cells."));
+    auto* green = new QComboBox;
+    green->setObjectName("flipbookMotionGreen");
+    green->addItem(tr("Green up (OpenGL, Unity)"), QStringLiteral("up"));
+    green->addItem(tr("Green down (DirectX, Unreal)"), QStringLiteral("down"));
+    green->setToolTip(tr("Which way of the texture's vertical a motion vector's green channel counts: the engine's "
+                         "texture space"));
+    green->setEnabled(false);
+    connect(motion, &QCheckBox::toggled, green, &QWidget::setEnabled);
     form->addRow(tr("Lighting"), lighting);
     form->addRow(QString(), transparent);
+    form->addRow(QString(), motion);
+    form->addRow(tr("Motion vectors"), green);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
     buttons->setObjectName("flipbookButtons");
     buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
@@ -757,10 +775,16 @@ void MainWindow::exportFlipbook() {
     const bool alpha = sixWay || transparent->isChecked();
     // Six-way: the two sheets beside the chosen name ("fire.png" -> "fire-right-top-back-alpha.png", ...).
     const QString stem = path.left(path.size() - 4);
-    const QStringList paths = sixWay ? QStringList{stem + "-right-top-back-alpha.png", stem + "-left-bottom-front-emission.png"}
-                                     : QStringList{path};
+    QStringList paths = sixWay ? QStringList{stem + "-right-top-back-alpha.png", stem + "-left-bottom-front-emission.png"}
+                               : QStringList{path};
+    const bool withMotion = motion->isChecked();
+    const GreenAxis greenAxis = green->currentData().toString() == "down" ? GreenAxis::Down : GreenAxis::Up;
+    if (withMotion) paths << stem + "-motion.png";
+    // From one cell to the next: framesPerCell frames of the solver's time step.
+    const float cellInterval = float(framesPerCell) * scene->simulation.solver.timeStep;
     const bool wasPlaying = controller_->isPlaying();
     timeline_->pause();  // and the cache's playback, which would swap the frame on screen
+    controller_->setTracerVelocityWanted(withMotion);
     controller_->setScene(*scene, true);
     const int total = warm + layout.frames() * framesPerCell;
     QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, total, this);
@@ -774,6 +798,7 @@ void MainWindow::exportFlipbook() {
     pd.setValue(0);
     pd.show();
     std::vector<QImage> frames, negativeFrames;  // the second only for six-way lightmaps
+    std::vector<MotionField> motionFields;       // only with motion vectors
     QString failure;
     int done = 0;
     // Warm-up in slices so the dialog stays responsive and Cancel works.
@@ -792,6 +817,12 @@ void MainWindow::exportFlipbook() {
         }
         // Render the frame just stepped, not whatever the viewport last received.
         const std::shared_ptr<const app::FrameSnapshot> snapshot = controller_->latest();
+        if (withMotion && snapshot) {
+            const QVector3D right = viewport_->cameraAxes().right;
+            motionFields.push_back(motionField(
+                *snapshot, [this, &layout](const pyro::Vec3& x) { return viewport_->project(x, layout.cell); },
+                {right.x(), right.y(), right.z()}, layout.cell, cellInterval));
+        }
         if (sixWay && snapshot) {
             const app::ViewportWidget::CameraAxes axes = viewport_->cameraAxes();
             auto vec = [](const QVector3D& v) { return pyro::Vec3{v.x(), v.y(), v.z()}; };
@@ -826,6 +857,7 @@ void MainWindow::exportFlipbook() {
     }
     const bool cancelled = pd.wasCanceled();
     pd.close();
+    controller_->setTracerVelocityWanted(false);
     if (wasPlaying) controller_->play();
     if (!failure.isEmpty()) {
         QMessageBox::warning(this, tr("Export flipbook"), failure + "\n" + tr("No sprite sheet was written."));
@@ -837,6 +869,16 @@ void MainWindow::exportFlipbook() {
     }
     std::vector<QImage> sheets{composeSpriteSheet(frames, layout)};
     if (sixWay) sheets.push_back(composeSpriteSheet(negativeFrames, layout));
+    float motionRange = 0.0f;
+    if (withMotion) {
+        motionRange = motionScale(motionFields);
+        std::vector<QImage> cells;
+        for (const MotionField& f : motionFields) cells.push_back(encodeMotion(f, motionRange > 0.0f ? motionRange : 1.0f, greenAxis));
+        QImage sheet = composeSpriteSheet(cells, layout);
+        sheet.setText(QStringLiteral("MotionScale"), QString::number(double(motionRange), 'g', 6));
+        sheet.setText(QStringLiteral("MotionGreen"), greenAxis == GreenAxis::Up ? QStringLiteral("up") : QStringLiteral("down"));
+        sheets.push_back(std::move(sheet));
+    }
     // QSaveFile writes a temporary beside each target and renames it over the old file on commit.
     for (int k = 0; k < int(sheets.size()); ++k) {
         QSaveFile out(paths[k]);
@@ -848,9 +890,11 @@ void MainWindow::exportFlipbook() {
             return;
         }
     }
-    statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)")
-                                 .arg(paths.join(tr(" and "))).arg(layout.columns).arg(layout.rows).arg(layout.cell.width()),
-                             8000);
+    const QString motionNote = withMotion ? tr("; motion vectors scaled by %1 cells").arg(double(motionRange), 0, 'g', 4) : QString();
+    statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)%5")
+                                 .arg(paths.join(tr(" and "))).arg(layout.columns).arg(layout.rows).arg(layout.cell.width())
+                                 .arg(motionNote),
+                             12000);
 }
 
 void MainWindow::schedulePush(bool reset) {

@@ -14,6 +14,7 @@ std::size_t elementBytes(const V& v) {
 std::size_t FrameCache::bytesOf(const FrameSnapshot& s) {
     return sizeof(FrameSnapshot) + elementBytes(s.tracerPosition) + elementBytes(s.tracerFuel) +
            elementBytes(s.tracerFlame) + elementBytes(s.tracerSmoke) + elementBytes(s.tracerTemperature) +
+           elementBytes(s.tracerVelocity) +
            elementBytes(s.vortonPosition) + elementBytes(s.vortonVorticity) + elementBytes(s.bodies) +
            elementBytes(s.velocity.values()) + elementBytes(s.layers) + elementBytes(s.diagnostics.warnings);
 }

@@ -41,6 +41,7 @@ struct SimulationController::Worker {
     bool simulationExists = false;
     bool sceneInFlight = false;   // the worker has taken a pending scene and is building it
     bool velocityWanted = false;  // copy the velocity grid into snapshots (velocity-slice view)
+    bool tracerVelocityWanted = false;  // copy the tracers' velocities (flipbook motion vectors)
     bool republish = false;       // publish the current frame again (it now needs the velocity)
     std::thread::id workerId;
 
@@ -56,6 +57,7 @@ struct SimulationController::Worker {
     pyro::nodes::Lighting lighting;
     double framePeriodS = 1.0 / 60.0;
     double lastSimMs = 0.0;
+    bool copyTracerVelocity = false;  // tracerVelocityWanted, as read at the top of the loop
     std::unique_ptr<pyro::ThreadLimit> threadLimit;
 
     std::thread thread;
@@ -86,7 +88,8 @@ void SimulationController::Worker::fail(const QString& message, bool stopPlaying
 void SimulationController::Worker::publish(bool withVelocity) {
     std::shared_ptr<const FrameSnapshot> snap;
     try {
-        snap = SimulationController::makeSnapshot(*sim, layers, lighting, lastSimMs, withVelocity, sceneRevision);
+        snap = SimulationController::makeSnapshot(*sim, layers, lighting, lastSimMs, withVelocity, sceneRevision,
+                                                  copyTracerVelocity);
         cache.add(snap);
     } catch (const std::exception& e) {
         fail(QStringLiteral("Could not copy the frame: %1").arg(QString::fromUtf8(e.what())), true);
@@ -127,6 +130,7 @@ void SimulationController::Worker::run() {
             doRepublish = republish;
             republish = false;
             withVelocity = velocityWanted;
+            copyTracerVelocity = tracerVelocityWanted;
             if (threadsChanged) {
                 newThreads = threads;
                 threadsChanged = false;
@@ -355,6 +359,11 @@ void SimulationController::setVelocityWanted(bool wanted) {
     w_->wake.notify_all();
 }
 
+void SimulationController::setTracerVelocityWanted(bool wanted) {
+    std::lock_guard lk(w_->m);
+    w_->tracerVelocityWanted = wanted;
+}
+
 double SimulationController::previewFramePeriodSeconds(const pyro::nodes::CompiledScene& scene) {
     const int fps = scene.output.previewFps;
     const float dt = scene.simulation.solver.timeStep;
@@ -364,7 +373,7 @@ double SimulationController::previewFramePeriodSeconds(const pyro::nodes::Compil
 std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
     const pyro::Simulation& sim, const std::vector<pyro::nodes::RenderLayer>& layers,
     const pyro::nodes::Lighting& lighting, double simMs,
-    bool withVelocity, std::uint64_t sceneRevision) {
+    bool withVelocity, std::uint64_t sceneRevision, bool withTracerVelocity) {
     auto s = std::make_shared<FrameSnapshot>();
     s->sceneRevision = sceneRevision;
     const pyro::Diagnostics& d = sim.diagnostics();
@@ -376,6 +385,7 @@ std::shared_ptr<const FrameSnapshot> SimulationController::makeSnapshot(
     s->tracerFlame = t.flame;
     s->tracerSmoke = t.smoke;
     s->tracerTemperature = t.temperature;
+    if (withTracerVelocity) s->tracerVelocity = t.velocity;
     const pyro::Vortons& v = sim.vortons();
     s->vortonPosition = v.position;
     s->vortonVorticity = v.vorticity;

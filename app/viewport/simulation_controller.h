@@ -25,6 +25,8 @@ struct FrameSnapshot {
     // Tracers, structure of arrays (positions m, fractions, temperature K).
     std::vector<pyro::Vec3> tracerPosition;
     std::vector<float> tracerFuel, tracerFlame, tracerSmoke, tracerTemperature;
+    // m/s, by tracer; empty unless setTracerVelocityWanted (a flipbook's motion vectors).
+    std::vector<pyro::Vec3> tracerVelocity;
     std::vector<pyro::Vec3> vortonPosition, vortonVorticity;
     std::vector<pyro::BodyState> bodies;
     pyro::UniformGrid<pyro::Vec3> velocity;  // for the velocity-slice debug view (empty unless asked for)
@@ -72,6 +74,10 @@ public:
     // the whole grid costs a second solve of the points no particle reads). Turning it on
     // publishes the current frame again with the grid.
     void setVelocityWanted(bool wanted);
+    // Whether snapshots carry the tracers' velocities (off by default: 12 bytes a tracer in every
+    // cached frame). The flipbook export turns it on for its motion vectors. Frames published
+    // from then on carry them.
+    void setTracerVelocityWanted(bool wanted);
 
     // Seconds between two preview frames of `scene`: its Output node's preview rate, else its
     // time step, else 1/60 s. The worker paces live play by it; the timeline plays the cache by it.
@@ -81,7 +87,7 @@ public:
     static std::shared_ptr<const FrameSnapshot> makeSnapshot(const pyro::Simulation& sim,
                                                              const std::vector<pyro::nodes::RenderLayer>& layers,
                                                              const pyro::nodes::Lighting& lighting, double simMs, bool withVelocity = true,
-                                                             std::uint64_t sceneRevision = 0);
+                                                             std::uint64_t sceneRevision = 0, bool withTracerVelocity = false);
 
 Q_SIGNALS:
     void frameReady(quint64 frame);

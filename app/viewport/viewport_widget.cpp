@@ -1047,7 +1047,7 @@ QPointF ViewportWidget::project(const pyro::Vec3& world, const QSize& imageSize)
     const QMatrix4x4 vp =
         d_->camera.projection(float(imageSize.width()) / float(std::max(1, imageSize.height()))) * d_->camera.view();
     const QVector4D c = vp * QVector4D(world.x, world.y, world.z, 1.0f);
-    if (c.w() <= 0.0f) return QPointF(-1, -1);
+    if (!(c.w() > 0.0f)) return QPointF(std::nan(""), std::nan(""));  // behind the eye
     const float x = c.x() / c.w(), y = c.y() / c.w();
     return QPointF((x * 0.5 + 0.5) * imageSize.width(), (0.5 - y * 0.5) * imageSize.height());
 }

@@ -89,7 +89,8 @@ public:
         QVector3D right, up, forward;
     };
     CameraAxes cameraAxes() const;
-    // Pixel of a world point in an image of the given size rendered with the current camera.
+    // Pixel of a world point in an image of the given size rendered with the current camera;
+    // (NaN, NaN) for a point level with or behind the eye.
     QPointF project(const pyro::Vec3& world, const QSize& imageSize) const;
 
     // Preview resolution. The widget draws its scene at this fraction of its pixels along each

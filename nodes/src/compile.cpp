@@ -38,7 +38,7 @@ void checkNumber(std::vector<Issue>& out, const Node& n, const ParamDecl& p, dou
 
 void checkParams(std::vector<Issue>& out, const Node& n, const NodeDecl& d) {
     for (const auto& [id, value] : n.params)
-        if (!d.param(id)) out.push_back({Severity::Error, n.id, id, "unknown param for a " + d.label + " node"});
+        if (!d.param(id)) out.push_back({Severity::Error, n.id, id, "unknown param: the " + d.label + " node has no such parameter"});
     for (const ParamDecl& p : d.params) {
         auto it = n.params.find(p.id);
         if (it == n.params.end()) {

@@ -357,7 +357,7 @@ Graph graphFromJson(const json& input, const std::string& file) {
             for (auto it = params->begin(); it != params->end(); ++it) {
                 const std::string ppath = path + "/params" + pointerToken(it.key());
                 const ParamDecl* p = d->param(it.key());
-                if (!p) r.fail(ppath, "unknown param '" + it.key() + "' for a " + d->label + " node");
+                if (!p) r.fail(ppath, "unknown param '" + it.key() + "': the " + d->label + " node has no such parameter");
                 n.params[p->id] = readParam(r, *p, it.value(), ppath);
             }
         }

@@ -188,6 +188,25 @@ private Q_SLOTS:
         }
         QCOMPARE(flipbookCell(3, l), QPoint(0, 1));
     }
+
+    // Frames with straight alpha (six-way lightmaps, motion vectors) keep their colour exactly
+    // where the alpha is low or 0: a motion vector's 0.5 "no motion" must survive a clear pixel.
+    void aStraightAlphaSheetKeepsTheColourOfClearPixels() {
+        FlipbookLayout l{1, 2, QSize(4, 4)};
+        std::vector<QImage> frames;
+        for (int i = 0; i < 2; ++i) {
+            QImage f(4, 4, QImage::Format_RGBA8888);
+            f.fill(QColor(128, 128, 0, 0));
+            f.setPixelColor(1, 1, QColor(200, 100 + i, 50, 3));
+            frames.push_back(f);
+        }
+        const QImage sheet = composeSpriteSheet(frames, l);
+        QVERIFY(!sheet.pixelFormat().premultiplied());
+        for (int i = 0; i < 2; ++i) {
+            QCOMPARE(sheet.pixelColor(4 * i, 0), QColor(128, 128, 0, 0));
+            QCOMPARE(sheet.pixelColor(4 * i + 1, 1), QColor(200, 100 + i, 50, 3));
+        }
+    }
 };
 
 QTEST_MAIN(FileTests)

@@ -82,6 +82,8 @@ struct FlipbookRequest {
     int rows = 1, columns = 1, cell = 64, framesPerCell = 1, warmup = 0;
     QString lighting = QStringLiteral("previewed");  // the Lighting combo's choice
     std::function<void(QWidget* dialog)> checkDialog;  // more checks on the filled dialog
+    bool motion = false;                   // Motion vectors
+    QString green = QStringLiteral("up");  // their green axis
 };
 
 // File > Export Flipbook through its dialog's widgets; the export must report what it wrote.
@@ -101,6 +103,14 @@ void exportFlipbook(MainWindow& w, const FlipbookRequest& r) {
         auto* lighting = dlg->findChild<QComboBox*>("flipbookLighting");
         QVERIFY(lighting && lighting->findData(r.lighting) >= 0);
         lighting->setCurrentIndex(lighting->findData(r.lighting));
+        auto* motion = dlg->findChild<QCheckBox*>("flipbookMotion");
+        auto* green = dlg->findChild<QComboBox*>("flipbookMotionGreen");
+        QVERIFY(motion && green && !motion->isChecked() && !green->isEnabled());
+        if (r.motion) {
+            testutil::click(motion);
+            QVERIFY(green->isEnabled());
+            green->setCurrentIndex(green->findData(r.green));
+        }
         if (r.checkDialog) r.checkDialog(dlg);
         testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Ok));
     });
@@ -199,6 +209,47 @@ private Q_SLOTS:
                 QCOMPARE(negative.pixelColor(corner).alpha(), 0);
             }
         }
+    }
+
+    // Motion vectors beside the sheet: a third PNG of the sheet's size, whose scale is in its
+    // text. The campfire's buoyant fire and smoke rise, so over the covered pixels the mean
+    // vertical motion points up (green above 0.5 with green up); and no two cells are the same.
+    void motionVectorsShowTheFireRising() {
+        MainWindow w(testutil::noAutosave());
+        openCampfire(w);
+        if (QTest::currentTestFailed()) return;
+
+        QTemporaryDir tmp;
+        constexpr int kRows = 1, kCols = 2, kCell = 96;
+        FlipbookRequest request{tmp.filePath("fire.png"), kRows, kCols, kCell, 4, 60, QStringLiteral("previewed"), {}};
+        request.motion = true;
+        exportFlipbook(w, request);
+        if (QTest::currentTestFailed()) return;
+        QVERIFY2(w.statusBar()->currentMessage().contains("motion vectors scaled by"), qPrintable(w.statusBar()->currentMessage()));
+        QCOMPARE(QDir(tmp.path()).entryList(QDir::Files | QDir::Hidden), (QStringList{"fire-motion.png", "fire.png"}));
+        const QImage motion(tmp.filePath("fire-motion.png"));
+        QCOMPARE(motion.size(), QSize(kCols * kCell, kRows * kCell));
+        bool ok = false;
+        const double scale = motion.text("MotionScale").toDouble(&ok);
+        QVERIFY2(ok && scale > 0.0 && scale < 1.0, qPrintable(motion.text("MotionScale")));
+        QCOMPARE(motion.text("MotionGreen"), QStringLiteral("up"));
+        motion.save(QStringLiteral(PYROGRAPH_BINARY_DIR "/editor-motion-test.png"));
+        for (int c = 0; c < kCols; ++c) {
+            double up = 0.0, weight = 0.0;
+            int covered = 0;
+            for (int y = 0; y < kCell; ++y)
+                for (int x = c * kCell; x < (c + 1) * kCell; ++x) {
+                    const QColor p = motion.pixelColor(x, y);
+                    if (p.alpha() < 32) continue;
+                    ++covered;
+                    up += p.alpha() * (p.green() / 255.0 * 2.0 - 1.0) * scale;
+                    weight += p.alpha();
+                }
+            QVERIFY2(covered > kCell * kCell / 100, qPrintable(QStringLiteral("cell %1: %2 covered pixels").arg(c).arg(covered)));
+            QVERIFY2(up / weight > 0.0, qPrintable(QStringLiteral("cell %1: mean motion up %2 cells").arg(c).arg(up / weight)));
+            QCOMPARE(motion.pixelColor(c * kCell, 0).alpha(), 0);  // a clear corner
+        }
+        QVERIFY(motion.copy(0, 0, kCell, kCell) != motion.copy(kCell, 0, kCell, kCell));
     }
 };
 

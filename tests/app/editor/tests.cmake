@@ -18,6 +18,11 @@ pyrograph_add_test(NAME editor_timeline
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/timeline_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
+# Flipbook motion vectors against their definition (no GL, no window).
+pyrograph_add_test(NAME editor_motion_vectors
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/motion_tests.cpp
+  LIBS pyrograph_editor
+  LABELS editor)
 # The Help menu's windows (user guide, shortcuts, About).
 pyrograph_add_test(NAME editor_help
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/help_tests.cpp

@@ -1,0 +1,156 @@
+#include "motion_vectors.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "frame_prep.h"
+#include "pyrograph/core/parallel.h"
+#include "pyrograph/nodes/render.h"
+
+namespace pyro::editor {
+
+namespace {
+
+// One sprite as it lands on the cell: centre and radius (pixels), peak weight, motion (cells).
+struct Splat {
+    float x = 0, y = 0, radius = 0, weight = 0, dx = 0, dy = 0;
+};
+
+constexpr int kBandRows = 8;  // rows a task fills; each band reads the splats that touch it, in order
+
+}  // namespace
+
+MotionField motionField(const app::FrameSnapshot& s, const CellProjection& project, pyro::Vec3 cameraRight, QSize cell,
+                        float intervalSeconds) {
+    MotionField f;
+    f.size = cell.isValid() ? cell : QSize();
+    const std::size_t pixels = std::size_t(std::max(0, f.size.width())) * std::size_t(std::max(0, f.size.height()));
+    f.dx.assign(pixels, 0.0f);
+    f.dy.assign(pixels, 0.0f);
+    f.coverage.assign(pixels, 0.0f);
+    if (pixels == 0 || !project) return f;
+    const float w = float(f.size.width()), h = float(f.size.height());
+    const float interval = std::isfinite(intervalSeconds) ? intervalSeconds : 0.0f;
+
+    const nodes::TracerArrays tracers{s.tracerPosition, s.tracerFuel, s.tracerFlame, s.tracerSmoke};
+    const std::size_t layerCount = std::min<std::size_t>(s.layers.size(), app::kMaxRenderLayers);
+    std::vector<Splat> splats;
+    for (std::size_t i = 0; i < s.tracerPosition.size(); ++i) {
+        const pyro::Vec3 x = s.tracerPosition[i];
+        if (!pyro::isFinite(x)) continue;
+        const QPointF at = project(x);
+        if (!std::isfinite(at.x()) || !std::isfinite(at.y())) continue;  // behind the camera
+        const pyro::Vec3 v = i < s.tracerVelocity.size() && pyro::isFinite(s.tracerVelocity[i]) ? s.tracerVelocity[i]
+                                                                                              : pyro::Vec3{};
+        const QPointF moved = project(x + v * interval);
+        const bool moves = std::isfinite(moved.x()) && std::isfinite(moved.y());
+        const float seed = nodes::spriteSeed(std::uint32_t(i));
+        for (std::size_t k = 0; k < layerCount; ++k) {
+            const nodes::RenderLayer& layer = s.layers[k];
+            const float strength = nodes::layerStrength(layer, nodes::speciesFraction(tracers, layer.species, i));
+            if (!(strength >= nodes::kVisibleStrength)) continue;
+            const float size = nodes::spriteSize(layer, seed);
+            const QPointF rim = project(x + cameraRight * (0.5f * size));
+            const float radius = float(std::hypot(rim.x() - at.x(), rim.y() - at.y()));
+            if (!(radius > 0.0f) || !std::isfinite(radius)) continue;
+            Splat sp;
+            sp.x = float(at.x());
+            sp.y = float(at.y());
+            sp.radius = radius;
+            sp.weight = std::min(strength, 1.0f);
+            if (moves) {
+                sp.dx = float(moved.x() - at.x()) / w;
+                sp.dy = -float(moved.y() - at.y()) / h;  // up
+            }
+            if (sp.x + radius < 0.0f || sp.x - radius > w || sp.y + radius < 0.0f || sp.y - radius > h) continue;
+            splats.push_back(sp);
+        }
+    }
+
+    // Each band of rows lists the splats over it, in splat order, then fills its rows alone: the
+    // sums run in one fixed order whatever the threads.
+    const int bands = (f.size.height() + kBandRows - 1) / kBandRows;
+    std::vector<std::vector<std::uint32_t>> inBand(static_cast<std::size_t>(bands));
+    for (std::size_t k = 0; k < splats.size(); ++k) {
+        const Splat& sp = splats[k];
+        const int first = std::clamp(int(std::floor(sp.y - sp.radius)) / kBandRows, 0, bands - 1);
+        const int last = std::clamp(int(std::floor(sp.y + sp.radius)) / kBandRows, 0, bands - 1);
+        for (int b = first; b <= last; ++b) inBand[std::size_t(b)].push_back(std::uint32_t(k));
+    }
+    const int width = f.size.width(), height = f.size.height();
+    pyro::parallelFor(
+        std::size_t(bands),
+        [&](std::size_t b0, std::size_t b1) {
+            std::vector<float> sumW, transmit;
+            for (std::size_t b = b0; b < b1; ++b) {
+                const int row0 = int(b) * kBandRows, row1 = std::min(height, row0 + kBandRows);
+                const std::size_t n = std::size_t(row1 - row0) * std::size_t(width);
+                sumW.assign(n, 0.0f);
+                transmit.assign(n, 1.0f);
+                float* dx = f.dx.data() + std::size_t(row0) * std::size_t(width);
+                float* dy = f.dy.data() + std::size_t(row0) * std::size_t(width);
+                for (const std::uint32_t k : inBand[b]) {
+                    const Splat& sp = splats[k];
+                    const int y0 = std::max(row0, int(std::floor(sp.y - sp.radius)));
+                    const int y1 = std::min(row1 - 1, int(std::ceil(sp.y + sp.radius)));
+                    const int x0 = std::max(0, int(std::floor(sp.x - sp.radius)));
+                    const int x1 = std::min(width - 1, int(std::ceil(sp.x + sp.radius)));
+                    const float inv = 1.0f / (sp.radius * sp.radius);
+                    for (int y = y0; y <= y1; ++y) {
+                        const float ry = (float(y) + 0.5f - sp.y);
+                        for (int x = x0; x <= x1; ++x) {
+                            const float rx = (float(x) + 0.5f - sp.x);
+                            const float r2 = (rx * rx + ry * ry) * inv;
+                            if (r2 >= 1.0f) continue;
+                            const float m = (1.0f - r2) * (1.0f - r2);
+                            const float a = sp.weight * m;
+                            const std::size_t p = std::size_t(y - row0) * std::size_t(width) + std::size_t(x);
+                            sumW[p] += a;
+                            dx[p] += a * sp.dx;
+                            dy[p] += a * sp.dy;
+                            transmit[p] *= 1.0f - a;
+                        }
+                    }
+                }
+                float* cover = f.coverage.data() + std::size_t(row0) * std::size_t(width);
+                for (std::size_t p = 0; p < n; ++p) {
+                    if (sumW[p] > 0.0f) {
+                        dx[p] /= sumW[p];
+                        dy[p] /= sumW[p];
+                    }
+                    cover[p] = std::clamp(1.0f - transmit[p], 0.0f, 1.0f);
+                }
+            }
+        },
+        1);
+    return f;
+}
+
+float motionScale(const std::vector<MotionField>& fields) {
+    float scale = 0.0f;
+    for (const MotionField& f : fields)
+        for (std::size_t p = 0; p < f.coverage.size(); ++p)
+            if (f.coverage[p] >= 1.0f / 255.0f) scale = std::max({scale, std::fabs(f.dx[p]), std::fabs(f.dy[p])});
+    return scale;
+}
+
+QImage encodeMotion(const MotionField& f, float scale, GreenAxis green) {
+    QImage img(f.size, QImage::Format_RGBA8888);
+    if (img.isNull()) return img;
+    const float inv = scale > 0.0f && std::isfinite(scale) ? 1.0f / scale : 0.0f;
+    const float sign = green == GreenAxis::Up ? 1.0f : -1.0f;
+    auto byte = [](float v) { return uchar(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+    for (int y = 0; y < f.size.height(); ++y) {
+        uchar* row = img.scanLine(y);
+        for (int x = 0; x < f.size.width(); ++x) {
+            const std::size_t p = std::size_t(y) * std::size_t(f.size.width()) + std::size_t(x);
+            row[4 * x + 0] = byte(0.5f + 0.5f * f.dx[p] * inv);
+            row[4 * x + 1] = byte(0.5f + 0.5f * sign * f.dy[p] * inv);
+            row[4 * x + 2] = 0;
+            row[4 * x + 3] = byte(f.coverage[p]);
+        }
+    }
+    return img;
+}
+
+}  // namespace pyro::editor
