@@ -127,11 +127,17 @@ MotionField motionField(const app::FrameSnapshot& s, const CellProjection& proje
 }
 
 float motionScale(const std::vector<MotionField>& fields) {
-    float scale = 0.0f;
+    std::vector<float> moves;
     for (const MotionField& f : fields)
         for (std::size_t p = 0; p < f.coverage.size(); ++p)
-            if (f.coverage[p] >= 1.0f / 255.0f) scale = std::max({scale, std::fabs(f.dx[p]), std::fabs(f.dy[p])});
-    return scale;
+            if (f.coverage[p] >= 1.0f / 255.0f) moves.push_back(std::max(std::fabs(f.dx[p]), std::fabs(f.dy[p])));
+    if (moves.empty()) return 0.0f;
+    // The kMotionScalePercentile-th percentile (nearest rank): a few pixels of a fast spark
+    // saturate rather than squeeze the rest of the motion into a few levels around 0.5.
+    const auto nearest = std::size_t(std::ceil(kMotionScalePercentile / 100.0 * double(moves.size())));
+    const std::size_t rank = std::clamp<std::size_t>(nearest, 1, moves.size()) - 1;
+    std::nth_element(moves.begin(), moves.begin() + std::ptrdiff_t(rank), moves.end());
+    return moves[rank];
 }
 
 QImage encodeMotion(const MotionField& f, float scale, GreenAxis green) {

@@ -17,8 +17,8 @@
 //     R = 0.5 + 0.5 · dx / scale      (dx: cell widths to the right)
 //     G = 0.5 ± 0.5 · dy / scale      (dy: cell heights upwards; + with GreenAxis::Up)
 //     B = 0,  A = coverage
-// where scale is the largest |dx|, |dy| of the sheet (motionScale), so the motion uses the whole
-// range of the texture; the game multiplies (2·RG - 1) by that scale, which the export reports
+// where scale is the sheet's 99th percentile of max(|dx|, |dy|) (motionScale), so the motion uses
+// the whole range of the texture; the game multiplies (2·RG - 1) by that scale, which the export reports
 // and writes into the PNG (text key "MotionScale").
 #pragma once
 
@@ -51,7 +51,11 @@ struct MotionField {
 MotionField motionField(const app::FrameSnapshot& s, const CellProjection& project, pyro::Vec3 cameraRight, QSize cell,
                         float intervalSeconds);
 
-// The largest |dx| or |dy| over the fields' pixels of coverage at least 1/255; 0 when nothing moves.
+// The scale of the sheet: the kMotionScalePercentile-th percentile (nearest rank) of the larger of
+// |dx| and |dy| over the fields' pixels of coverage at least 1/255; 0 when nothing is covered. The
+// 1% of pixels that move fastest (a spark, a sprite torn off) saturate instead of squeezing the
+// rest of the motion into a few levels around 0.5.
+inline constexpr double kMotionScalePercentile = 99.0;
 float motionScale(const std::vector<MotionField>& fields);
 
 enum class GreenAxis { Up, Down };  // Up: OpenGL and Unity's texture space; Down: DirectX and Unreal's

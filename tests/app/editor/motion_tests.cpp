@@ -3,6 +3,7 @@
 // w = opacity · (1 - r²)². A linear projection (100 px a metre) makes the expected figures closed
 // forms. No GL.
 #include <QTest>
+#include <algorithm>
 #include <cmath>
 
 #include "motion_vectors.h"
@@ -104,6 +105,27 @@ private Q_SLOTS:
                  qPrintable(QStringLiteral("%1, expected %2").arg(at(f.dx, 32, 32)).arg(expected)));
         QVERIFY(std::fabs(at(f.coverage, 32, 32) - (1.0f - (1.0f - w0) * (1.0f - w1))) < 1e-5f);
         QVERIFY(at(f.dx, 28, 32) < 0.0f && at(f.dx, 36, 32) > 0.0f);  // each on its own side
+    }
+
+    // The scale is the 99th percentile of the pixels' motion (nearest rank): one fast pixel in
+    // 200 saturates and leaves the others their range.
+    void theScaleIsThe99thPercentileSoASparkSaturates() {
+        MotionField f;
+        f.size = QSize(200, 1);
+        for (int i = 0; i < 200; ++i) {
+            f.dx.push_back(i == 7 ? 5.0f : 0.001f * float(i % 100));  // 0 .. 0.099, twice; one spark
+            f.dy.push_back(i == 8 ? -0.2f : 0.0f);
+            f.coverage.push_back(1.0f);
+        }
+        // Sorted: 0, 0, 0.001, 0.001, ... 0.099, 0.099 with one 0.099-or-less value replaced by
+        // each outlier; rank ceil(0.99 * 200) = 198 of 200 is below both outliers.
+        std::vector<float> sorted;
+        for (int i = 0; i < 200; ++i) sorted.push_back(std::max(std::fabs(f.dx[std::size_t(i)]), std::fabs(f.dy[std::size_t(i)])));
+        std::sort(sorted.begin(), sorted.end());
+        QCOMPARE(motionScale({f}), sorted[197]);
+        QVERIFY(motionScale({f}) < 0.2f);
+        f.coverage.assign(200, 0.0f);
+        QCOMPARE(motionScale({f}), 0.0f);  // nothing covered
     }
 
     // Encoding: the scale is the full range, red counts right, green up (Up) or down (Down),
