@@ -1,6 +1,9 @@
 #include "flipbook.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 
 namespace pyro::editor {
@@ -22,6 +25,30 @@ QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayou
             std::memcpy(sheet.scanLine(y0 + y) + std::size_t(x0) * 4, f.constScanLine(y), std::size_t(l.cell.width()) * 4);
     }
     return sheet;
+}
+
+QImage blendFrames(const QImage& a, const QImage& b, float w) {
+    if (a.size() != b.size()) throw std::invalid_argument("blendFrames: the two frames differ in size");
+    QImage pa = a.convertToFormat(QImage::Format_RGBA8888_Premultiplied);
+    const QImage pb = b.convertToFormat(QImage::Format_RGBA8888_Premultiplied);
+    const float t = std::clamp(std::isfinite(w) ? w : 0.0f, 0.0f, 1.0f);
+    for (int y = 0; y < pa.height(); ++y) {
+        uchar* out = pa.scanLine(y);
+        const uchar* in = pb.constScanLine(y);
+        for (int x = 0; x < 4 * pa.width(); ++x)
+            out[x] = uchar(std::lround((1.0f - t) * float(out[x]) + t * float(in[x])));
+    }
+    return pa.convertToFormat(a.format());
+}
+
+std::vector<QImage> loopFrames(const std::vector<QImage>& frames, int cells, int crossfade) {
+    if (crossfade < 0 || crossfade > cells || frames.size() != std::size_t(cells) + std::size_t(crossfade))
+        throw std::invalid_argument("loopFrames: needs the sheet's cells and the crossfade's frames after them, "
+                                    "a crossfade no longer than the sheet");
+    std::vector<QImage> out(frames.begin(), frames.begin() + cells);
+    for (int i = 0; i < crossfade; ++i)
+        out[std::size_t(i)] = blendFrames(frames[std::size_t(cells + i)], frames[std::size_t(i)], float(i) / float(crossfade));
+    return out;
 }
 
 }  // namespace pyro::editor

@@ -25,4 +25,18 @@ inline QPoint flipbookCell(int i, const FlipbookLayout& l) { return {i % l.colum
 // 0 (six-way lightmaps, motion vectors); others a premultiplied one.
 QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayout& layout);
 
+// A looping flipbook: `frames` holds the sheet's `cells` frames and the `crossfade` that follow
+// them, rendered in sequence. The first `crossfade` cells become blends from what follows the
+// sheet's last cell into the sheet's own first frames,
+//     cell i = (1 - i/crossfade) · frames[cells + i] + (i/crossfade) · frames[i],   i < crossfade,
+// so the cell after the last is frames[cells], the frame that really follows it, and by cell
+// `crossfade` the sheet is its own frames again. The other cells are kept. Blends are of
+// premultiplied colour, and each result has its frame's format. Returns `frames` unchanged when
+// crossfade is 0; throws std::invalid_argument unless frames.size() == cells + crossfade and
+// 0 <= crossfade <= cells.
+std::vector<QImage> loopFrames(const std::vector<QImage>& frames, int cells, int crossfade);
+
+// The blend of two images of one size: (1 - w)·a + w·b in premultiplied colour, in a's format.
+QImage blendFrames(const QImage& a, const QImage& b, float w);
+
 }  // namespace pyro::editor

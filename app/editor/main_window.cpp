@@ -708,6 +708,15 @@ void MainWindow::exportFlipbook() {
     warmup->setRange(0, 10000);
     warmup->setValue(30);
     warmup->setToolTip(tr("Frames simulated after a reset before the first cell"));
+    auto* loop = new QSpinBox;
+    loop->setObjectName("flipbookLoop");
+    loop->setRange(0, 32 * 32);
+    loop->setValue(0);
+    loop->setSpecialValueText(tr("Off"));
+    loop->setSuffix(tr(" cells"));
+    loop->setToolTip(tr("A looping sheet: the frames that follow the last cell are rendered too and crossfaded into "
+                        "the first cells, so the sheet plays round and round without a jump. Off: the sheet ends "
+                        "where it ends."));
     auto* transparent = new QCheckBox(tr("Transparent background (alpha)"));
     transparent->setObjectName("flipbookTransparent");
     transparent->setChecked(true);
@@ -726,6 +735,7 @@ void MainWindow::exportFlipbook() {
     form->addRow(tr("Cell size"), cell);
     form->addRow(tr("Frames per cell"), step);
     form->addRow(tr("Warm-up frames"), warmup);
+    form->addRow(tr("Loop crossfade"), loop);
     auto* motion = new QCheckBox(tr("Motion vectors (one more sheet)"));
     motion->setObjectName("flipbookMotion");
     motion->setToolTip(tr("Also writes NAME-motion.png: how far the effect moves on screen from each cell to the "
@@ -770,7 +780,14 @@ void MainWindow::exportFlipbook() {
                                  .arg(kMaxSheetSide));
         return;
     }
-    const int framesPerCell = step->value(), warm = warmup->value();
+    const int framesPerCell = step->value(), warm = warmup->value(), crossfade = loop->value();
+    if (crossfade > layout.frames()) {
+        QMessageBox::warning(this, tr("Export flipbook"),
+                             tr("A loop crossfade of %1 cells is longer than the sheet's %2 cells; make it %2 or fewer.")
+                                 .arg(crossfade)
+                                 .arg(layout.frames()));
+        return;
+    }
     const bool sixWay = lighting->currentData().toString() == "six_way";
     const bool alpha = sixWay || transparent->isChecked();
     // Six-way: the two sheets beside the chosen name ("fire.png" -> "fire-right-top-back-alpha.png", ...).
@@ -786,7 +803,8 @@ void MainWindow::exportFlipbook() {
     timeline_->pause();  // and the cache's playback, which would swap the frame on screen
     controller_->setTracerVelocityWanted(withMotion);
     controller_->setScene(*scene, true);
-    const int total = warm + layout.frames() * framesPerCell;
+    const int rendered = layout.frames() + crossfade;  // the loop's crossfade renders the frames after the sheet
+    const int total = warm + rendered * framesPerCell;
     QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, total, this);
     pd.setObjectName("flipbookProgress");
     pd.setWindowModality(Qt::WindowModal);
@@ -809,8 +827,9 @@ void MainWindow::exportFlipbook() {
         pd.setValue(done);
         QApplication::processEvents();
     }
-    for (int i = 0; failure.isEmpty() && !pd.wasCanceled() && i < layout.frames(); ++i) {
-        pd.setLabelText(tr("Rendering cell %1 of %2…").arg(i + 1).arg(layout.frames()));
+    for (int i = 0; failure.isEmpty() && !pd.wasCanceled() && i < rendered; ++i) {
+        pd.setLabelText(i < layout.frames() ? tr("Rendering cell %1 of %2…").arg(i + 1).arg(layout.frames())
+                                            : tr("Rendering loop frame %1 of %2…").arg(i + 1 - layout.frames()).arg(crossfade));
         if (!controller_->runFramesBlocking(framesPerCell)) {
             failure = tr("The simulation failed at cell %1.").arg(i + 1);
             break;
@@ -863,9 +882,20 @@ void MainWindow::exportFlipbook() {
         QMessageBox::warning(this, tr("Export flipbook"), failure + "\n" + tr("No sprite sheet was written."));
         return;
     }
-    if (cancelled || int(frames.size()) < layout.frames()) {
+    if (cancelled || int(frames.size()) < rendered) {
         statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
         return;
+    }
+    if (crossfade > 0) {
+        frames = loopFrames(frames, layout.frames(), crossfade);
+        if (sixWay) negativeFrames = loopFrames(negativeFrames, layout.frames(), crossfade);
+        if (withMotion) {
+            std::vector<MotionField> looped(motionFields.begin(), motionFields.begin() + layout.frames());
+            for (int i = 0; i < crossfade; ++i)
+                looped[std::size_t(i)] = blendMotion(motionFields[std::size_t(layout.frames() + i)], motionFields[std::size_t(i)],
+                                                     float(i) / float(crossfade));
+            motionFields = std::move(looped);
+        }
     }
     std::vector<QImage> sheets{composeSpriteSheet(frames, layout)};
     if (sixWay) sheets.push_back(composeSpriteSheet(negativeFrames, layout));
@@ -891,9 +921,10 @@ void MainWindow::exportFlipbook() {
         }
     }
     const QString motionNote = withMotion ? tr("; motion vectors scaled by %1 cells").arg(double(motionRange), 0, 'g', 4) : QString();
-    statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)%5")
+    const QString loopNote = crossfade > 0 ? tr("; loops with a %1-cell crossfade").arg(crossfade) : QString();
+    statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)%5%6")
                                  .arg(paths.join(tr(" and "))).arg(layout.columns).arg(layout.rows).arg(layout.cell.width())
-                                 .arg(motionNote),
+                                 .arg(motionNote, loopNote),
                              12000);
 }
 

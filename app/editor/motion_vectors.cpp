@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "frame_prep.h"
 #include "pyrograph/core/parallel.h"
@@ -138,6 +139,23 @@ float motionScale(const std::vector<MotionField>& fields) {
     const std::size_t rank = std::clamp<std::size_t>(nearest, 1, moves.size()) - 1;
     std::nth_element(moves.begin(), moves.begin() + std::ptrdiff_t(rank), moves.end());
     return moves[rank];
+}
+
+MotionField blendMotion(const MotionField& a, const MotionField& b, float w) {
+    if (a.size != b.size || a.coverage.size() != b.coverage.size() || a.dx.size() != a.coverage.size() ||
+        b.dx.size() != b.coverage.size() || a.dy.size() != a.coverage.size() || b.dy.size() != b.coverage.size())
+        throw std::invalid_argument("blendMotion: the two fields differ in size");
+    const float t = std::clamp(std::isfinite(w) ? w : 0.0f, 0.0f, 1.0f);
+    MotionField f = a;
+    for (std::size_t p = 0; p < f.coverage.size(); ++p) {
+        const float wa = (1.0f - t) * a.coverage[p], wb = t * b.coverage[p];
+        f.coverage[p] = wa + wb;
+        if (wa + wb > 0.0f) {
+            f.dx[p] = (wa * a.dx[p] + wb * b.dx[p]) / (wa + wb);
+            f.dy[p] = (wa * a.dy[p] + wb * b.dy[p]) / (wa + wb);
+        }
+    }
+    return f;
 }
 
 QImage encodeMotion(const MotionField& f, float scale, GreenAxis green) {

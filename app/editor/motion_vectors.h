@@ -58,6 +58,11 @@ MotionField motionField(const app::FrameSnapshot& s, const CellProjection& proje
 inline constexpr double kMotionScalePercentile = 99.0;
 float motionScale(const std::vector<MotionField>& fields);
 
+// The blend of two fields of one size, as a looping flipbook blends its cells (flipbook.h,
+// loopFrames): coverage (1 - w)·a + w·b, motion the mean of a's and b's weighted by (1 - w)·coverage
+// and w·coverage. Throws std::invalid_argument for fields of different sizes.
+MotionField blendMotion(const MotionField& a, const MotionField& b, float w);
+
 enum class GreenAxis { Up, Down };  // Up: OpenGL and Unity's texture space; Down: DirectX and Unreal's
 
 // A field encoded as above with `scale` (> 0; a smaller one saturates the motion).

@@ -189,6 +189,32 @@ private Q_SLOTS:
         QCOMPARE(flipbookCell(3, l), QPoint(0, 1));
     }
 
+    // A looping sheet: cell i < K is (1 - i/K)·frames[N + i] + (i/K)·frames[i], so the cell after
+    // the last is the frame that follows it; the other cells are their own frames.
+    void aLoopingSheetCrossfadesTheFramesAfterItsLastIntoItsFirst() {
+        std::vector<QImage> frames;
+        for (int i = 0; i < 6; ++i) {
+            QImage f(2, 2, QImage::Format_RGBA8888_Premultiplied);
+            f.fill(QColor(20 * i, 0, 200 - 20 * i, 255));
+            frames.push_back(f);
+        }
+        const std::vector<QImage> looped = loopFrames(frames, 4, 2);
+        QCOMPARE(looped.size(), std::size_t(4));
+        QCOMPARE(looped[0], frames[4]);  // weight 0 on frames[0]
+        QCOMPARE(looped[1].pixelColor(1, 1), QColor((100 + 20) / 2, 0, (100 + 180) / 2, 255));
+        QCOMPARE(looped[2], frames[2]);
+        QCOMPARE(looped[3], frames[3]);
+        QCOMPARE(looped[1].format(), frames[1].format());
+        QCOMPARE(loopFrames(frames, 6, 0).size(), std::size_t(6));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, loopFrames(frames, 5, 2));  // 7 frames needed
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, loopFrames(frames, 2, 4));  // longer than the sheet
+        // Premultiplied blending: half of opaque red over clear stays red, at half the alpha.
+        QImage red(1, 1, QImage::Format_ARGB32), clear(1, 1, QImage::Format_ARGB32);
+        red.fill(QColor(255, 0, 0, 255));
+        clear.fill(QColor(0, 0, 255, 0));
+        QCOMPARE(blendFrames(red, clear, 0.5f).pixelColor(0, 0), QColor(255, 0, 0, 128));
+    }
+
     // Frames with straight alpha (six-way lightmaps, motion vectors) keep their colour exactly
     // where the alpha is low or 0: a motion vector's 0.5 "no motion" must survive a clear pixel.
     void aStraightAlphaSheetKeepsTheColourOfClearPixels() {

@@ -82,6 +82,7 @@ struct FlipbookRequest {
     int rows = 1, columns = 1, cell = 64, framesPerCell = 1, warmup = 0;
     QString lighting = QStringLiteral("previewed");  // the Lighting combo's choice
     std::function<void(QWidget* dialog)> checkDialog;  // more checks on the filled dialog
+    int loop = 0;                          // Loop crossfade, cells
     bool motion = false;                   // Motion vectors
     QString green = QStringLiteral("up");  // their green axis
 };
@@ -103,6 +104,9 @@ void exportFlipbook(MainWindow& w, const FlipbookRequest& r) {
         auto* lighting = dlg->findChild<QComboBox*>("flipbookLighting");
         QVERIFY(lighting && lighting->findData(r.lighting) >= 0);
         lighting->setCurrentIndex(lighting->findData(r.lighting));
+        auto* loop = dlg->findChild<QSpinBox*>("flipbookLoop");
+        QVERIFY(loop && loop->value() == 0);
+        loop->setValue(r.loop);
         auto* motion = dlg->findChild<QCheckBox*>("flipbookMotion");
         auto* green = dlg->findChild<QComboBox*>("flipbookMotionGreen");
         QVERIFY(motion && green && !motion->isChecked() && !green->isEnabled());
@@ -209,6 +213,41 @@ private Q_SLOTS:
                 QCOMPARE(negative.pixelColor(corner).alpha(), 0);
             }
         }
+    }
+
+    // A looping sheet of 4 cells with a 2-cell crossfade, against a plain sheet of the 6 frames
+    // in sequence (the export restarts the simulation, which is deterministic): its first cell is
+    // the plain sheet's fifth (the frame after its last), its second the half-and-half blend of
+    // the sixth and the second, its last two the plain ones.
+    void aLoopingSheetStartsWithTheFrameAfterItsLast() {
+        MainWindow w(testutil::noAutosave());
+        openCampfire(w);
+        if (QTest::currentTestFailed()) return;
+        QTemporaryDir tmp;
+        constexpr int kCell = 48;
+        exportFlipbook(w, FlipbookRequest{tmp.filePath("plain.png"), 1, 6, kCell, 2, 20, QStringLiteral("previewed"), {}});
+        if (QTest::currentTestFailed()) return;
+        FlipbookRequest looping{tmp.filePath("loop.png"), 1, 4, kCell, 2, 20, QStringLiteral("previewed"), {}};
+        looping.loop = 2;
+        exportFlipbook(w, looping);
+        if (QTest::currentTestFailed()) return;
+        QVERIFY2(w.statusBar()->currentMessage().contains("2-cell crossfade"), qPrintable(w.statusBar()->currentMessage()));
+        const QImage plain = QImage(tmp.filePath("plain.png")).convertToFormat(QImage::Format_RGBA8888_Premultiplied);
+        const QImage loop = QImage(tmp.filePath("loop.png")).convertToFormat(QImage::Format_RGBA8888_Premultiplied);
+        QCOMPARE(loop.size(), QSize(4 * kCell, kCell));
+        auto cell = [&](const QImage& sheet, int i) { return sheet.copy(i * kCell, 0, kCell, kCell); };
+        QVERIFY(cell(plain, 4) != cell(plain, 0));  // the blend has something to show
+        QVERIFY2(cell(loop, 0) == cell(plain, 4), "the first cell is not the frame after the last");
+        QVERIFY(cell(loop, 2) == cell(plain, 2));
+        QVERIFY(cell(loop, 3) == cell(plain, 3));
+        const QImage half = cell(loop, 1), a = cell(plain, 5), b = cell(plain, 1);
+        int worst = 0;
+        for (int y = 0; y < kCell; ++y)
+            for (int x = 0; x < 4 * kCell; ++x) {
+                const int expected = (int(a.constScanLine(y)[x]) + int(b.constScanLine(y)[x]) + 1) / 2;
+                worst = std::max(worst, std::abs(int(half.constScanLine(y)[x]) - expected));
+            }
+        QVERIFY2(worst <= 2, qPrintable(QStringLiteral("the half blend is off by %1 levels").arg(worst)));
     }
 
     // Motion vectors beside the sheet: a third PNG of the sheet's size, whose scale is in its

@@ -5,6 +5,7 @@
 #include <QTest>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "motion_vectors.h"
 #include "pyrograph/core/parallel.h"
@@ -126,6 +127,29 @@ private Q_SLOTS:
         QVERIFY(motionScale({f}) < 0.2f);
         f.coverage.assign(200, 0.0f);
         QCOMPARE(motionScale({f}), 0.0f);  // nothing covered
+    }
+
+    // A looping sheet blends motion as it blends colour: coverage linearly, motion weighted by
+    // each side's share of the coverage.
+    void blendingTwoFieldsWeighsTheirMotionByCoverage() {
+        MotionField a, b;
+        a.size = b.size = QSize(2, 1);
+        a.dx = {1.0f, 0.3f};
+        a.dy = {0.0f, 0.0f};
+        a.coverage = {1.0f, 0.0f};
+        b.dx = {-1.0f, -0.5f};
+        b.dy = {0.5f, 0.2f};
+        b.coverage = {0.5f, 1.0f};
+        const MotionField m = blendMotion(a, b, 0.25f);
+        // Pixel 0: weights 0.75 and 0.125.
+        QVERIFY(std::fabs(m.coverage[0] - 0.875f) < 1e-6f);
+        QVERIFY(std::fabs(m.dx[0] - (0.75f * 1.0f + 0.125f * -1.0f) / 0.875f) < 1e-6f);
+        QVERIFY(std::fabs(m.dy[0] - (0.125f * 0.5f) / 0.875f) < 1e-6f);
+        // Pixel 1: only b covers it.
+        QVERIFY(std::fabs(m.dx[1] - -0.5f) < 1e-6f && std::fabs(m.coverage[1] - 0.25f) < 1e-6f);
+        MotionField c = a;
+        c.size = QSize(1, 2);
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, blendMotion(a, c, 0.5f));
     }
 
     // Encoding: the scale is the full range, red counts right, green up (Up) or down (Down),
