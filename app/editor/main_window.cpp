@@ -414,13 +414,24 @@ void MainWindow::buildMenus() {
     guidesGroup_ = guides.group;
     setGuides(QSettings().value("guides", QStringLiteral("selected")).toString());
 
+    QAction* cellFrame = view->addAction(tr("Flipbook Frame"));
+    cellFrame->setObjectName("flipbookFrameAction");
+    cellFrame->setCheckable(true);
+    cellFrame->setToolTip(tr("Darkens what lies outside a flipbook cell's square, so the effect can be framed "
+                             "for Export Flipbook"));
+    connect(cellFrame, &QAction::toggled, this, [this](bool on) {
+        viewport_->setShowFlipbookFrame(on);
+        QSettings().setValue("flipbookFrame", on);
+    });
+    cellFrame->setChecked(QSettings().value("flipbookFrame", false).toBool());
     QAction* overlay = view->addAction(tr("Statistics Overlay"));
     overlay->setCheckable(true);
     overlay->setChecked(true);
     connect(overlay, &QAction::toggled, this, [this](bool on) { viewport_->setShowOverlay(on); });
     if (!viewportProblem_.isEmpty()) {  // what only the 3D preview does
         for (QAction* a : debugGroup->actions()) a->setEnabled(false);
-        for (QAction* a : {frameParticles, overlay, resolution.menu->menuAction(), guides.menu->menuAction()}) a->setEnabled(false);
+        for (QAction* a : {frameParticles, overlay, cellFrame, resolution.menu->menuAction(), guides.menu->menuAction()})
+            a->setEnabled(false);
     }
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));

@@ -20,6 +20,7 @@
 #include <QOpenGLFunctions_3_3_Core>
 #include <QOpenGLShaderProgram>
 #include <QPainter>
+#include <QPainterPath>
 #include <QPointer>
 #include <QVector2D>
 #include <QWheelEvent>
@@ -119,6 +120,7 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     bool guidesDirty = false, paintingWidget = false;
     GLuint guideVao = 0, guideVbo = 0;
     GLsizei guideVertexCount = 0;
+    bool flipbookFrame = false;          // setShowFlipbookFrame
     bool keyLightGuide = false;          // setShowKeyLightGuide
     bool lightGuideUploaded = false;     // the guide buffer holds the key light's guide
     bool draggingLight = false;          // a Ctrl+left drag is turning the key light
@@ -172,6 +174,7 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
     void drawDebug(const QMatrix4x4& vp, float scale);
     void drawGuides(const QMatrix4x4& vp);
     void drawOverlay(QPainter& p);
+    void drawFlipbookFrame(QPainter& p, const QSize& widget);  // setShowFlipbookFrame
 
     ViewKey viewKey() const {
         const QVector3D e = camera.eye(), f = camera.forward();
@@ -800,6 +803,27 @@ bool ViewportWidget::Impl::drawScene(const QSize& px, const QSize& out, bool tra
     return true;
 }
 
+void ViewportWidget::Impl::drawFlipbookFrame(QPainter& p, const QSize& widget) {
+    const QRectF frame = ViewportWidget::flipbookFrame(widget);
+    const QRectF all(QPointF(0, 0), QSizeF(widget));
+    QPainterPath outside;
+    outside.addRect(all);
+    QPainterPath inside;
+    inside.addRect(frame);
+    p.fillPath(outside.subtracted(inside), QColor(0, 0, 0, 130));
+    QPen pen(QColor(235, 235, 240, 200));
+    pen.setStyle(Qt::DashLine);
+    p.setPen(pen);
+    p.setBrush(Qt::NoBrush);
+    p.drawRect(frame.adjusted(0.5, 0.5, -0.5, -0.5));
+    QFont font = p.font();
+    font.setPointSizeF(8.5);
+    p.setFont(font);
+    const QFontMetrics fm(font);
+    p.drawText(QPointF(frame.right() - fm.horizontalAdvance(QStringLiteral("flipbook cell")) - 6, frame.bottom() - 6),
+               QStringLiteral("flipbook cell"));
+}
+
 void ViewportWidget::Impl::drawOverlay(QPainter& p) {
     QStringList lines;
     if (glFailed) {
@@ -1156,13 +1180,29 @@ void ViewportWidget::paintGL() {
         if (dt > 0.0) d_->stats.fps = d_->stats.fps > 0.0 ? 0.9 * d_->stats.fps + 0.1 / dt : 1.0 / dt;
     }
     d_->lastPaint = now;
-    if (d_->overlay || d_->glFailed) {
+    if (d_->overlay || d_->glFailed || (d_->flipbookFrame && !d_->glFailed)) {
         QPainter p(this);
         p.setRenderHint(QPainter::TextAntialiasing);
-        d_->drawOverlay(p);
+        if (d_->flipbookFrame && !d_->glFailed) d_->drawFlipbookFrame(p, size());
+        if (d_->overlay || d_->glFailed) d_->drawOverlay(p);
     }
     Q_EMIT statsUpdated();
 }
+
+QRectF ViewportWidget::flipbookFrame(const QSize& widget) {
+    // A cell is square and drawn with the camera's vertical field of view: the square of the
+    // widget's height about its centre.
+    const double h = widget.height();
+    return {0.5 * (widget.width() - h), 0.0, h, h};
+}
+
+void ViewportWidget::setShowFlipbookFrame(bool show) {
+    if (show == d_->flipbookFrame) return;
+    d_->flipbookFrame = show;
+    update();
+}
+
+bool ViewportWidget::showFlipbookFrame() const { return d_->flipbookFrame; }
 
 QImage ViewportWidget::renderImage(const QSize& size, bool transparentBackground) {
     if (size.isEmpty() || size.width() > 16384 || size.height() > 16384) return {};

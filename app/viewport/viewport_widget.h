@@ -73,6 +73,12 @@ public:
     // edited or the drawn frame's key light (unit length).
     pyro::Vec3 keyLightGuideDirection() const;
     bool draggingKeyLight() const;  // between a Ctrl+left press and its release
+    // The part of the view a flipbook cell shows (renderImage at a square size): the square of
+    // the widget's height about its centre. With the frame shown the widget darkens what lies
+    // outside it and outlines it (not in images).
+    static QRectF flipbookFrame(const QSize& widget);
+    void setShowFlipbookFrame(bool show);
+    bool showFlipbookFrame() const;
     void setShowBodies(bool show);     // shaded spheres (default on)
     // Sprites as GL points whenever every sprite fits in the implementation's largest point (the
     // default; otherwise one triangle each, as with this off). Both draw the same picture.

@@ -8,8 +8,9 @@ pyrograph_add_test(NAME editor_files
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/file_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
-# The View menu's viewer preferences (preview resolution), and that they are remembered.
-pyrograph_add_test(NAME editor_view
+# The View menu's viewer preferences (preview resolution, guides, the flipbook frame), that they
+# are remembered, and the key-light drag. GL: those items need the 3D preview.
+pyrograph_add_test(NAME editor_view GL
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/view_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)

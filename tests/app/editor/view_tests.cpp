@@ -118,6 +118,35 @@ private Q_SLOTS:
         guide(w, "selected")->trigger();
     }
 
+    // View > Flipbook Frame shows what a flipbook cell holds, and is remembered. The frame is
+    // where a cell's picture lies in the widget: a world point lands at the same place in both,
+    // up to the scale of the square (the cell is rendered with the widget's camera).
+    void theFlipbookFrameIsWhereACellsPictureLiesInTheView() {
+        QSettings().remove("flipbookFrame");
+        {
+            MainWindow w(testutil::noAutosave());
+            auto* action = w.findChild<QAction*>("flipbookFrameAction");
+            QVERIFY(action && !action->isChecked() && !w.viewport()->showFlipbookFrame());
+            action->trigger();
+            QVERIFY(w.viewport()->showFlipbookFrame());
+        }
+        MainWindow w(testutil::noAutosave());
+        QVERIFY(w.viewport()->showFlipbookFrame());  // remembered
+        const QSize widget(900, 500), cell(256, 256);
+        const QRectF frame = app::ViewportWidget::flipbookFrame(widget);
+        QCOMPARE(frame, QRectF(200, 0, 500, 500));
+        w.viewport()->setCamera(QVector3D(0.1f, 0.5f, -0.2f), 3.0f, 30.0f, 15.0f);
+        for (const Vec3 p : {Vec3{0, 0, 0}, Vec3{0.6f, 1.2f, 0.1f}, Vec3{-0.5f, 0.2f, 0.4f}}) {
+            const QPointF inView = w.viewport()->project(p, widget), inCell = w.viewport()->project(p, cell);
+            const QPointF expected = frame.topLeft() + inCell * (frame.width() / cell.width());
+            QVERIFY2(std::hypot(inView.x() - expected.x(), inView.y() - expected.y()) < 1e-3,
+                     qPrintable(QStringLiteral("(%1, %2) against (%3, %4)").arg(inView.x()).arg(inView.y()).arg(expected.x()).arg(expected.y())));
+        }
+        w.findChild<QAction*>("flipbookFrameAction")->trigger();
+        QVERIFY(!w.viewport()->showFlipbookFrame());
+        QSettings().remove("flipbookFrame");
+    }
+
     // Ctrl+drag in the viewport turns the active Output's key light at 0.4° a pixel: a drag up
     // raises it, a drag to the right turns it right-handed about +y (azimuth atan2(z, x) falls).
     // The whole drag is one undo step, and undo gives the direction back exactly. The key light's
