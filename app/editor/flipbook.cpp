@@ -17,8 +17,10 @@ QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayou
     sheet.fill(Qt::transparent);
     const int n = std::min<int>(int(frames.size()), l.frames());
     for (int i = 0; i < n; ++i) {
+        if (frames[i].isNull()) continue;  // a frame that failed: its cell stays clear
         QImage f = frames[i].convertToFormat(format);
         if (f.size() != l.cell) f = f.scaled(l.cell, Qt::IgnoreAspectRatio, Qt::SmoothTransformation).convertToFormat(format);
+        if (f.isNull() || f.size() != l.cell) continue;
         const QPoint c = flipbookCell(i, l);
         const int x0 = c.x() * l.cell.width(), y0 = c.y() * l.cell.height();
         for (int y = 0; y < l.cell.height(); ++y)
@@ -29,9 +31,13 @@ QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayou
 
 QImage blendFrames(const QImage& a, const QImage& b, float w) {
     if (a.size() != b.size()) throw std::invalid_argument("blendFrames: the two frames differ in size");
-    QImage pa = a.convertToFormat(QImage::Format_RGBA8888_Premultiplied);
-    const QImage pb = b.convertToFormat(QImage::Format_RGBA8888_Premultiplied);
     const float t = std::clamp(std::isfinite(w) ? w : 0.0f, 0.0f, 1.0f);
+    // Premultiplied frames blend premultiplied colour; straight ones (six-way lightmaps, whose
+    // channels are separate maps) blend each channel on its own.
+    const bool straight = a.hasAlphaChannel() && !a.pixelFormat().premultiplied();
+    const QImage::Format work = straight ? QImage::Format_RGBA8888 : QImage::Format_RGBA8888_Premultiplied;
+    QImage pa = a.convertToFormat(work);
+    const QImage pb = b.convertToFormat(work);
     for (int y = 0; y < pa.height(); ++y) {
         uchar* out = pa.scanLine(y);
         const uchar* in = pb.constScanLine(y);

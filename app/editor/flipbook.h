@@ -22,7 +22,9 @@ inline QPoint flipbookCell(int i, const FlipbookLayout& l) { return {i % l.colum
 // columns*cell.width x rows*cell.height. Frames beyond rows*columns are ignored. The cells are
 // copied pixel for pixel: frames with straight (not premultiplied) alpha, as the first one's
 // format says, make a straight sheet (Format_ARGB32) whose colour is kept where the alpha is low or
-// 0 (six-way lightmaps, motion vectors); others a premultiplied one.
+// 0 (six-way lightmaps, motion vectors); others a premultiplied one. A frame of another size is
+// scaled first, smoothly and so through premultiplied colour: its clear pixels lose their colour
+// (the export renders every cell at its size). A null frame leaves its cell clear.
 QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayout& layout);
 
 // A looping flipbook: `frames` holds the sheet's `cells` frames and the `crossfade` that follow
@@ -30,13 +32,15 @@ QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayou
 // sheet's last cell into the sheet's own first frames,
 //     cell i = (1 - i/crossfade) · frames[cells + i] + (i/crossfade) · frames[i],   i < crossfade,
 // so the cell after the last is frames[cells], the frame that really follows it, and by cell
-// `crossfade` the sheet is its own frames again. The other cells are kept. Blends are of
-// premultiplied colour, and each result has its frame's format. Returns `frames` unchanged when
+// `crossfade` the sheet is its own frames again. The other cells are kept. Each result has its
+// frame's format; the blend is blendFrames'. Returns `frames` unchanged when
 // crossfade is 0; throws std::invalid_argument unless frames.size() == cells + crossfade and
 // 0 <= crossfade <= cells.
 std::vector<QImage> loopFrames(const std::vector<QImage>& frames, int cells, int crossfade);
 
-// The blend of two images of one size: (1 - w)·a + w·b in premultiplied colour, in a's format.
+// The blend of two images of one size, (1 - w)·a + w·b, in a's format: of premultiplied colour
+// when a is premultiplied (or opaque), else channel by channel (six-way lightmaps: each channel is
+// a map of its own, and the negative sheet's alpha is the emission, not a coverage).
 QImage blendFrames(const QImage& a, const QImage& b, float w);
 
 }  // namespace pyro::editor

@@ -256,6 +256,9 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
+    // The viewport outlives this object's members: its last signals (a drag ended by the focus
+    // leaving as the window goes) must not reach them.
+    if (viewport_) disconnect(viewport_, nullptr, this, nullptr);
     // Children die in creation order; keep the half-destroyed views from talking to each other.
     canvas_->nodeScene()->blockSignals(true);
     doc_->blockSignals(true);
@@ -847,13 +850,22 @@ void MainWindow::exportFlipbook() {
         }
         // Render the frame just stepped, not whatever the viewport last received.
         const std::shared_ptr<const app::FrameSnapshot> snapshot = controller_->latest();
-        if (withMotion && snapshot) {
-            const QVector3D right = viewport_->cameraAxes().right;
-            motionFields.push_back(motionField(
-                *snapshot, [this, &layout](const pyro::Vec3& x) { return viewport_->project(x, layout.cell); },
-                {right.x(), right.y(), right.z()}, layout.cell, cellInterval));
+        if (!snapshot) {
+            failure = tr("The simulation gave no frame for cell %1.").arg(i + 1);
+            break;
         }
-        if (sixWay && snapshot) {
+        if (withMotion) {
+            const QVector3D right = viewport_->cameraAxes().right;
+            try {
+                motionFields.push_back(motionField(
+                    *snapshot, [this, &layout](const pyro::Vec3& x) { return viewport_->project(x, layout.cell); },
+                    {right.x(), right.y(), right.z()}, layout.cell, cellInterval));
+            } catch (const std::bad_alloc&) {
+                failure = tr("Not enough memory for the motion vectors of cell %1: choose fewer or smaller cells.").arg(i + 1);
+                break;
+            }
+        }
+        if (sixWay) {
             const app::ViewportWidget::CameraAxes axes = viewport_->cameraAxes();
             auto vec = [](const QVector3D& v) { return pyro::Vec3{v.x(), v.y(), v.z()}; };
             const auto directions = sixWayLightDirections(vec(axes.right), vec(axes.up), vec(axes.forward));
@@ -897,28 +909,42 @@ void MainWindow::exportFlipbook() {
         statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
         return;
     }
-    if (crossfade > 0) {
-        frames = loopFrames(frames, layout.frames(), crossfade);
-        if (sixWay) negativeFrames = loopFrames(negativeFrames, layout.frames(), crossfade);
-        if (withMotion) {
-            std::vector<MotionField> looped(motionFields.begin(), motionFields.begin() + layout.frames());
-            for (int i = 0; i < crossfade; ++i)
-                looped[std::size_t(i)] = blendMotion(motionFields[std::size_t(layout.frames() + i)], motionFields[std::size_t(i)],
-                                                     float(i) / float(crossfade));
-            motionFields = std::move(looped);
-        }
-    }
-    std::vector<QImage> sheets{composeSpriteSheet(frames, layout)};
-    if (sixWay) sheets.push_back(composeSpriteSheet(negativeFrames, layout));
+    std::vector<QImage> sheets;
     float motionRange = 0.0f;
-    if (withMotion) {
-        motionRange = motionScale(motionFields);
-        std::vector<QImage> cells;
-        for (const MotionField& f : motionFields) cells.push_back(encodeMotion(f, motionRange > 0.0f ? motionRange : 1.0f, greenAxis));
-        QImage sheet = composeSpriteSheet(cells, layout);
-        sheet.setText(QStringLiteral("MotionScale"), QString::number(double(motionRange), 'g', 6));
-        sheet.setText(QStringLiteral("MotionGreen"), greenAxis == GreenAxis::Up ? QStringLiteral("up") : QStringLiteral("down"));
-        sheets.push_back(std::move(sheet));
+    try {
+        if (crossfade > 0) {
+            frames = loopFrames(frames, layout.frames(), crossfade);
+            if (sixWay) negativeFrames = loopFrames(negativeFrames, layout.frames(), crossfade);
+            if (withMotion) {
+                std::vector<MotionField> looped(motionFields.begin(), motionFields.begin() + layout.frames());
+                for (int i = 0; i < crossfade; ++i)
+                    looped[std::size_t(i)] = blendMotion(motionFields[std::size_t(layout.frames() + i)], motionFields[std::size_t(i)],
+                                                         float(i) / float(crossfade));
+                motionFields = std::move(looped);
+            }
+        }
+        sheets.push_back(composeSpriteSheet(frames, layout));
+        if (sixWay) sheets.push_back(composeSpriteSheet(negativeFrames, layout));
+        if (withMotion) {
+            motionRange = motionScale(motionFields);
+            std::vector<QImage> cells;
+            for (const MotionField& f : motionFields) cells.push_back(encodeMotion(f, motionRange > 0.0f ? motionRange : 1.0f, greenAxis));
+            QImage sheet = composeSpriteSheet(cells, layout);
+            sheet.setText(QStringLiteral("MotionScale"), QString::number(double(motionRange), 'g', 6));
+            sheet.setText(QStringLiteral("MotionGreen"), greenAxis == GreenAxis::Up ? QStringLiteral("up") : QStringLiteral("down"));
+            sheets.push_back(std::move(sheet));
+        }
+    } catch (const std::bad_alloc&) {
+        QMessageBox::warning(this, tr("Export flipbook"),
+                             tr("Not enough memory to put the sheets together: choose fewer or smaller cells.") + "\n" +
+                                 tr("No sprite sheet was written."));
+        return;
+    }
+    if (std::any_of(sheets.begin(), sheets.end(), [](const QImage& m) { return m.isNull(); })) {
+        QMessageBox::warning(this, tr("Export flipbook"),
+                             tr("Not enough memory for a sheet this large: choose fewer or smaller cells.") + "\n" +
+                                 tr("No sprite sheet was written."));
+        return;
     }
     // QSaveFile writes a temporary beside each target and renames it over the old file on commit.
     for (int k = 0; k < int(sheets.size()); ++k) {
@@ -1100,15 +1126,23 @@ void MainWindow::connectKeyLightDrag() {
     connect(viewport_, &app::ViewportWidget::keyLightDragged, this, [this](QVector3D d) {
         if (keyLightNode_.isEmpty()) return;
         QString reason;
+        settingKeyLight_ = true;
         // Every step of one drag merges into one undo step.
-        if (!doc_->setParam(keyLightNode_, QStringLiteral("key_light_direction"),
-                            nodes::ParamValue(pyro::Vec3{d.x(), d.y(), d.z()}), keyLightMerge_, &reason))
-            statusBar()->showMessage(tr("Key light not turned: %1").arg(reason), 6000);
+        const bool ok = doc_->setParam(keyLightNode_, QStringLiteral("key_light_direction"),
+                                       nodes::ParamValue(pyro::Vec3{d.x(), d.y(), d.z()}), keyLightMerge_, &reason);
+        settingKeyLight_ = false;
+        if (!ok) statusBar()->showMessage(tr("Key light not turned: %1").arg(reason), 6000);
     });
     connect(viewport_, &app::ViewportWidget::keyLightDragFinished, this, [this] {
         keyLightMerge_ = 0;
         keyLightNode_.clear();
     });
+    // An undo, a redo or another edit in the middle of a drag ends it: its next move would
+    // otherwise write over what the undo gave back, and merge into the wrong step.
+    connect(doc_->undoStack(), &QUndoStack::indexChanged, this, [this] {
+        if (!settingKeyLight_) viewport_->endKeyLightDrag();
+    });
+    connect(doc_, &Document::graphReset, this, [this] { viewport_->endKeyLightDrag(); });
 }
 
 void MainWindow::setPreviewResolution(const QString& choice) {

@@ -116,6 +116,7 @@ private:
     QString guides_ = QStringLiteral("selected");
     QString keyLightNode_;  // the Output node a key-light drag is turning ("" when none)
     int keyLightMerge_ = 0;
+    bool settingKeyLight_ = false;  // the drag's own setParam is on the stack
     // False from a new graph (File ▸ New, Open, a recovery) until it first compiles: the preview
     // then shows nothing rather than the previous document's fire.
     bool previewIsThisGraphs_ = false;

@@ -19,6 +19,11 @@ struct Splat {
 
 constexpr int kBandRows = 8;  // rows a task fills; each band reads the splats that touch it, in order
 
+// floor(v) (or ceil) as an int within [lo, hi]: clamped as a float first, so that a sprite far
+// off the cell or of a huge radius converts without overflow.
+int floorWithin(float v, int lo, int hi) { return int(std::clamp(std::floor(v), float(lo), float(hi))); }
+int ceilWithin(float v, int lo, int hi) { return int(std::clamp(std::ceil(v), float(lo), float(hi))); }
+
 }  // namespace
 
 MotionField motionField(const app::FrameSnapshot& s, const CellProjection& project, pyro::Vec3 cameraRight, QSize cell,
@@ -74,8 +79,8 @@ MotionField motionField(const app::FrameSnapshot& s, const CellProjection& proje
     std::vector<std::vector<std::uint32_t>> inBand(static_cast<std::size_t>(bands));
     for (std::size_t k = 0; k < splats.size(); ++k) {
         const Splat& sp = splats[k];
-        const int first = std::clamp(int(std::floor(sp.y - sp.radius)) / kBandRows, 0, bands - 1);
-        const int last = std::clamp(int(std::floor(sp.y + sp.radius)) / kBandRows, 0, bands - 1);
+        const int first = floorWithin(sp.y - sp.radius, 0, f.size.height() - 1) / kBandRows;
+        const int last = floorWithin(sp.y + sp.radius, 0, f.size.height() - 1) / kBandRows;
         for (int b = first; b <= last; ++b) inBand[std::size_t(b)].push_back(std::uint32_t(k));
     }
     const int width = f.size.width(), height = f.size.height();
@@ -92,10 +97,10 @@ MotionField motionField(const app::FrameSnapshot& s, const CellProjection& proje
                 float* dy = f.dy.data() + std::size_t(row0) * std::size_t(width);
                 for (const std::uint32_t k : inBand[b]) {
                     const Splat& sp = splats[k];
-                    const int y0 = std::max(row0, int(std::floor(sp.y - sp.radius)));
-                    const int y1 = std::min(row1 - 1, int(std::ceil(sp.y + sp.radius)));
-                    const int x0 = std::max(0, int(std::floor(sp.x - sp.radius)));
-                    const int x1 = std::min(width - 1, int(std::ceil(sp.x + sp.radius)));
+                    const int y0 = floorWithin(sp.y - sp.radius, row0, row1 - 1);
+                    const int y1 = ceilWithin(sp.y + sp.radius, row0, row1 - 1);
+                    const int x0 = floorWithin(sp.x - sp.radius, 0, width - 1);
+                    const int x1 = ceilWithin(sp.x + sp.radius, 0, width - 1);
                     const float inv = 1.0f / (sp.radius * sp.radius);
                     for (int y = y0; y <= y1; ++y) {
                         const float ry = (float(y) + 0.5f - sp.y);

@@ -17,6 +17,7 @@
 //     R = 0.5 + 0.5 · dx / scale      (dx: cell widths to the right)
 //     G = 0.5 ± 0.5 · dy / scale      (dy: cell heights upwards; + with GreenAxis::Up)
 //     B = 0,  A = coverage
+// (0.5, no motion, is written as 128 of 255: a still pixel decodes to 0.4% of the scale)
 // where scale is the sheet's 99th percentile of max(|dx|, |dy|) (motionScale), so the motion uses
 // the whole range of the texture; the game multiplies (2·RG - 1) by that scale, which the export reports
 // and writes into the PNG (text key "MotionScale").

@@ -1071,7 +1071,8 @@ QPointF ViewportWidget::project(const pyro::Vec3& world, const QSize& imageSize)
     const QMatrix4x4 vp =
         d_->camera.projection(float(imageSize.width()) / float(std::max(1, imageSize.height()))) * d_->camera.view();
     const QVector4D c = vp * QVector4D(world.x, world.y, world.z, 1.0f);
-    if (!(c.w() > 0.0f)) return QPointF(std::nan(""), std::nan(""));  // behind the eye
+    // Behind the eye, or nearer than the near plane, where the renderer clips the sprites.
+    if (!(c.w() > 0.0f) || c.z() < -c.w()) return QPointF(std::nan(""), std::nan(""));
     const float x = c.x() / c.w(), y = c.y() / c.w();
     return QPointF((x * 0.5 + 0.5) * imageSize.width(), (0.5 - y * 0.5) * imageSize.height());
 }
@@ -1241,7 +1242,8 @@ QImage ViewportWidget::renderImage(const QSize& size, bool transparentBackground
 void ViewportWidget::mousePressEvent(QMouseEvent* e) {
     d_->lastMouse = e->position();
     setFocus();
-    if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier) && !d_->draggingLight) {
+    endKeyLightDrag();  // one whose release never came
+    if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier)) {
         d_->dragLight = d_->lightGuideDirection();  // before the drag is under way: its start
         d_->draggingLight = true;
         Q_EMIT keyLightDragStarted();
@@ -1258,7 +1260,11 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* e) {
     d_->lastMouse = pos;
     const Qt::MouseButtons b = e->buttons();
     if (d_->draggingLight) {
-        if (!(b & Qt::LeftButton) || delta.isNull()) return;
+        if (!(b & Qt::LeftButton)) {
+            endKeyLightDrag();  // its release went elsewhere (seen here only with mouse tracking on)
+            return;
+        }
+        if (delta.isNull()) return;
         // 0.4° a pixel, as the orbit. The camera orbits right-handed about +y under a drag to the
         // left (orbit_camera.cpp), so the scene turns right-handed under a drag to the right, and
         // the light turns with it.
@@ -1282,12 +1288,20 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void ViewportWidget::mouseReleaseEvent(QMouseEvent* e) {
-    if (d_->draggingLight && e->button() == Qt::LeftButton) {
-        d_->draggingLight = false;
-        Q_EMIT keyLightDragFinished();
-        update();
-    }
+    if (e->button() == Qt::LeftButton) endKeyLightDrag();
     e->accept();
+}
+
+void ViewportWidget::endKeyLightDrag() {
+    if (!d_->draggingLight) return;
+    d_->draggingLight = false;
+    Q_EMIT keyLightDragFinished();
+    update();
+}
+
+void ViewportWidget::focusOutEvent(QFocusEvent* e) {
+    endKeyLightDrag();
+    QOpenGLWidget::focusOutEvent(e);
 }
 
 void ViewportWidget::mouseDoubleClickEvent(QMouseEvent* e) {

@@ -59,8 +59,8 @@ public:
     // images (flipbooks, thumbnails). Empty draws none.
     void setGuideLines(std::vector<float> lines);
     const std::vector<float>& guideLines() const;
-    // The key light's guide (guides.h, addKeyLightGuide): a sun towards the drawn frame's key
-    // light, 0.3 × the camera's distance from its target, with an arrow the way the light
+    // The key light's guide (guides.h, addKeyLightGuide): a sun towards keyLightGuideDirection,
+    // 0.3 × the camera's distance from its target, with an arrow the way the light
     // travels. Drawn while `show` is on (the editor turns it on with the Output node's guides)
     // and always during a key-light drag, in the widget only.
     void setShowKeyLightGuide(bool show);
@@ -73,6 +73,11 @@ public:
     // edited or the drawn frame's key light (unit length).
     pyro::Vec3 keyLightGuideDirection() const;
     bool draggingKeyLight() const;  // between a Ctrl+left press and its release
+    // Ends a key-light drag under way (keyLightDragFinished) as its release would: the editor
+    // calls it when the drag's ground moves (an undo, a new graph). The widget ends one itself
+    // when it loses the focus (a dialog opened mid-drag takes the focus and the release) and on
+    // another press.
+    void endKeyLightDrag();
     // The part of the view a flipbook cell shows (renderImage at a square size): the square of
     // the widget's height about its centre. With the frame shown the widget darkens what lies
     // outside it and outlines it (not in images).
@@ -96,7 +101,8 @@ public:
     };
     CameraAxes cameraAxes() const;
     // Pixel of a world point in an image of the given size rendered with the current camera;
-    // (NaN, NaN) for a point level with or behind the eye.
+    // (NaN, NaN) for a point nearer than the camera's near plane (or behind the eye), which the
+    // viewport clips.
     QPointF project(const pyro::Vec3& world, const QSize& imageSize) const;
 
     // Preview resolution. The widget draws its scene at this fraction of its pixels along each
@@ -145,7 +151,7 @@ Q_SIGNALS:
     void statsUpdated();
     // Ctrl+left-drag turns the key light (guides.h, turnKeyLight): 0.4° a pixel, a drag to the
     // right turning it with the scene as an orbit does, a drag up raising it. Started on the press
-    // (from the drawn frame's key light), then the new unit direction towards the light on each
+    // (from keyLightGuideDirection), then the new unit direction towards the light on each
     // move, finished on the release. The viewport changes no scene itself: its owner sets the
     // Output node's Key light direction.
     void keyLightDragStarted();
@@ -162,6 +168,7 @@ protected:
     void mouseDoubleClickEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
+    void focusOutEvent(QFocusEvent* event) override;
 
 private:
     struct Impl;

@@ -3149,9 +3149,7 @@ private Q_SLOTS:
                 told = box->text();
                 return clickBoxButton(m, QMessageBox::Ok);
             });
-            QAction* flipbook = nullptr;
-            for (QAction* a : w.findChildren<QAction*>())
-                if (a->text().contains("Flipbook")) flipbook = a;
+            QAction* flipbook = w.findChild<QAction*>("flipbookAction");  // not View > Flipbook Frame
             QVERIFY(flipbook);
             flipbook->trigger();
             pump(50);

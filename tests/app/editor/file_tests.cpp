@@ -209,10 +209,18 @@ private Q_SLOTS:
         QVERIFY_THROWS_EXCEPTION(std::invalid_argument, loopFrames(frames, 5, 2));  // 7 frames needed
         QVERIFY_THROWS_EXCEPTION(std::invalid_argument, loopFrames(frames, 2, 4));  // longer than the sheet
         // Premultiplied blending: half of opaque red over clear stays red, at half the alpha.
-        QImage red(1, 1, QImage::Format_ARGB32), clear(1, 1, QImage::Format_ARGB32);
+        QImage red(1, 1, QImage::Format_ARGB32_Premultiplied), clear(1, 1, QImage::Format_ARGB32_Premultiplied);
         red.fill(QColor(255, 0, 0, 255));
-        clear.fill(QColor(0, 0, 255, 0));
+        clear.fill(Qt::transparent);
         QCOMPARE(blendFrames(red, clear, 0.5f).pixelColor(0, 0), QColor(255, 0, 0, 128));
+        // Straight frames (six-way maps) blend channel by channel: a light level where the alpha
+        // (the emission) is 0 is kept, not lost.
+        QImage lit(1, 1, QImage::Format_ARGB32), dim(1, 1, QImage::Format_ARGB32);
+        lit.fill(QColor(200, 150, 100, 0));
+        dim.fill(QColor(100, 50, 0, 60));
+        QCOMPARE(blendFrames(lit, dim, 0.0f).pixelColor(0, 0), QColor(200, 150, 100, 0));
+        QCOMPARE(blendFrames(lit, dim, 0.5f).pixelColor(0, 0), QColor(150, 100, 50, 30));
+        QCOMPARE(blendFrames(lit, dim, 0.5f).format(), QImage::Format_ARGB32);
     }
 
     // Frames with straight alpha (six-way lightmaps, motion vectors) keep their colour exactly
@@ -228,6 +236,10 @@ private Q_SLOTS:
         }
         const QImage sheet = composeSpriteSheet(frames, l);
         QVERIFY(!sheet.pixelFormat().premultiplied());
+        // A frame that failed (null) leaves its cell clear.
+        const QImage holed = composeSpriteSheet({frames[0], QImage()}, l);
+        QCOMPARE(holed.pixelColor(1, 1), QColor(200, 100, 50, 3));
+        QCOMPARE(holed.pixelColor(5, 1), QColor(0, 0, 0, 0));
         for (int i = 0; i < 2; ++i) {
             QCOMPARE(sheet.pixelColor(4 * i, 0), QColor(128, 128, 0, 0));
             QCOMPARE(sheet.pixelColor(4 * i + 1, 1), QColor(200, 100 + i, 50, 3));

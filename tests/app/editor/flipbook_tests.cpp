@@ -289,6 +289,33 @@ private Q_SLOTS:
             QCOMPARE(motion.pixelColor(c * kCell, 0).alpha(), 0);  // a clear corner
         }
         QVERIFY(motion.copy(0, 0, kCell, kCell) != motion.copy(kCell, 0, kCell, kCell));
+
+        // The motion lies where the picture is: each cell's coverage has its centroid where the
+        // colour sheet's alpha has it (the same sprites, camera and cell), and the two agree on
+        // which pixels are the effect. A flipped or shifted field would be tens of pixels off.
+        const QImage colour(tmp.filePath("fire.png"));
+        for (int c = 0; c < kCols; ++c) {
+            const QRect cell(c * kCell, 0, kCell, kCell);
+            double sx[2] = {0, 0}, sy[2] = {0, 0}, sw[2] = {0, 0};
+            int both = 0, either = 0;
+            for (int y = cell.top(); y <= cell.bottom(); ++y)
+                for (int x = cell.left(); x <= cell.right(); ++x) {
+                    const int a[2] = {colour.pixelColor(x, y).alpha(), motion.pixelColor(x, y).alpha()};
+                    for (int k = 0; k < 2; ++k) {
+                        sx[k] += a[k] * x;
+                        sy[k] += a[k] * y;
+                        sw[k] += a[k];
+                    }
+                    both += a[0] >= 64 && a[1] >= 64;
+                    either += a[0] >= 64 || a[1] >= 64;
+                }
+            const double dx = sx[0] / sw[0] - sx[1] / sw[1], dy = sy[0] / sw[0] - sy[1] / sw[1];
+            const QString where = QStringLiteral("cell %1: centroids %2 px apart, overlap %3 of %4")
+                                      .arg(c).arg(std::hypot(dx, dy)).arg(both).arg(either);
+            qInfo("%s", qPrintable(where));
+            QVERIFY2(std::hypot(dx, dy) < 2.0, qPrintable(where));
+            QVERIFY2(both >= 0.8 * either, qPrintable(where));
+        }
     }
 };
 

@@ -1,6 +1,7 @@
 // GUI tests of the View menu's viewer preferences.
 #include <QAction>
 #include <cmath>
+#include <memory>
 #include <set>
 #include <tuple>
 #include <QApplication>
@@ -205,12 +206,55 @@ private Q_SLOTS:
         w.document()->undoStack()->undo();
         QCOMPARE(nodes::graphToString(g), before);
 
+        // An undo in the middle of a drag ends it, and the undo stands: the moves after it orbit.
+        auto send = [&](QEvent::Type t, QPoint p, Qt::MouseButtons buttons, Qt::KeyboardModifiers mods) {
+            QMouseEvent e(t, QPointF(p), w.viewport()->mapToGlobal(QPointF(p)), Qt::LeftButton, buttons, mods);
+            QApplication::sendEvent(w.viewport(), &e);
+        };
+        send(QEvent::MouseButtonPress, QPoint(300, 300), Qt::LeftButton, Qt::ControlModifier);
+        send(QEvent::MouseMove, QPoint(310, 290), Qt::LeftButton, Qt::ControlModifier);
+        QVERIFY(w.viewport()->draggingKeyLight());
+        QVERIFY(nodes::graphToString(g) != before);
+        w.document()->undoStack()->undo();
+        QVERIFY(!w.viewport()->draggingKeyLight());
+        QCOMPARE(nodes::graphToString(g), before);
+        send(QEvent::MouseMove, QPoint(330, 270), Qt::LeftButton, Qt::ControlModifier);
+        send(QEvent::MouseButtonRelease, QPoint(330, 270), Qt::NoButton, Qt::ControlModifier);
+        QCOMPARE(nodes::graphToString(g), before);
+        QVERIFY(w.document()->undoStack()->canRedo());  // the redo is not lost to a new step
+        // A drag whose release went elsewhere (a dialog opened by a Ctrl shortcut took the focus
+        // and the mouse) ends when the viewport loses the focus.
+        send(QEvent::MouseButtonPress, QPoint(300, 300), Qt::LeftButton, Qt::ControlModifier);
+        QVERIFY(w.viewport()->draggingKeyLight());
+        QFocusEvent focusOut(QEvent::FocusOut, Qt::ActiveWindowFocusReason);
+        QApplication::sendEvent(w.viewport(), &focusOut);
+        QVERIFY(!w.viewport()->draggingKeyLight());
+        QCOMPARE(nodes::graphToString(g), before);
+
         // A drag without Ctrl orbits the camera and leaves the light alone.
         const float yaw = w.viewport()->cameraAxes().right.x();
         testutil::dragWidget(w.viewport(), QPoint(300, 300), QPoint(400, 300), Qt::NoModifier);
         QCOMPARE(nodes::graphToString(g), before);
         QVERIFY(w.viewport()->cameraAxes().right.x() != yaw);
         w.document()->undoStack()->setClean();
+    }
+
+    // A window closed in the middle of a key-light drag goes quietly: the drag's end, signalled
+    // as the viewport loses the focus, reaches nothing already destroyed.
+    void aWindowClosedMidDragGoesQuietly() {
+        auto w = std::make_unique<MainWindow>(testutil::noAutosave());
+        w->resize(900, 700);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        QString error;
+        QVERIFY2(w->document()->load(PYROGRAPH_SOURCE_DIR "/presets/candle.json", &error), qPrintable(error));
+        QMouseEvent press(QEvent::MouseButtonPress, QPointF(100, 100), w->viewport()->mapToGlobal(QPointF(100, 100)),
+                          Qt::LeftButton, Qt::LeftButton, Qt::ControlModifier);
+        QApplication::sendEvent(w->viewport(), &press);
+        QVERIFY(w->viewport()->draggingKeyLight());
+        // Before ~MainWindow disconnected the viewport, this wrote into destroyed members; it
+        // crashed the test binary once (glibc's "unaligned tcache chunk"), not every time.
+        w.reset();
     }
 };
 
