@@ -745,6 +745,10 @@ int runBench(int argc, char** argv) {
             double sum = 0;
             std::size_t n = 0;
             for (std::size_t f = 0; f < t.frameMs.size() && t.frameEnd[f] <= overlapEnd; ++f, ++n) sum += t.frameMs[f];
+            // A copy so much slower (a loaded machine) that none of its frames ended inside the
+            // overlap: its mean over all its frames, rather than no figure.
+            if (n == 0)
+                for (; n < t.frameMs.size(); ++n) sum += t.frameMs[n];
             copyMs.push_back(n > 0 ? sum / double(n) : 0.0);
         }
     }

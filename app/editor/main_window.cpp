@@ -682,6 +682,12 @@ void MainWindow::exportFlipbook() {
                                 "Show the viewport and try again."));
         return;
     }
+    // The dialog edits the Output node's flipbook parameters: their declared ranges, the node's values.
+    const nodes::NodeDecl* outputDecl = nodes::findNodeType("output");
+    auto declaredRange = [outputDecl](QSpinBox* box, const char* id) {
+        const nodes::ParamDecl* d = outputDecl ? outputDecl->param(id) : nullptr;
+        if (d) box->setRange(int(d->min), int(d->max));
+    };
     QDialog dlg(this);
     dlg.setObjectName("flipbookDialog");
     dlg.setWindowTitle(tr("Export flipbook"));
@@ -701,31 +707,31 @@ void MainWindow::exportFlipbook() {
     });
     auto* rows = new QSpinBox;
     rows->setObjectName("flipbookRows");
-    rows->setRange(1, 32);
+    declaredRange(rows, "flipbook_rows");
     rows->setValue(scene->output.flipbookRows);
     auto* cols = new QSpinBox;
     cols->setObjectName("flipbookColumns");
-    cols->setRange(1, 32);
+    declaredRange(cols, "flipbook_columns");
     cols->setValue(scene->output.flipbookColumns);
     auto* cell = new QSpinBox;
     cell->setObjectName("flipbookCellSize");
-    cell->setRange(16, 2048);
+    declaredRange(cell, "flipbook_cell_size");
     cell->setSuffix(" px");
     cell->setValue(scene->output.flipbookCellSize);
     auto* step = new QSpinBox;
     step->setObjectName("flipbookFramesPerCell");
-    step->setRange(1, 100);
-    step->setValue(2);
+    declaredRange(step, "flipbook_frames_per_cell");
+    step->setValue(scene->output.flipbookFramesPerCell);
     step->setToolTip(tr("Simulation frames between two cells of the sheet"));
     auto* warmup = new QSpinBox;
     warmup->setObjectName("flipbookWarmup");
-    warmup->setRange(0, 10000);
-    warmup->setValue(30);
+    declaredRange(warmup, "flipbook_warmup");
+    warmup->setValue(scene->output.flipbookWarmup);
     warmup->setToolTip(tr("Frames simulated after a reset before the first cell"));
     auto* loop = new QSpinBox;
     loop->setObjectName("flipbookLoop");
-    loop->setRange(0, 32 * 32);
-    loop->setValue(0);
+    declaredRange(loop, "flipbook_loop");
+    loop->setValue(scene->output.flipbookLoop);
     loop->setSpecialValueText(tr("Off"));
     loop->setSuffix(tr(" cells"));
     loop->setToolTip(tr("A looping sheet: the frames that follow the last cell are rendered too and crossfaded into "
@@ -733,11 +739,18 @@ void MainWindow::exportFlipbook() {
                         "where it ends."));
     auto* transparent = new QCheckBox(tr("Transparent background (alpha)"));
     transparent->setObjectName("flipbookTransparent");
-    transparent->setChecked(true);
+    transparent->setChecked(scene->output.flipbookTransparent);
+    // A combo of a declared choice's options, the node's value current.
+    auto declaredChoice = [outputDecl](QComboBox* box, const char* id, const QString& current) {
+        const nodes::ParamDecl* d = outputDecl ? outputDecl->param(id) : nullptr;
+        if (d)
+            for (const nodes::EnumOption& o : d->options) box->addItem(q(o.label), q(o.id));
+        box->setCurrentIndex(std::max(0, box->findData(current)));
+    };
     auto* lighting = new QComboBox;
     lighting->setObjectName("flipbookLighting");
-    lighting->addItem(tr("As previewed (one sheet)"), QStringLiteral("previewed"));
-    lighting->addItem(tr("Six-way lightmaps (two sheets)"), QStringLiteral("six_way"));
+    declaredChoice(lighting, "flipbook_lighting", scene->output.flipbookSixWay ? QStringLiteral("six_way") : QStringLiteral("previewed"));
+    transparent->setEnabled(!scene->output.flipbookSixWay);
     lighting->setToolTip(tr("Six-way lightmaps: the smoke lit from the right, top and behind in one sheet (with its "
                             "opacity), from the left, bottom and front in the other (with the flame's emission), so "
                             "a game can light it from any side. They are always transparent."));
@@ -757,18 +770,21 @@ void MainWindow::exportFlipbook() {
                           "cross-fading them. Red is the motion to the right, green the motion up or down (below), "
                           "0.5 none, alpha the coverage; the status bar and the PNG's MotionScale text give the "
                           "scale of the full range, in cells."));
+    motion->setChecked(scene->output.flipbookMotion);
     auto* green = new QComboBox;
     green->setObjectName("flipbookMotionGreen");
-    green->addItem(tr("Green up (OpenGL, Unity)"), QStringLiteral("up"));
-    green->addItem(tr("Green down (DirectX, Unreal)"), QStringLiteral("down"));
+    declaredChoice(green, "flipbook_motion_green", scene->output.flipbookMotionGreenUp ? QStringLiteral("up") : QStringLiteral("down"));
     green->setToolTip(tr("Which way of the texture's vertical a motion vector's green channel counts: the engine's "
                          "texture space"));
-    green->setEnabled(false);
+    green->setEnabled(motion->isChecked());
     connect(motion, &QCheckBox::toggled, green, &QWidget::setEnabled);
     form->addRow(tr("Lighting"), lighting);
     form->addRow(QString(), transparent);
     form->addRow(QString(), motion);
     form->addRow(tr("Motion vectors"), green);
+    auto* remembered = new QLabel(tr("These settings are the Output node's: the export keeps them in the preset."));
+    remembered->setStyleSheet("color: #a0a0a8;");
+    form->addRow(remembered);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
     buttons->setObjectName("flipbookButtons");
     buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
@@ -955,6 +971,32 @@ void MainWindow::exportFlipbook() {
             QMessageBox::critical(this, tr("Export flipbook"),
                                   tr("Could not write %1: %2").arg(paths[k], out.errorString()) + written);
             return;
+        }
+    }
+    // The sheets are written: the choices become the Output node's flipbook parameters, as one
+    // undo step (a cancelled or failed export changes nothing).
+    if (const nodes::Node* output = activeOutput()) {
+        const std::vector<std::pair<QString, nodes::ParamValue>> chosen{
+            {"flipbook_rows", nodes::ParamValue(static_cast<long long>(rows->value()))},
+            {"flipbook_columns", nodes::ParamValue(static_cast<long long>(cols->value()))},
+            {"flipbook_cell_size", nodes::ParamValue(static_cast<long long>(cell->value()))},
+            {"flipbook_frames_per_cell", nodes::ParamValue(static_cast<long long>(step->value()))},
+            {"flipbook_warmup", nodes::ParamValue(static_cast<long long>(warmup->value()))},
+            {"flipbook_loop", nodes::ParamValue(static_cast<long long>(loop->value()))},
+            {"flipbook_lighting", nodes::ParamValue(lighting->currentData().toString().toStdString())},
+            {"flipbook_transparent", nodes::ParamValue(transparent->isChecked())},
+            {"flipbook_motion", nodes::ParamValue(motion->isChecked())},
+            {"flipbook_motion_green", nodes::ParamValue(green->currentData().toString().toStdString())}};
+        std::vector<std::pair<QString, nodes::ParamValue>> changed;
+        for (const auto& [id, value] : chosen) {
+            const auto it = output->params.find(id.toStdString());
+            if (it != output->params.end() && !(it->second == value)) changed.emplace_back(id, value);
+        }
+        if (!changed.empty()) {
+            const QString node = q(output->id);
+            doc_->undoStack()->beginMacro(tr("Flipbook settings"));
+            for (const auto& [id, value] : changed) doc_->setParam(node, id, value);
+            doc_->undoStack()->endMacro();
         }
     }
     const QString motionNote = withMotion ? tr("; motion vectors scaled by %1 cells").arg(double(motionRange), 0, 'g', 4) : QString();

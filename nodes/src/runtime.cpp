@@ -162,6 +162,10 @@ template <class V> void describe(V& v, OutputSettings& o) {
     // Added after the first runtime exports: a file without them keeps the defaults.
     v("key_light_direction", o.lighting.keyDirection, kOptional); v("ambient", o.lighting.ambient, kOptional);
     v("key_light_color", o.lighting.keyColor, kOptional); v("sky_color", o.lighting.skyColor, kOptional);
+    v("flipbook_frames_per_cell", o.flipbookFramesPerCell, kOptional); v("flipbook_warmup", o.flipbookWarmup, kOptional);
+    v("flipbook_loop", o.flipbookLoop, kOptional); v("flipbook_six_way", o.flipbookSixWay, kOptional);
+    v("flipbook_transparent", o.flipbookTransparent, kOptional); v("flipbook_motion", o.flipbookMotion, kOptional);
+    v("flipbook_motion_green_up", o.flipbookMotionGreenUp, kOptional);
 }
 template <class V> void describe(V& v, CompiledScene& s) {
     v("simulation", s.simulation); v("layers", s.layers); v("output", s.output);
@@ -372,6 +376,10 @@ void checkScene(const json& doc, const CompiledScene& scene) {
     if (scene.output.bakeEnd < scene.output.bakeStart)
         throw Failure{"/output/bake_end", "bake end (" + std::to_string(scene.output.bakeEnd) +
                                               ") is before bake start (" + std::to_string(scene.output.bakeStart) + ")"};
+    if (scene.output.flipbookLoop > scene.output.flipbookRows * scene.output.flipbookColumns)
+        throw Failure{"/output/flipbook_loop", "the loop crossfade (" + std::to_string(scene.output.flipbookLoop) +
+                                                   " cells) is longer than the sheet (" +
+                                                   std::to_string(scene.output.flipbookRows * scene.output.flipbookColumns) + " cells)"};
     if (scene.simulation.emitters.empty() && scene.simulation.initialShapes.empty())
         throw Failure{"/simulation/emitters", "no emitter or initial shape: nothing to simulate"};
     // A list whose stage is not run would be silently inert; a preset's compile never writes one.

@@ -158,6 +158,9 @@ private Q_SLOTS:
         broken["output"]["bake_start"] = 50;
         broken["output"]["bake_end"] = 10;
         expectLoadError(broken.dump(), "/output/bake_end: bake end (10) is before bake start (50)");
+        broken = doc;
+        broken["output"]["flipbook_loop"] = 17;  // a 4 x 4 sheet
+        expectLoadError(broken.dump(), "/output/flipbook_loop: the loop crossfade (17 cells) is longer than the sheet (16 cells)");
         // A list whose stage is missing would do nothing: refused, naming the list and the stage.
         auto withoutStage = [](nlohmann::ordered_json d, const char* stage) {
             auto& st = d["simulation"]["stages"];

@@ -209,6 +209,19 @@ private Q_SLOTS:
         QVERIFY(reports(r.issues, "output1", "bake end (10) is before bake start (50)"));
     }
 
+    // A loop crossfade takes its frames from the sheet's first cells: it cannot be longer.
+    void aLoopLongerThanTheSheet() {
+        Graph g = minimalGraph();
+        g.setParam("output1", "flipbook_rows", 2LL);
+        g.setParam("output1", "flipbook_columns", 3LL);
+        g.setParam("output1", "flipbook_loop", 6LL);
+        QVERIFY(compile(g).scene);  // as long as the sheet: fine
+        g.setParam("output1", "flipbook_loop", 7LL);
+        CompileResult r = compile(g);
+        QVERIFY(!r.scene);
+        QVERIFY(reports(r.issues, "output1", "the loop crossfade (7 cells) is longer than the sheet (6 cells)"));
+    }
+
     void aKeyLightWithoutADirection() {
         Graph g = minimalGraph();
         g.setParam("output1", "key_light_direction", pyro::Vec3{0, 0, 0});

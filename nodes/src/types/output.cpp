@@ -30,6 +30,26 @@ NodeDecl declareOutput() {
         .tooltip("Columns of frames in an exported flipbook texture.");
     b.addInt("flipbook_cell_size", "Flipbook cell size").unit("px").range(8, 8192).softRange(64, 1024)
         .defaultValue(256LL).tooltip("Size of one flipbook frame.");
+    b.addInt("flipbook_frames_per_cell", "Frames per cell").range(1, 1000).softRange(1, 10).defaultValue(2LL)
+        .tooltip("Simulation frames between two cells of the sheet.");
+    b.addInt("flipbook_warmup", "Warm-up frames").range(0, 100000).softRange(0, 300).defaultValue(30LL)
+        .tooltip("Frames simulated after a reset before the first cell.");
+    b.addInt("flipbook_loop", "Loop crossfade").unit("cells").range(0, 4096).softRange(0, 16).defaultValue(0LL)
+        .tooltip("0: the sheet ends where it ends. Otherwise the frames after the last cell are rendered too and "
+                 "crossfaded into this many first cells, so the sheet plays round and round without a jump.");
+    b.addEnum("flipbook_lighting", "Flipbook lighting").option("previewed", "As previewed (one sheet)")
+        .option("six_way", "Six-way lightmaps (two sheets)").defaultValue(std::string("previewed"))
+        .tooltip("Six-way lightmaps: the smoke lit from the camera's right, top and behind in one sheet (with its "
+                 "opacity) and from the left, bottom and front in the other (with the flame's emission), so a game "
+                 "can light it from any side.");
+    b.addBool("flipbook_transparent", "Transparent background").defaultValue(true)
+        .tooltip("Clear background and alpha in the sheet (six-way sheets always are).");
+    b.addBool("flipbook_motion", "Motion vectors").defaultValue(false)
+        .tooltip("Also write NAME-motion.png: how far the effect moves on screen from each cell to the next, so a "
+                 "game can blend the cells smoothly instead of cross-fading them.");
+    b.addEnum("flipbook_motion_green", "Motion vector green").option("up", "Up (OpenGL, Unity)")
+        .option("down", "Down (DirectX, Unreal)").defaultValue(std::string("up"))
+        .tooltip("Which way of the texture's vertical the motion vectors' green channel counts.");
     b.group("Lighting");
     b.addVec3("key_light_direction", "Key light direction").range(-1, 1).defaultValue(pyro::Vec3{0.4f, 0.8f, 0.3f})
         .tooltip("Direction towards the key light (the sun or the sky above), normalised. It lights the "
@@ -52,6 +72,17 @@ NodeDecl declareOutput() {
         o.flipbookRows = static_cast<int>(n.getInt("flipbook_rows"));
         o.flipbookColumns = static_cast<int>(n.getInt("flipbook_columns"));
         o.flipbookCellSize = static_cast<int>(n.getInt("flipbook_cell_size"));
+        o.flipbookFramesPerCell = static_cast<int>(n.getInt("flipbook_frames_per_cell"));
+        o.flipbookWarmup = static_cast<int>(n.getInt("flipbook_warmup"));
+        o.flipbookLoop = static_cast<int>(n.getInt("flipbook_loop"));
+        o.flipbookSixWay = n.getEnum("flipbook_lighting") == "six_way";
+        o.flipbookTransparent = n.getBool("flipbook_transparent");
+        o.flipbookMotion = n.getBool("flipbook_motion");
+        o.flipbookMotionGreenUp = n.getEnum("flipbook_motion_green") != "down";
+        if (o.flipbookLoop > o.flipbookRows * o.flipbookColumns)
+            ctx.issues.push_back({Severity::Error, n.id, "flipbook_loop",
+                                  "the loop crossfade (" + std::to_string(o.flipbookLoop) + " cells) is longer than the sheet (" +
+                                      std::to_string(o.flipbookRows * o.flipbookColumns) + " cells)"});
         o.lighting.keyDirection = n.getVec3("key_light_direction");
         o.lighting.ambient = f(n, "ambient");
         o.lighting.keyColor = n.getColor("key_light_color");

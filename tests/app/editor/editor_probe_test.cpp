@@ -2351,6 +2351,9 @@ private Q_SLOTS:
             pump(100);
             I_AGREE(w);
         }
+        // The exports keep their settings in the Output node: the graph is modified, as any edit.
+        QVERIFY(w.document()->isDirty());
+        w.document()->undoStack()->setClean();
         QVERIFY(w.close());
     }
 

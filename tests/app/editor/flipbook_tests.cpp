@@ -18,6 +18,8 @@
 #include <functional>
 
 #include "editor_test_util.h"
+#include "document.h"
+#include "pyrograph/nodes/graph.h"
 #include "main_window.h"
 #include "viewport_widget.h"
 
@@ -248,6 +250,30 @@ private Q_SLOTS:
                 worst = std::max(worst, std::abs(int(half.constScanLine(y)[x]) - expected));
             }
         QVERIFY2(worst <= 2, qPrintable(QStringLiteral("the half blend is off by %1 levels").arg(worst)));
+
+        // The settings of an export that wrote its sheets are the Output node's, one undo step
+        // each export, and the next dialog opens with them.
+        const nodes::Node* output = w.document()->graph().findNode("output1");
+        QVERIFY(output);
+        QCOMPARE(output->getInt("flipbook_loop"), 2LL);
+        QCOMPARE(output->getInt("flipbook_columns"), 4LL);
+        QCOMPARE(output->getInt("flipbook_cell_size"), static_cast<long long>(kCell));
+        QCOMPARE(w.document()->undoStack()->undoText(), QStringLiteral("Flipbook settings"));
+        ModalScript reopen;
+        reopen.step("the flipbook dialog again", [] { return modal("flipbookDialog") != nullptr; }, [&] {
+            QWidget* dlg = modal("flipbookDialog");
+            QCOMPARE(dlg->findChild<QSpinBox*>("flipbookLoop")->value(), 2);
+            QCOMPARE(dlg->findChild<QSpinBox*>("flipbookColumns")->value(), 4);
+            QCOMPARE(dlg->findChild<QSpinBox*>("flipbookCellSize")->value(), kCell);
+            testutil::click(dlg->findChild<QDialogButtonBox*>("flipbookButtons")->button(QDialogButtonBox::Cancel));
+        });
+        reopen.start();
+        w.findChild<QAction*>("flipbookAction")->trigger();
+        QVERIFY2(reopen.finished(), qPrintable(reopen.failure()));
+        w.document()->undoStack()->undo();  // the looping export's settings
+        QCOMPARE(output->getInt("flipbook_loop"), 0LL);
+        QCOMPARE(output->getInt("flipbook_columns"), 6LL);  // the plain export's
+        w.document()->undoStack()->setClean();
     }
 
     // Motion vectors beside the sheet: a third PNG of the sheet's size, whose scale is in its

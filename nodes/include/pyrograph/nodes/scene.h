@@ -44,6 +44,13 @@ struct OutputSettings {
     int previewFps = 60;
     int flipbookRows = 4, flipbookColumns = 4;
     int flipbookCellSize = 256;  // px
+    int flipbookFramesPerCell = 2;   // simulation frames from one cell to the next
+    int flipbookWarmup = 30;         // frames simulated before the first cell
+    int flipbookLoop = 0;            // cells of loop crossfade (0: no loop)
+    bool flipbookSixWay = false;     // six-way lightmaps instead of the previewed look
+    bool flipbookTransparent = true;
+    bool flipbookMotion = false;     // also a motion-vector sheet
+    bool flipbookMotionGreenUp = true;
     Lighting lighting;
 };
 
