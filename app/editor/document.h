@@ -68,6 +68,9 @@ public:
     int resetParams(const QString& nodeId, const QStringList& params = {});
     // True when the node's parameter holds its declared default (false for an unknown one).
     bool isDefault(const QString& nodeId, const QString& param) const;
+    // The viewport's camera, kept in the graph's editor metadata (saved with the next save or
+    // autosave). View state, not an edit: no undo step, and the document stays as clean as it was.
+    void setCamera(const nodes::ViewportCamera& camera) { graph_.camera = camera; }
     void setMuted(const QStringList& ids, bool muted);
     void toggleMuted(const QStringList& ids);
     void renameGraph(const QString& name);

@@ -1,5 +1,7 @@
 #include "main_window.h"
 
+#include <charconv>
+
 #include <QActionGroup>
 #include <QApplication>
 #include <QPushButton>
@@ -196,8 +198,30 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
         thumbnailTaken_ = false;
         QTimer::singleShot(0, this, [this] {
             canvas_->frameAll();
-            viewport_->frameScene();
+            // The camera the file was saved with (editor.camera).
+            const nodes::ViewportCamera& c = doc_->graph().camera;
+            viewport_->setCamera(QVector3D(c.target.x, c.target.y, c.target.z), float(c.distance), float(c.yaw),
+                                 float(c.pitch));
         });
+    });
+    // And the camera as it is now goes into the file with the next save.
+    connect(viewport_, &app::ViewportWidget::cameraChanged, this, [this] {
+        // The viewport's floats as the shortest decimals that give them back (a distance of 0.7
+        // stays 0.7 in the file, not 0.699999988079071).
+        auto shortest = [](float v) {
+            char buf[32];
+            const auto r = std::to_chars(buf, buf + sizeof buf, v);
+            double d = double(v);
+            std::from_chars(buf, r.ptr, d);  // locale-free, unlike strtod
+            return d;
+        };
+        nodes::ViewportCamera c;
+        const QVector3D t = viewport_->cameraTarget();
+        c.target = {t.x(), t.y(), t.z()};
+        c.distance = shortest(viewport_->cameraDistance());
+        c.yaw = shortest(viewport_->cameraYaw());
+        c.pitch = shortest(viewport_->cameraPitch());
+        doc_->setCamera(c);
     });
     connect(doc_, &Document::dirtyChanged, this, &MainWindow::updateTitle);
     connect(doc_, &Document::filePathChanged, this, &MainWindow::updateTitle);

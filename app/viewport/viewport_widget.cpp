@@ -196,6 +196,7 @@ struct ViewportWidget::Impl : public QOpenGLFunctions_3_3_Core {
         const float moved = pyro::length(v.eye - requestedView.eye);
         if (turn > 1e-4f || moved > 0.01f * camera.distance) requestPrep();
         q->update();
+        Q_EMIT q->cameraChanged();
     }
 };
 
@@ -1063,6 +1064,8 @@ void ViewportWidget::setCamera(const QVector3D& target, float distance, float ya
 
 QVector3D ViewportWidget::cameraTarget() const { return d_->camera.target; }
 float ViewportWidget::cameraDistance() const { return d_->camera.distance; }
+float ViewportWidget::cameraYaw() const { return d_->camera.yawDeg; }
+float ViewportWidget::cameraPitch() const { return d_->camera.pitchDeg; }
 ViewportWidget::CameraAxes ViewportWidget::cameraAxes() const {
     return {d_->camera.right(), d_->camera.up(), d_->camera.forward()};
 }

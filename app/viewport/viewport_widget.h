@@ -95,6 +95,8 @@ public:
     void setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg);
     QVector3D cameraTarget() const;
     float cameraDistance() const;
+    float cameraYaw() const;    // degrees
+    float cameraPitch() const;  // degrees
     // The camera's unit axes in the world: to the image's right, its up, and into the image.
     struct CameraAxes {
         QVector3D right, up, forward;
@@ -149,6 +151,8 @@ public:
 
 Q_SIGNALS:
     void statsUpdated();
+    // The camera moved: an orbit, pan or zoom, frameScene or setCamera.
+    void cameraChanged();
     // Ctrl+left-drag turns the key light (guides.h, turnKeyLight): 0.4° a pixel, a drag to the
     // right turning it with the scene as an orbit does, a drag up raising it. Started on the press
     // (from keyLightGuideDirection), then the new unit direction towards the light on each

@@ -1,5 +1,7 @@
 // GUI tests of the View menu's viewer preferences.
 #include <QAction>
+#include <QTemporaryDir>
+#include <QFile>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -163,7 +165,14 @@ private Q_SLOTS:
         QVERIFY(!output.isEmpty());
         const Vec3 start{-0.6f, 0.5f, 0.2f};
         QVERIFY(w.document()->setParam(output, "key_light_direction", nodes::ParamValue(start)));
-        const auto before = nodes::graphToString(g);
+        // The graph without its camera (editor.camera follows the viewport's, which the plain
+        // drag below moves).
+        auto text = [&g] {
+            nodes::Graph copy = g;
+            copy.camera = {};
+            return nodes::graphToString(copy);
+        };
+        const auto before = text();
         const int steps = w.document()->undoStack()->count();
 
         QVERIFY(!w.viewport()->showKeyLightGuide());  // nothing selected
@@ -204,7 +213,7 @@ private Q_SLOTS:
 
         w.document()->undoStack()->undo();
         w.document()->undoStack()->undo();
-        QCOMPARE(nodes::graphToString(g), before);
+        QCOMPARE(text(), before);
 
         // An undo in the middle of a drag ends it, and the undo stands: the moves after it orbit.
         auto send = [&](QEvent::Type t, QPoint p, Qt::MouseButtons buttons, Qt::KeyboardModifiers mods) {
@@ -214,13 +223,13 @@ private Q_SLOTS:
         send(QEvent::MouseButtonPress, QPoint(300, 300), Qt::LeftButton, Qt::ControlModifier);
         send(QEvent::MouseMove, QPoint(310, 290), Qt::LeftButton, Qt::ControlModifier);
         QVERIFY(w.viewport()->draggingKeyLight());
-        QVERIFY(nodes::graphToString(g) != before);
+        QVERIFY(text() != before);
         w.document()->undoStack()->undo();
         QVERIFY(!w.viewport()->draggingKeyLight());
-        QCOMPARE(nodes::graphToString(g), before);
+        QCOMPARE(text(), before);
         send(QEvent::MouseMove, QPoint(330, 270), Qt::LeftButton, Qt::ControlModifier);
         send(QEvent::MouseButtonRelease, QPoint(330, 270), Qt::NoButton, Qt::ControlModifier);
-        QCOMPARE(nodes::graphToString(g), before);
+        QCOMPARE(text(), before);
         QVERIFY(w.document()->undoStack()->canRedo());  // the redo is not lost to a new step
         // A drag whose release went elsewhere (a dialog opened by a Ctrl shortcut took the focus
         // and the mouse) ends when the viewport loses the focus.
@@ -229,14 +238,47 @@ private Q_SLOTS:
         QFocusEvent focusOut(QEvent::FocusOut, Qt::ActiveWindowFocusReason);
         QApplication::sendEvent(w.viewport(), &focusOut);
         QVERIFY(!w.viewport()->draggingKeyLight());
-        QCOMPARE(nodes::graphToString(g), before);
+        QCOMPARE(text(), before);
 
         // A drag without Ctrl orbits the camera and leaves the light alone.
         const float yaw = w.viewport()->cameraAxes().right.x();
         testutil::dragWidget(w.viewport(), QPoint(300, 300), QPoint(400, 300), Qt::NoModifier);
-        QCOMPARE(nodes::graphToString(g), before);
+        QCOMPARE(text(), before);
         QVERIFY(w.viewport()->cameraAxes().right.x() != yaw);
         w.document()->undoStack()->setClean();
+    }
+
+    // A preset opens with the camera it was saved with (editor.camera), the camera as it is
+    // goes into the next save, moving it is not an edit, and open -> save gives the same bytes.
+    void aPresetOpensWithItsSavedCameraAndSavesTheCurrentOne() {
+        QTemporaryDir tmp;
+        const QString copy = tmp.filePath("candle.json");
+        QVERIFY(QFile::copy(PYROGRAPH_SOURCE_DIR "/presets/candle.json", copy));
+        QFile::setPermissions(copy, QFile::ReadOwner | QFile::WriteOwner);
+        {
+            MainWindow w(testutil::noAutosave());
+            QVERIFY(w.openFile(copy));
+            QTRY_VERIFY(std::fabs(w.viewport()->cameraDistance() - 0.7f) < 1e-6f);
+            const nodes::ViewportCamera& saved = w.document()->graph().camera;
+            QVERIFY(std::fabs(w.viewport()->cameraYaw() - float(saved.yaw)) < 1e-5f);
+            QVERIFY(std::fabs(w.viewport()->cameraPitch() - float(saved.pitch)) < 1e-5f);
+            QVERIFY(std::fabs(w.viewport()->cameraTarget().y() - saved.target.y) < 1e-6f);
+            const QString again = tmp.filePath("again.json");
+            QVERIFY(w.document()->save(again, nullptr));
+            QFile a(copy), b(again);
+            QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+            QCOMPARE(b.readAll(), a.readAll());  // open -> save: the same bytes, camera included
+
+            w.viewport()->setCamera(QVector3D(0.1f, 0.3f, -0.2f), 1.25f, -40.0f, 22.5f);
+            QVERIFY(!w.document()->isDirty());  // a view change is not an edit
+            QVERIFY(w.document()->save(copy, nullptr));
+        }
+        MainWindow w(testutil::noAutosave());
+        QVERIFY(w.openFile(copy));
+        QTRY_VERIFY(std::fabs(w.viewport()->cameraDistance() - 1.25f) < 1e-6f);
+        QVERIFY(std::fabs(w.viewport()->cameraYaw() - -40.0f) < 1e-5f);
+        QVERIFY(std::fabs(w.viewport()->cameraPitch() - 22.5f) < 1e-5f);
+        QVERIFY((w.viewport()->cameraTarget() - QVector3D(0.1f, 0.3f, -0.2f)).length() < 1e-6f);
     }
 
     // A window closed in the middle of a key-light drag goes quietly: the drag's end, signalled
