@@ -1,4 +1,4 @@
-// pyrograph [FILE] [--screenshot OUT.png --frames N [--size WxH]]
+// pyrograph [FILE] [--screenshot OUT.png --frames N [--size WxH] [--saved-camera]]
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QFileInfo>
@@ -33,7 +33,9 @@ int main(int argc, char** argv) {
     QCommandLineOption sizeOpt("size", "Window size for the screenshot (default 1600x1000).", "WxH", "1600x1000");
     QCommandLineOption selectOpt("select", "Select this node (its parameters show in the inspector).", "NODE");
     QCommandLineOption noRecoveryOpt("no-recovery", "Do not offer to recover a crashed session.");
-    cli.addOptions({shotOpt, framesOpt, sizeOpt, selectOpt, noRecoveryOpt});
+    QCommandLineOption savedCameraOpt("saved-camera",
+                                      "With --screenshot: look through the file's saved camera instead of framing the particles.");
+    cli.addOptions({shotOpt, framesOpt, sizeOpt, selectOpt, noRecoveryOpt, savedCameraOpt});
     cli.process(app);
 
     const QStringList args = cli.positionalArguments();
@@ -76,8 +78,9 @@ int main(int argc, char** argv) {
         for (int i = 0; i < 10; ++i) QApplication::processEvents();
         if (cli.isSet(selectOpt)) w.canvas()->nodeScene()->selectNodes({cli.value(selectOpt)});
         w.canvas()->frameAll();
-        w.viewport()->frameScene();
-        const QImage img = w.renderScreenshot(frames);
+        const bool savedCamera = cli.isSet(savedCameraOpt);
+        if (!savedCamera) w.viewport()->frameScene();
+        const QImage img = w.renderScreenshot(frames, !savedCamera);
         const QString out = cli.value(shotOpt);
         if (img.isNull() || !img.save(out)) {
             std::fprintf(stderr, "pyrograph: could not write %s\n", qPrintable(out));

@@ -1114,7 +1114,7 @@ bool MainWindow::offerRecovery() {
     return false;
 }
 
-QImage MainWindow::renderScreenshot(int frames) {
+QImage MainWindow::renderScreenshot(int frames, bool frameParticles) {
     pushSceneNow(true);
     if (frames > 0 && controller_->runFramesBlocking(frames)) viewport_->setSnapshot(controller_->latest());
     // Let the viewport take the latest frame, fit the camera to it, and the layouts settle.
@@ -1122,7 +1122,7 @@ QImage MainWindow::renderScreenshot(int frames) {
         QApplication::processEvents();
         QThread::msleep(10);
     }
-    viewport_->frameScene();
+    if (frameParticles) viewport_->frameScene();
     viewport_->update();
     for (int i = 0; i < 5; ++i) {
         QApplication::processEvents();

@@ -58,7 +58,9 @@ public:
     bool startSession(const QString& file, bool offerRecoveryFirst);
     Autosave* autosave() const { return autosave_; }
     // Steps `frames` frames, then renders the whole window (GL viewport composited in).
-    QImage renderScreenshot(int frames);
+    // frameParticles: fit the camera to the particles first (else the camera stays as it is: the
+    // file's, --saved-camera).
+    QImage renderScreenshot(int frames, bool frameParticles = true);
     // Compiles the graph now and sends it to the simulation.
     void pushSceneNow(bool reset);
     // The viewport's preview resolution: "auto" (ViewportWidget::setAutoRenderScale) or a scale
