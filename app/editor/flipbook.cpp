@@ -3,10 +3,54 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <QObject>
 #include <stdexcept>
 
 
 namespace pyro::editor {
+
+FlipbookJob FlipbookJob::fromOutput(const nodes::OutputSettings& o, const QString& path) {
+    FlipbookJob job;
+    job.path = path;
+    job.layout = FlipbookLayout{o.flipbookRows, o.flipbookColumns, QSize(o.flipbookCellSize, o.flipbookCellSize)};
+    job.framesPerCell = o.flipbookFramesPerCell;
+    job.warmup = o.flipbookWarmup;
+    job.loop = o.flipbookLoop;
+    job.sixWay = o.flipbookSixWay;
+    job.transparent = o.flipbookTransparent;
+    job.motion = o.flipbookMotion;
+    job.greenUp = o.flipbookMotionGreenUp;
+    return job;
+}
+
+QString FlipbookJob::problem() const {
+    const QString p = path.trimmed();
+    if (p.isEmpty()) return QObject::tr("Choose a file for the sprite sheet.");
+    if (!p.endsWith(QLatin1String(".png"), Qt::CaseInsensitive)) return QObject::tr("The sprite sheet is a PNG: name it NAME.png.");
+    if (layout.rows < 1 || layout.columns < 1 || layout.cell.width() < 1 || layout.cell.height() < 1 || framesPerCell < 1 ||
+        warmup < 0 || loop < 0)
+        return QObject::tr("A flipbook needs at least one cell of one pixel, and one frame per cell.");
+    const qint64 width = qint64(layout.columns) * layout.cell.width(), height = qint64(layout.rows) * layout.cell.height();
+    if (width > kMaxSheetSide || height > kMaxSheetSide)
+        return QObject::tr("A sheet of %1 × %2 px is too large; keep each side within %3 px (fewer cells or smaller cells).")
+            .arg(width)
+            .arg(height)
+            .arg(kMaxSheetSide);
+    if (loop > layout.frames())
+        return QObject::tr("A loop crossfade of %1 cells is longer than the sheet's %2 cells; make it %2 or fewer.")
+            .arg(loop)
+            .arg(layout.frames());
+    return {};
+}
+
+QStringList FlipbookJob::paths() const {
+    const QString p = path.trimmed();
+    const QString stem = p.left(p.size() - 4);
+    QStringList out = sixWay ? QStringList{stem + "-right-top-back-alpha.png", stem + "-left-bottom-front-emission.png"}
+                             : QStringList{p};
+    if (motion) out << stem + "-motion.png";
+    return out;
+}
 
 QImage composeSpriteSheet(const std::vector<QImage>& frames, const FlipbookLayout& l) {
     const bool straight = !frames.empty() && !frames.front().isNull() && frames.front().hasAlphaChannel() &&

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <QImage>
+#include <QStringList>
 #include <QSize>
 #include <functional>
 #include <vector>
+
+#include "pyrograph/nodes/scene.h"
 
 namespace pyro::editor {
 
@@ -14,6 +17,28 @@ struct FlipbookLayout {
     QSize cell{256, 256};
     int frames() const { return rows * columns; }
 };
+
+// One flipbook export: the sheet's file and the Output node's Flipbook settings
+// (nodes::OutputSettings), as the Export Flipbook dialog or `pyrograph --flipbook` sets them.
+struct FlipbookJob {
+    QString path;  // the sheet, ".png"; six-way sheets and motion vectors go beside it
+    FlipbookLayout layout;
+    int framesPerCell = 2, warmup = 30;
+    int loop = 0;  // cells of loop crossfade (flipbook.h, loopFrames)
+    bool sixWay = false, transparent = true, motion = false, greenUp = true;
+
+    // What the scene's Output node says, to `path`.
+    static FlipbookJob fromOutput(const nodes::OutputSettings& output, const QString& path);
+    // Why it cannot be rendered (no file, a sheet side above kMaxSheetSide, a loop longer than the
+    // sheet, counts out of range), or an empty string.
+    QString problem() const;
+    // The files it writes, in order: the sheet (six-way: "-right-top-back-alpha.png" and
+    // "-left-bottom-front-emission.png" beside it, for "fire.png"), then "-motion.png".
+    QStringList paths() const;
+    // The simulation frames it steps: the warm-up, then framesPerCell per cell and loop frame.
+    int progressTotal() const { return warmup + (layout.frames() + loop) * framesPerCell; }
+};
+inline constexpr int kMaxSheetSide = 16384;  // px: what QImage and PNG viewers handle comfortably
 
 // Cell (col, row) of frame i.
 inline QPoint flipbookCell(int i, const FlipbookLayout& l) { return {i % l.columns, i / l.columns}; }

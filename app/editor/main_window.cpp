@@ -823,43 +823,22 @@ void MainWindow::exportFlipbook() {
     }
     if (!path.endsWith(".png", Qt::CaseInsensitive)) path += ".png";
 
-    const FlipbookLayout layout{rows->value(), cols->value(), QSize(cell->value(), cell->value())};
-    constexpr int kMaxSheetSide = 16384;  // what QImage and PNG viewers handle comfortably
-    if (layout.columns * layout.cell.width() > kMaxSheetSide || layout.rows * layout.cell.height() > kMaxSheetSide) {
-        QMessageBox::warning(this, tr("Export flipbook"),
-                             tr("A sheet of %1 × %2 px is too large; keep each side within %3 px (fewer cells or "
-                                "smaller cells).")
-                                 .arg(layout.columns * layout.cell.width())
-                                 .arg(layout.rows * layout.cell.height())
-                                 .arg(kMaxSheetSide));
+    FlipbookJob job;
+    job.path = path;
+    job.layout = FlipbookLayout{rows->value(), cols->value(), QSize(cell->value(), cell->value())};
+    job.framesPerCell = step->value();
+    job.warmup = warmup->value();
+    job.loop = loop->value();
+    job.sixWay = lighting->currentData().toString() == "six_way";
+    job.transparent = transparent->isChecked();
+    job.motion = motion->isChecked();
+    job.greenUp = green->currentData().toString() != "down";
+    if (const QString problem = job.problem(); !problem.isEmpty()) {
+        QMessageBox::warning(this, tr("Export flipbook"), problem);
         return;
     }
-    const int framesPerCell = step->value(), warm = warmup->value(), crossfade = loop->value();
-    if (crossfade > layout.frames()) {
-        QMessageBox::warning(this, tr("Export flipbook"),
-                             tr("A loop crossfade of %1 cells is longer than the sheet's %2 cells; make it %2 or fewer.")
-                                 .arg(crossfade)
-                                 .arg(layout.frames()));
-        return;
-    }
-    const bool sixWay = lighting->currentData().toString() == "six_way";
-    const bool alpha = sixWay || transparent->isChecked();
-    // Six-way: the two sheets beside the chosen name ("fire.png" -> "fire-right-top-back-alpha.png", ...).
-    const QString stem = path.left(path.size() - 4);
-    QStringList paths = sixWay ? QStringList{stem + "-right-top-back-alpha.png", stem + "-left-bottom-front-emission.png"}
-                               : QStringList{path};
-    const bool withMotion = motion->isChecked();
-    const GreenAxis greenAxis = green->currentData().toString() == "down" ? GreenAxis::Down : GreenAxis::Up;
-    if (withMotion) paths << stem + "-motion.png";
-    // From one cell to the next: framesPerCell frames of the solver's time step.
-    const float cellInterval = float(framesPerCell) * scene->simulation.solver.timeStep;
-    const bool wasPlaying = controller_->isPlaying();
-    timeline_->pause();  // and the cache's playback, which would swap the frame on screen
-    controller_->setTracerVelocityWanted(withMotion);
-    controller_->setScene(*scene, true);
-    const int rendered = layout.frames() + crossfade;  // the loop's crossfade renders the frames after the sheet
-    const int total = warm + rendered * framesPerCell;
-    QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, total, this);
+
+    QProgressDialog pd(tr("Rendering flipbook…"), tr("Cancel"), 0, job.progressTotal(), this);
     pd.setObjectName("flipbookProgress");
     pd.setWindowModality(Qt::WindowModal);
     pd.setMinimumDuration(0);
@@ -869,21 +848,90 @@ void MainWindow::exportFlipbook() {
     // setValue(minimum), and the loop's first value is past it.
     pd.setValue(0);
     pd.show();
+    const FlipbookResult result = renderFlipbook(*scene, job, [&pd](int done, const QString& what) {
+        if (!what.isEmpty()) pd.setLabelText(what);
+        pd.setValue(done);
+        QApplication::processEvents();
+        return !pd.wasCanceled();
+    });
+    pd.close();
+    if (result.cancelled) {
+        statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
+        return;
+    }
+    if (!result.written) {
+        QMessageBox::warning(this, tr("Export flipbook"), result.problem);
+        return;
+    }
+    // The sheets are written: the choices become the Output node's flipbook parameters, as one
+    // undo step (a cancelled or failed export changes nothing).
+    if (const nodes::Node* output = activeOutput()) {
+        const std::vector<std::pair<QString, nodes::ParamValue>> chosen{
+            {"flipbook_rows", nodes::ParamValue(static_cast<long long>(job.layout.rows))},
+            {"flipbook_columns", nodes::ParamValue(static_cast<long long>(job.layout.columns))},
+            {"flipbook_cell_size", nodes::ParamValue(static_cast<long long>(job.layout.cell.width()))},
+            {"flipbook_frames_per_cell", nodes::ParamValue(static_cast<long long>(job.framesPerCell))},
+            {"flipbook_warmup", nodes::ParamValue(static_cast<long long>(job.warmup))},
+            {"flipbook_loop", nodes::ParamValue(static_cast<long long>(job.loop))},
+            {"flipbook_lighting", nodes::ParamValue(std::string(job.sixWay ? "six_way" : "previewed"))},
+            {"flipbook_transparent", nodes::ParamValue(job.transparent)},
+            {"flipbook_motion", nodes::ParamValue(job.motion)},
+            {"flipbook_motion_green", nodes::ParamValue(std::string(job.greenUp ? "up" : "down"))}};
+        std::vector<std::pair<QString, nodes::ParamValue>> changed;
+        for (const auto& [id, value] : chosen) {
+            const auto it = output->params.find(id.toStdString());
+            if (it != output->params.end() && !(it->second == value)) changed.emplace_back(id, value);
+        }
+        if (!changed.empty()) {
+            const QString node = q(output->id);
+            doc_->undoStack()->beginMacro(tr("Flipbook settings"));
+            for (const auto& [id, value] : changed) doc_->setParam(node, id, value);
+            doc_->undoStack()->endMacro();
+        }
+    }
+    statusBar()->showMessage(result.summary, 12000);
+}
+
+MainWindow::FlipbookResult MainWindow::renderFlipbook(const nodes::CompiledScene& scene, const FlipbookJob& job,
+                                                      const std::function<bool(int, const QString&)>& progress) {
+    FlipbookResult result;
+    auto fail = [&result](const QString& why) {
+        result.problem = why + "\n" + tr("No sprite sheet was written.");
+        return result;
+    };
+    if (!viewportProblem_.isEmpty())
+        return fail(tr("The flipbook is rendered by the viewport, and there is no 3D preview here: %1.").arg(viewportProblem_));
+    if (!viewport_->isVisible() || !viewport_->context())
+        return fail(tr("The flipbook is rendered by the viewport, which has no OpenGL context yet."));
+    if (const QString problem = job.problem(); !problem.isEmpty()) return fail(problem);
+    const FlipbookLayout& layout = job.layout;
+    const int framesPerCell = job.framesPerCell, warm = job.warmup, crossfade = job.loop;
+    const bool sixWay = job.sixWay, alpha = job.sixWay || job.transparent, withMotion = job.motion;
+    const GreenAxis greenAxis = job.greenUp ? GreenAxis::Up : GreenAxis::Down;
+    const QStringList paths = job.paths();
+    // From one cell to the next: framesPerCell frames of the solver's time step.
+    const float cellInterval = float(framesPerCell) * scene.simulation.solver.timeStep;
+    const bool wasPlaying = controller_->isPlaying();
+    timeline_->pause();  // and the cache's playback, which would swap the frame on screen
+    controller_->setTracerVelocityWanted(withMotion);
+    controller_->setScene(scene, true);
+    const int rendered = layout.frames() + crossfade;  // the loop's crossfade renders the frames after the sheet
     std::vector<QImage> frames, negativeFrames;  // the second only for six-way lightmaps
     std::vector<MotionField> motionFields;       // only with motion vectors
     QString failure;
+    bool cancelled = !progress(0, tr("Warming up…"));
     int done = 0;
-    // Warm-up in slices so the dialog stays responsive and Cancel works.
-    while (failure.isEmpty() && !pd.wasCanceled() && done < warm) {
+    // Warm-up in slices so that the progress stays live and a cancel is heard.
+    while (failure.isEmpty() && !cancelled && done < warm) {
         const int n = std::min(10, warm - done);
         if (!controller_->runFramesBlocking(n)) failure = tr("The simulation failed during the warm-up.");
         done += n;
-        pd.setValue(done);
-        QApplication::processEvents();
+        cancelled = !progress(done, QString());
     }
-    for (int i = 0; failure.isEmpty() && !pd.wasCanceled() && i < rendered; ++i) {
-        pd.setLabelText(i < layout.frames() ? tr("Rendering cell %1 of %2…").arg(i + 1).arg(layout.frames())
-                                            : tr("Rendering loop frame %1 of %2…").arg(i + 1 - layout.frames()).arg(crossfade));
+    for (int i = 0; failure.isEmpty() && !cancelled && i < rendered; ++i) {
+        cancelled = !progress(done, i < layout.frames() ? tr("Rendering cell %1 of %2…").arg(i + 1).arg(layout.frames())
+                                                        : tr("Rendering loop frame %1 of %2…").arg(i + 1 - layout.frames()).arg(crossfade));
+        if (cancelled) break;
         if (!controller_->runFramesBlocking(framesPerCell)) {
             failure = tr("The simulation failed at cell %1.").arg(i + 1);
             break;
@@ -934,23 +982,16 @@ void MainWindow::exportFlipbook() {
             frames.push_back(std::move(img));
         }
         done += framesPerCell;
-        pd.setValue(done);
-        QApplication::processEvents();
+        cancelled = !progress(done, QString());
     }
-    const bool cancelled = pd.wasCanceled();
-    pd.close();
     controller_->setTracerVelocityWanted(false);
     if (wasPlaying) controller_->play();
-    if (!failure.isEmpty()) {
-        QMessageBox::warning(this, tr("Export flipbook"), failure + "\n" + tr("No sprite sheet was written."));
-        return;
-    }
+    if (!failure.isEmpty()) return fail(failure);
     if (cancelled || int(frames.size()) < rendered) {
-        statusBar()->showMessage(tr("Flipbook cancelled; nothing written"), 5000);
-        return;
+        result.cancelled = true;
+        return result;
     }
     std::vector<QImage> sheets;
-    float motionRange = 0.0f;
     try {
         if (crossfade > 0) {
             frames = loopFrames(frames, layout.frames(), crossfade);
@@ -966,69 +1007,41 @@ void MainWindow::exportFlipbook() {
         sheets.push_back(composeSpriteSheet(frames, layout));
         if (sixWay) sheets.push_back(composeSpriteSheet(negativeFrames, layout));
         if (withMotion) {
-            motionRange = motionScale(motionFields);
+            result.motionScale = motionScale(motionFields);
             std::vector<QImage> cells;
-            for (const MotionField& f : motionFields) cells.push_back(encodeMotion(f, motionRange > 0.0f ? motionRange : 1.0f, greenAxis));
+            for (const MotionField& f : motionFields)
+                cells.push_back(encodeMotion(f, result.motionScale > 0.0f ? result.motionScale : 1.0f, greenAxis));
             QImage sheet = composeSpriteSheet(cells, layout);
-            sheet.setText(QStringLiteral("MotionScale"), QString::number(double(motionRange), 'g', 6));
-            sheet.setText(QStringLiteral("MotionGreen"), greenAxis == GreenAxis::Up ? QStringLiteral("up") : QStringLiteral("down"));
+            sheet.setText(QStringLiteral("MotionScale"), QString::number(double(result.motionScale), 'g', 6));
+            sheet.setText(QStringLiteral("MotionGreen"), job.greenUp ? QStringLiteral("up") : QStringLiteral("down"));
             sheets.push_back(std::move(sheet));
         }
     } catch (const std::bad_alloc&) {
-        QMessageBox::warning(this, tr("Export flipbook"),
-                             tr("Not enough memory to put the sheets together: choose fewer or smaller cells.") + "\n" +
-                                 tr("No sprite sheet was written."));
-        return;
+        return fail(tr("Not enough memory to put the sheets together: choose fewer or smaller cells."));
     }
-    if (std::any_of(sheets.begin(), sheets.end(), [](const QImage& m) { return m.isNull(); })) {
-        QMessageBox::warning(this, tr("Export flipbook"),
-                             tr("Not enough memory for a sheet this large: choose fewer or smaller cells.") + "\n" +
-                                 tr("No sprite sheet was written."));
-        return;
-    }
+    if (std::any_of(sheets.begin(), sheets.end(), [](const QImage& m) { return m.isNull(); }))
+        return fail(tr("Not enough memory for a sheet this large: choose fewer or smaller cells."));
     // QSaveFile writes a temporary beside each target and renames it over the old file on commit.
     for (int k = 0; k < int(sheets.size()); ++k) {
         QSaveFile out(paths[k]);
-        if (sheets[k].isNull() || !out.open(QIODevice::WriteOnly) || !sheets[k].save(&out, "PNG") || !out.commit()) {
+        if (!out.open(QIODevice::WriteOnly) || !sheets[k].save(&out, "PNG") || !out.commit()) {
             out.cancelWriting();
-            const QString written = k > 0 ? tr("\n%1 was written; its pair was not.").arg(paths[0]) : QString();
-            QMessageBox::critical(this, tr("Export flipbook"),
-                                  tr("Could not write %1: %2").arg(paths[k], out.errorString()) + written);
-            return;
+            result.problem = tr("Could not write %1: %2").arg(paths[k], out.errorString());
+            if (k > 0) result.problem += tr("\n%1 was written; the sheets after it were not.").arg(paths.mid(0, k).join(tr(" and ")));
+            return result;
         }
     }
-    // The sheets are written: the choices become the Output node's flipbook parameters, as one
-    // undo step (a cancelled or failed export changes nothing).
-    if (const nodes::Node* output = activeOutput()) {
-        const std::vector<std::pair<QString, nodes::ParamValue>> chosen{
-            {"flipbook_rows", nodes::ParamValue(static_cast<long long>(rows->value()))},
-            {"flipbook_columns", nodes::ParamValue(static_cast<long long>(cols->value()))},
-            {"flipbook_cell_size", nodes::ParamValue(static_cast<long long>(cell->value()))},
-            {"flipbook_frames_per_cell", nodes::ParamValue(static_cast<long long>(step->value()))},
-            {"flipbook_warmup", nodes::ParamValue(static_cast<long long>(warmup->value()))},
-            {"flipbook_loop", nodes::ParamValue(static_cast<long long>(loop->value()))},
-            {"flipbook_lighting", nodes::ParamValue(lighting->currentData().toString().toStdString())},
-            {"flipbook_transparent", nodes::ParamValue(transparent->isChecked())},
-            {"flipbook_motion", nodes::ParamValue(motion->isChecked())},
-            {"flipbook_motion_green", nodes::ParamValue(green->currentData().toString().toStdString())}};
-        std::vector<std::pair<QString, nodes::ParamValue>> changed;
-        for (const auto& [id, value] : chosen) {
-            const auto it = output->params.find(id.toStdString());
-            if (it != output->params.end() && !(it->second == value)) changed.emplace_back(id, value);
-        }
-        if (!changed.empty()) {
-            const QString node = q(output->id);
-            doc_->undoStack()->beginMacro(tr("Flipbook settings"));
-            for (const auto& [id, value] : changed) doc_->setParam(node, id, value);
-            doc_->undoStack()->endMacro();
-        }
-    }
-    const QString motionNote = withMotion ? tr("; motion vectors scaled by %1 cells").arg(double(motionRange), 0, 'g', 4) : QString();
+    result.written = true;
+    const QString motionNote =
+        withMotion ? tr("; motion vectors scaled by %1 cells").arg(double(result.motionScale), 0, 'g', 4) : QString();
     const QString loopNote = crossfade > 0 ? tr("; loops with a %1-cell crossfade").arg(crossfade) : QString();
-    statusBar()->showMessage(tr("Wrote %1 (%2 × %3 cells of %4 px)%5%6")
-                                 .arg(paths.join(tr(" and "))).arg(layout.columns).arg(layout.rows).arg(layout.cell.width())
-                                 .arg(motionNote, loopNote),
-                             12000);
+    result.summary = tr("Wrote %1 (%2 × %3 cells of %4 px)%5%6")
+                         .arg(paths.join(tr(" and ")))
+                         .arg(layout.columns)
+                         .arg(layout.rows)
+                         .arg(layout.cell.width())
+                         .arg(motionNote, loopNote);
+    return result;
 }
 
 void MainWindow::schedulePush(bool reset) {

@@ -5,8 +5,10 @@
 
 #include <QMainWindow>
 #include <QPointer>
+#include <functional>
 #include <optional>
 
+#include "flipbook.h"
 #include "pyrograph/nodes/compile.h"
 
 class QLabel;
@@ -61,6 +63,19 @@ public:
     // frameParticles: fit the camera to the particles first (else the camera stays as it is: the
     // file's, --saved-camera).
     QImage renderScreenshot(int frames, bool frameParticles = true);
+    // Renders a flipbook of the compiled `scene` through the viewport (which must be shown, with
+    // its OpenGL context) and writes its sheets atomically: Export Flipbook without the dialog,
+    // and `pyrograph --flipbook`. The preview restarts for it and goes on from there.
+    // progress(framesDone, what) is called as it goes (`what` empty when only the count moved),
+    // out of job.progressTotal(); returning false cancels. Nothing in the graph changes.
+    struct FlipbookResult {
+        bool written = false, cancelled = false;
+        QString problem;          // why nothing (or not every sheet) was written
+        QString summary;          // "Wrote …", when written
+        float motionScale = 0.0f; // cells, with motion vectors
+    };
+    FlipbookResult renderFlipbook(const nodes::CompiledScene& scene, const FlipbookJob& job,
+                                  const std::function<bool(int, const QString&)>& progress);
     // Compiles the graph now and sends it to the simulation.
     void pushSceneNow(bool reset);
     // The viewport's preview resolution: "auto" (ViewportWidget::setAutoRenderScale) or a scale

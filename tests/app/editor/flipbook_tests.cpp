@@ -9,6 +9,12 @@
 #include <QPushButton>
 #include <QDir>
 #include <QImage>
+#include <QFileInfo>
+#include <QFile>
+#include <QJsonObject>
+#include <QJsonDocument>
+#include <QJsonArray>
+#include <QProcess>
 #include <QLineEdit>
 #include <QSpinBox>
 #include <QStandardPaths>
@@ -342,6 +348,62 @@ private Q_SLOTS:
             QVERIFY2(std::hypot(dx, dy) < 2.0, qPrintable(where));
             QVERIFY2(both >= 0.8 * either, qPrintable(where));
         }
+    }
+
+    // pyrograph FILE --flipbook OUT.png renders the file's own flipbook (its Output node's
+    // settings) and exits 0; a graph that does not compile exits 1 naming the file and the problem,
+    // and writes nothing.
+    void theFlipbookCommandRendersTheFilesOwnSettings() {
+        QTemporaryDir tmp;
+        auto preset = [&](const char* name, int loop) {
+            QFile in(PYROGRAPH_SOURCE_DIR "/presets/candle.json");
+            if (!in.open(QIODevice::ReadOnly)) return QString();
+            auto doc = QJsonDocument::fromJson(in.readAll()).object();
+            QJsonArray nodes = doc.value("nodes").toArray();
+            for (int i = 0; i < nodes.size(); ++i) {
+                QJsonObject n = nodes[i].toObject();
+                if (n.value("type").toString() != "output") continue;
+                QJsonObject p = n.value("params").toObject();
+                p["flipbook_rows"] = 1;
+                p["flipbook_columns"] = 3;
+                p["flipbook_cell_size"] = 64;
+                p["flipbook_warmup"] = 10;
+                p["flipbook_loop"] = loop;
+                p["flipbook_motion"] = true;
+                n["params"] = p;
+                nodes[i] = n;
+            }
+            doc["nodes"] = nodes;
+            const QString path = tmp.filePath(name);
+            QFile out(path);
+            if (!out.open(QIODevice::WriteOnly)) return QString();
+            out.write(QJsonDocument(doc).toJson());
+            return path;
+        };
+        auto run = [](const QStringList& args, QString* out, QString* err) {
+            QProcess p;
+            p.start(QStringLiteral(PYROGRAPH_BINARY_DIR "/app/editor/pyrograph"), args);
+            if (!p.waitForFinished(300000)) return -1;
+            *out = QString::fromUtf8(p.readAllStandardOutput());
+            *err = QString::fromUtf8(p.readAllStandardError());
+            return p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+        };
+        QString out, err;
+        const QString good = preset("good.json", 1);
+        QVERIFY(!good.isEmpty());
+        QCOMPARE(run({good, "--flipbook", tmp.filePath("good.png")}, &out, &err), 0);
+        QVERIFY2(out.contains("Wrote") && out.contains("1-cell crossfade"), qPrintable(out + err));
+        const QImage sheet(tmp.filePath("good.png")), motion(tmp.filePath("good-motion.png"));
+        QCOMPARE(sheet.size(), QSize(3 * 64, 64));
+        QCOMPARE(motion.size(), sheet.size());
+        QVERIFY(!motion.text("MotionScale").isEmpty());
+
+        const QString tooLong = preset("too-long.json", 4);  // 4 cells of crossfade on a sheet of 3
+        QCOMPARE(run({tooLong, "--flipbook", tmp.filePath("bad.png")}, &out, &err), 1);
+        QVERIFY2(err.contains("too-long.json: error:") && err.contains("flipbook_loop"), qPrintable(err));
+        QVERIFY(!QFileInfo::exists(tmp.filePath("bad.png")));
+        QCOMPARE(run({tmp.filePath("missing.json"), "--flipbook", tmp.filePath("bad.png")}, &out, &err), 1);
+        QVERIFY2(err.contains("missing.json"), qPrintable(err));
     }
 };
 

@@ -43,10 +43,12 @@ if(TARGET pyrograph_bake)
     LABELS gui editor)
 endif()
 # Flipbook export renders through the viewport, so it needs QOpenGLWidget (GL: xcb under xvfb-run).
+# It also runs the editor's `pyrograph FILE --flipbook OUT.png`.
 pyrograph_add_test(NAME editor_flipbook GL
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/flipbook_tests.cpp
   LIBS pyrograph_editor
   LABELS gui editor)
+add_dependencies(editor_flipbook pyrograph)
 # QA probes (crashes, hangs, lost work) driving the editor as an impatient artist would. GL, so
 # the flipbook probes get an OpenGL viewport; probes that may crash run in a child process of the
 # test.
