@@ -42,6 +42,10 @@ bool openAndShow(pyro::editor::MainWindow& w, const QString& file, int width, in
 // pyrograph FILE --flipbook OUT.png: the Export Flipbook of the file's own settings, headless but
 // for the window (run it under xvfb-run on a machine without a display).
 int renderFlipbook(pyro::editor::MainWindow& w, const QString& file, const QString& out) {
+    if (file.isEmpty()) {
+        std::fprintf(stderr, "pyrograph: error: --flipbook needs a preset, and none was given or found\n");
+        return 2;
+    }
     if (!openAndShow(w, file, 1280, 800)) return 1;
     if (!w.viewportProblem().isEmpty()) {
         std::fprintf(stderr, "pyrograph: %s: error: the flipbook is rendered by the 3D preview, and there is none here: %s\n",
@@ -57,7 +61,8 @@ int renderFlipbook(pyro::editor::MainWindow& w, const QString& file, const QStri
     }
     const pyro::editor::FlipbookJob job = pyro::editor::FlipbookJob::fromOutput(compiled.scene->output, out);
     if (const QString problem = job.problem(); !problem.isEmpty()) {
-        std::fprintf(stderr, "pyrograph: %s: error: %s\n", qPrintable(out), qPrintable(problem));
+        std::fprintf(stderr, "pyrograph: %s: error: its flipbook settings cannot make %s: %s\n", qPrintable(file),
+                     qPrintable(out), qPrintable(problem));
         return 2;
     }
     int lastTenth = -1;
@@ -115,6 +120,10 @@ int main(int argc, char** argv) {
     opt.autosave = !screenshot && !flipbook;
     pyro::editor::MainWindow w(opt);
 
+    if (flipbook && screenshot) {
+        std::fprintf(stderr, "pyrograph: error: --flipbook and --screenshot: choose one\n");
+        return 2;
+    }
     if (flipbook) return renderFlipbook(w, file, cli.value(flipbookOpt));
 
     if (screenshot) {

@@ -860,7 +860,8 @@ void MainWindow::exportFlipbook() {
         return;
     }
     if (!result.written) {
-        QMessageBox::warning(this, tr("Export flipbook"), result.problem);
+        if (result.writeFailed) QMessageBox::critical(this, tr("Export flipbook"), result.problem);
+        else QMessageBox::warning(this, tr("Export flipbook"), result.problem);
         return;
     }
     // The sheets are written: the choices become the Output node's flipbook parameters, as one
@@ -884,6 +885,7 @@ void MainWindow::exportFlipbook() {
         }
         if (!changed.empty()) {
             const QString node = q(output->id);
+            const Document::ChangeBatch batch(doc_);  // one revalidation and one push for all of them
             doc_->undoStack()->beginMacro(tr("Flipbook settings"));
             for (const auto& [id, value] : changed) doc_->setParam(node, id, value);
             doc_->undoStack()->endMacro();
@@ -1026,8 +1028,10 @@ MainWindow::FlipbookResult MainWindow::renderFlipbook(const nodes::CompiledScene
         QSaveFile out(paths[k]);
         if (!out.open(QIODevice::WriteOnly) || !sheets[k].save(&out, "PNG") || !out.commit()) {
             out.cancelWriting();
+            result.writeFailed = true;
             result.problem = tr("Could not write %1: %2").arg(paths[k], out.errorString());
-            if (k > 0) result.problem += tr("\n%1 was written; the sheets after it were not.").arg(paths.mid(0, k).join(tr(" and ")));
+            if (k == 1) result.problem += tr("\n%1 was written; the sheets after it were not.").arg(paths[0]);
+            if (k > 1) result.problem += tr("\n%1 were written; the sheets after them were not.").arg(paths.mid(0, k).join(tr(" and ")));
             return result;
         }
     }

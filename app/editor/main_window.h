@@ -70,6 +70,7 @@ public:
     // out of job.progressTotal(); returning false cancels. Nothing in the graph changes.
     struct FlipbookResult {
         bool written = false, cancelled = false;
+        bool writeFailed = false; // rendered, but a file could not be written (a full disk, a bad folder)
         QString problem;          // why nothing (or not every sheet) was written
         QString summary;          // "Wrote …", when written
         float motionScale = 0.0f; // cells, with motion vectors

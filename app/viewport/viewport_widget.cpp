@@ -1055,10 +1055,13 @@ double ViewportWidget::nextAutoRenderScale(double scale, double frameMs) {
 }
 
 void ViewportWidget::setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg) {
-    d_->camera.target = target;
-    d_->camera.distance = std::max(0.02f, distance);
-    d_->camera.yawDeg = yawDeg;
-    d_->camera.pitchDeg = std::clamp(pitchDeg, -89.0f, 89.0f);
+    // Held to what the orbit, pan and zoom can reach; a value that is not a number keeps the
+    // current one.
+    auto finite = [](float v) { return std::isfinite(v); };
+    if (finite(target.x()) && finite(target.y()) && finite(target.z())) d_->camera.target = target;
+    if (!std::isnan(distance)) d_->camera.distance = std::clamp(distance, 0.02f, 5000.0f);
+    if (finite(yawDeg)) d_->camera.yawDeg = std::fmod(yawDeg, 360.0f);
+    if (!std::isnan(pitchDeg)) d_->camera.pitchDeg = std::clamp(pitchDeg, -89.0f, 89.0f);
     d_->cameraMoved();
 }
 

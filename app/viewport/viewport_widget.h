@@ -92,6 +92,8 @@ public:
     void setBackgroundColor(const QColor& color);
 
     // Camera: orbit around target (m) at distance (m); yaw about +y, pitch above the horizon.
+    // Held within what the orbit and zoom reach (distance 0.02-5000 m, pitch ±89°); a value that
+    // is not a number leaves the current one.
     void setCamera(const QVector3D& target, float distance, float yawDeg, float pitchDeg);
     QVector3D cameraTarget() const;
     float cameraDistance() const;

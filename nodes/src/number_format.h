@@ -2,7 +2,6 @@
 #pragma once
 
 #include <charconv>
-#include <cstdlib>
 #include <string>
 
 #include "pyrograph/nodes/declaration.h"
@@ -32,9 +31,9 @@ inline std::string declaredRangeText(const ParamDecl& p) {
 // exactly. Falls back to the exact value of `f` in the rare case rounding twice would differ.
 inline double floatForJson(float f) {
     char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof buf - 1, f);
-    *r.ptr = '\0';
-    const double d = std::strtod(buf, nullptr);
+    const auto r = std::to_chars(buf, buf + sizeof buf, f);
+    double d = static_cast<double>(f);
+    std::from_chars(buf, r.ptr, d);  // not strtod: that reads "0.1" as 0 under a comma-decimal locale
     return static_cast<float>(d) == f ? d : static_cast<double>(f);
 }
 

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -415,13 +416,24 @@ Graph graphFromJson(const json& input, const std::string& file) {
             const std::string path = "/editor/camera";
             r.object(*cam, path);
             r.onlyKeys(*cam, path, {"target", "yaw", "pitch", "distance"});
+            // The viewport holds the camera in floats: a value beyond them would become infinite.
+            auto inFloat = [&](double v, const std::string& at) {
+                if (!(std::fabs(v) <= double(std::numeric_limits<float>::max())))
+                    r.fail(at, "the camera's numbers must fit a float, got " + formatNumber(v));
+                return v;
+            };
             if (const json* t = r.find(*cam, "target")) {
                 auto v = r.triple(*t, path + "/target");
+                for (int k = 0; k < 3; ++k) inFloat(v[std::size_t(k)], path + "/target/" + std::to_string(k));
                 g.camera.target = {float(v[0]), float(v[1]), float(v[2])};
             }
-            if (const json* v = r.find(*cam, "yaw")) g.camera.yaw = r.number(*v, path + "/yaw");
-            if (const json* v = r.find(*cam, "pitch")) g.camera.pitch = r.number(*v, path + "/pitch");
-            if (const json* v = r.find(*cam, "distance")) g.camera.distance = r.number(*v, path + "/distance");
+            if (const json* v = r.find(*cam, "yaw")) g.camera.yaw = inFloat(r.number(*v, path + "/yaw"), path + "/yaw");
+            if (const json* v = r.find(*cam, "pitch")) g.camera.pitch = inFloat(r.number(*v, path + "/pitch"), path + "/pitch");
+            if (const json* v = r.find(*cam, "distance")) {
+                g.camera.distance = inFloat(r.number(*v, path + "/distance"), path + "/distance");
+                if (!(g.camera.distance > 0.0))
+                    r.fail(path + "/distance", "the camera's distance must be above 0, got " + formatNumber(g.camera.distance));
+            }
         }
     }
     return g;

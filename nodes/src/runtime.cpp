@@ -376,10 +376,6 @@ void checkScene(const json& doc, const CompiledScene& scene) {
     if (scene.output.bakeEnd < scene.output.bakeStart)
         throw Failure{"/output/bake_end", "bake end (" + std::to_string(scene.output.bakeEnd) +
                                               ") is before bake start (" + std::to_string(scene.output.bakeStart) + ")"};
-    if (scene.output.flipbookLoop > scene.output.flipbookRows * scene.output.flipbookColumns)
-        throw Failure{"/output/flipbook_loop", "the loop crossfade (" + std::to_string(scene.output.flipbookLoop) +
-                                                   " cells) is longer than the sheet (" +
-                                                   std::to_string(scene.output.flipbookRows * scene.output.flipbookColumns) + " cells)"};
     if (scene.simulation.emitters.empty() && scene.simulation.initialShapes.empty())
         throw Failure{"/simulation/emitters", "no emitter or initial shape: nothing to simulate"};
     // A list whose stage is not run would be silently inert; a preset's compile never writes one.

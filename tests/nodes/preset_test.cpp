@@ -250,6 +250,23 @@ private Q_SLOTS:
         expectError(doc.dump(), "/nodes", "expected an array, found a string");
     }
 
+    // The viewport holds its camera in floats, at a distance above 0: a saved camera beyond them
+    // would show nothing and save back as null.
+    void aCameraBeyondTheViewportsNumbersIsRefused() {
+        auto doc = graphToJson(minimalGraph());
+        doc["editor"]["camera"]["yaw"] = 1e39;
+        expectError(doc.dump(), "/editor/camera/yaw", "must fit a float, got 1e+39");
+        doc = graphToJson(minimalGraph());
+        doc["editor"]["camera"]["target"][1] = -1e300;
+        expectError(doc.dump(), "/editor/camera/target/1", "must fit a float");
+        doc = graphToJson(minimalGraph());
+        doc["editor"]["camera"]["distance"] = 0.0;
+        expectError(doc.dump(), "/editor/camera/distance", "must be above 0, got 0");
+        doc = graphToJson(minimalGraph());
+        doc["editor"]["camera"]["distance"] = 3e38;  // a float still (FLT_MAX is 3.4e38): fine
+        QCOMPARE(graphFromString(doc.dump(), "ok.json").camera.distance, 3e38);
+    }
+
     void unknownNodeTypePortAndParam() {
         auto doc = graphToJson(minimalGraph());
         doc["nodes"][0]["type"] = "teleporter";

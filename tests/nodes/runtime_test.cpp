@@ -158,9 +158,6 @@ private Q_SLOTS:
         broken["output"]["bake_start"] = 50;
         broken["output"]["bake_end"] = 10;
         expectLoadError(broken.dump(), "/output/bake_end: bake end (10) is before bake start (50)");
-        broken = doc;
-        broken["output"]["flipbook_loop"] = 17;  // a 4 x 4 sheet
-        expectLoadError(broken.dump(), "/output/flipbook_loop: the loop crossfade (17 cells) is longer than the sheet (16 cells)");
         // A list whose stage is missing would do nothing: refused, naming the list and the stage.
         auto withoutStage = [](nlohmann::ordered_json d, const char* stage) {
             auto& st = d["simulation"]["stages"];
@@ -214,6 +211,26 @@ private Q_SLOTS:
         QCOMPARE(r.scene.output.lighting.keyDirection.y, defaults.keyDirection.y);
         QVERIFY(!r.scene.layers.empty());
         QCOMPARE(r.scene.layers[0].shadow, RenderLayer{}.shadow);
+    }
+
+    void anExportFromBeforeTheFlipbookSettingsKeepsTheDefaults() {
+        // Exports written before the flipbook settings joined the Output node had only its rows,
+        // columns and cell size.
+        auto doc = nlohmann::ordered_json::parse(exportRuntime(compilePreset("candle")));
+        for (const char* key : {"flipbook_frames_per_cell", "flipbook_warmup", "flipbook_loop", "flipbook_six_way",
+                                "flipbook_transparent", "flipbook_motion", "flipbook_motion_green_up"}) {
+            QVERIFY2(doc["output"].contains(key), key);
+            doc["output"].erase(key);
+        }
+        const RuntimeLoadResult r = loadRuntime(doc.dump());
+        QVERIFY2(r.ok, r.error.c_str());
+        const OutputSettings defaults;
+        QCOMPARE(r.scene.output.flipbookFramesPerCell, defaults.flipbookFramesPerCell);
+        QCOMPARE(r.scene.output.flipbookWarmup, defaults.flipbookWarmup);
+        QCOMPARE(r.scene.output.flipbookLoop, 0);
+        QCOMPARE(r.scene.output.flipbookSixWay, false);
+        QCOMPARE(r.scene.output.flipbookMotion, false);
+        QCOMPARE(r.scene.output.flipbookMotionGreenUp, true);
     }
 
     void theDocumentedExampleLoadsAndRunsAnExport() {

@@ -209,17 +209,28 @@ private Q_SLOTS:
         QVERIFY(reports(r.issues, "output1", "bake end (10) is before bake start (50)"));
     }
 
-    // A loop crossfade takes its frames from the sheet's first cells: it cannot be longer.
-    void aLoopLongerThanTheSheet() {
+    // A loop crossfade takes its frames from the sheet's first cells: it cannot be longer. Only
+    // the flipbook export uses it, so it is a warning: the graph still compiles.
+    void aLoopLongerThanTheSheetIsAWarning() {
         Graph g = minimalGraph();
         g.setParam("output1", "flipbook_rows", 2LL);
         g.setParam("output1", "flipbook_columns", 3LL);
         g.setParam("output1", "flipbook_loop", 6LL);
-        QVERIFY(compile(g).scene);  // as long as the sheet: fine
+        auto warned = [](const CompileResult& r) {
+            for (const Issue& i : r.issues)
+                if (i.nodeId == "output1" && i.field == "flipbook_loop" && i.severity == Severity::Warning &&
+                    i.toString().find("the loop crossfade (7 cells) is longer than the sheet (6 cells)") != std::string::npos)
+                    return true;
+            return false;
+        };
+        CompileResult fits = compile(g);
+        QVERIFY(fits.scene);
+        for (const Issue& i : fits.issues) QVERIFY(i.field != "flipbook_loop");
         g.setParam("output1", "flipbook_loop", 7LL);
         CompileResult r = compile(g);
-        QVERIFY(!r.scene);
-        QVERIFY(reports(r.issues, "output1", "the loop crossfade (7 cells) is longer than the sheet (6 cells)"));
+        QVERIFY(r.scene);
+        QVERIFY(!hasErrors(r.issues));
+        QVERIFY(warned(r));
     }
 
     void aKeyLightWithoutADirection() {

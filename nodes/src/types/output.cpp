@@ -79,10 +79,12 @@ NodeDecl declareOutput() {
         o.flipbookTransparent = n.getBool("flipbook_transparent");
         o.flipbookMotion = n.getBool("flipbook_motion");
         o.flipbookMotionGreenUp = n.getEnum("flipbook_motion_green") != "down";
+        // Only the flipbook export uses it, and refuses such a sheet: the preview, the bake and
+        // the runtime export go on.
         if (o.flipbookLoop > o.flipbookRows * o.flipbookColumns)
-            ctx.issues.push_back({Severity::Error, n.id, "flipbook_loop",
+            ctx.issues.push_back({Severity::Warning, n.id, "flipbook_loop",
                                   "the loop crossfade (" + std::to_string(o.flipbookLoop) + " cells) is longer than the sheet (" +
-                                      std::to_string(o.flipbookRows * o.flipbookColumns) + " cells)"});
+                                      std::to_string(o.flipbookRows * o.flipbookColumns) + " cells): the flipbook cannot be exported"});
         o.lighting.keyDirection = n.getVec3("key_light_direction");
         o.lighting.ambient = f(n, "ambient");
         o.lighting.keyColor = n.getColor("key_light_color");

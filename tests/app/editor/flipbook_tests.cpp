@@ -355,7 +355,7 @@ private Q_SLOTS:
     // and writes nothing.
     void theFlipbookCommandRendersTheFilesOwnSettings() {
         QTemporaryDir tmp;
-        auto preset = [&](const char* name, int loop) {
+        auto preset = [&](const char* name, int loop, int cell = 64) {
             QFile in(PYROGRAPH_SOURCE_DIR "/presets/candle.json");
             if (!in.open(QIODevice::ReadOnly)) return QString();
             auto doc = QJsonDocument::fromJson(in.readAll()).object();
@@ -366,7 +366,7 @@ private Q_SLOTS:
                 QJsonObject p = n.value("params").toObject();
                 p["flipbook_rows"] = 1;
                 p["flipbook_columns"] = 3;
-                p["flipbook_cell_size"] = 64;
+                p["flipbook_cell_size"] = cell;
                 p["flipbook_warmup"] = 10;
                 p["flipbook_loop"] = loop;
                 p["flipbook_motion"] = true;
@@ -397,10 +397,21 @@ private Q_SLOTS:
         QCOMPARE(sheet.size(), QSize(3 * 64, 64));
         QCOMPARE(motion.size(), sheet.size());
         QVERIFY(!motion.text("MotionScale").isEmpty());
+        // The candle is in every cell (its saved camera looks at it): each has opaque pixels.
+        for (int c = 0; c < 3; ++c) {
+            int opaque = 0;
+            for (int y = 0; y < 64; ++y)
+                for (int x = 64 * c; x < 64 * (c + 1); ++x) opaque += sheet.pixelColor(x, y).alpha() >= 128;
+            QVERIFY2(opaque > 10, qPrintable(QStringLiteral("cell %1: %2 opaque pixels").arg(c).arg(opaque)));
+        }
 
+        // Settings that cannot make a sheet exit 2, naming the preset and the problem.
         const QString tooLong = preset("too-long.json", 4);  // 4 cells of crossfade on a sheet of 3
-        QCOMPARE(run({tooLong, "--flipbook", tmp.filePath("bad.png")}, &out, &err), 1);
-        QVERIFY2(err.contains("too-long.json: error:") && err.contains("flipbook_loop"), qPrintable(err));
+        QCOMPARE(run({tooLong, "--flipbook", tmp.filePath("bad.png")}, &out, &err), 2);
+        QVERIFY2(err.contains("too-long.json: error:") && err.contains("loop crossfade"), qPrintable(err));
+        const QString tooWide = preset("too-wide.json", 0, 8192);  // 3 x 8192 px
+        QCOMPARE(run({tooWide, "--flipbook", tmp.filePath("bad.png")}, &out, &err), 2);
+        QVERIFY2(err.contains("too-wide.json: error:") && err.contains("too large"), qPrintable(err));
         QVERIFY(!QFileInfo::exists(tmp.filePath("bad.png")));
         QCOMPARE(run({tmp.filePath("missing.json"), "--flipbook", tmp.filePath("bad.png")}, &out, &err), 1);
         QVERIFY2(err.contains("missing.json"), qPrintable(err));
