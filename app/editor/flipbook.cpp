@@ -1,11 +1,10 @@
 #include "flipbook.h"
 
+#include <QObject>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <QObject>
 #include <stdexcept>
-
 
 namespace pyro::editor {
 
