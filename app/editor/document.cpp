@@ -204,20 +204,35 @@ bool Document::isDefault(const QString& nodeId, const QString& param) const {
     return it != n->params.end() && it->second == d->defaultValue;
 }
 
+int Document::setParams(const QString& nodeId, const std::vector<std::pair<QString, nodes::ParamValue>>& values,
+                        const QString& text) {
+    const nodes::Node* n = graph_.findNode(nodeId.toStdString());
+    if (!n) return 0;
+    std::vector<std::pair<QString, nodes::ParamValue>> changes;
+    for (const auto& [param, value] : values) {
+        const auto it = n->params.find(param.toStdString());
+        if (it != n->params.end() && !(it->second == value)) changes.emplace_back(param, value);
+    }
+    if (changes.empty()) return 0;
+    const ChangeBatch batch(this);  // its first execution revalidates once
+    undo_.beginMacro(text);
+    int changed = 0;
+    for (const auto& [param, value] : changes) changed += setParam(nodeId, param, value) ? 1 : 0;
+    undo_.endMacro();
+    return changed;
+}
+
 int Document::resetParams(const QString& nodeId, const QStringList& params) {
     const nodes::Node* n = graph_.findNode(nodeId.toStdString());
     if (!n) return 0;
-    std::vector<const nodes::ParamDecl*> todo;
+    std::vector<std::pair<QString, nodes::ParamValue>> defaults;
+    QString label;
     for (const nodes::ParamDecl& d : n->decl().params)
-        if ((params.isEmpty() || params.contains(toQ(d.id))) && !isDefault(nodeId, toQ(d.id))) todo.push_back(&d);
-    if (todo.empty()) return 0;
-    const ChangeBatch batch(this);  // its first execution revalidates once
-    undo_.beginMacro(todo.size() == 1 ? tr("Reset %1").arg(toQ(todo.front()->label))
-                                      : tr("Reset %1's parameters").arg(nodeId));
-    int changed = 0;
-    for (const nodes::ParamDecl* d : todo) changed += setParam(nodeId, toQ(d->id), d->defaultValue) ? 1 : 0;
-    undo_.endMacro();
-    return changed;
+        if ((params.isEmpty() || params.contains(toQ(d.id))) && !isDefault(nodeId, toQ(d.id))) {
+            defaults.emplace_back(toQ(d.id), d.defaultValue);
+            label = toQ(d.label);
+        }
+    return setParams(nodeId, defaults, defaults.size() == 1 ? tr("Reset %1").arg(label) : tr("Reset %1's parameters").arg(nodeId));
 }
 
 void Document::setMuted(const QStringList& ids, bool muted) {

@@ -10,6 +10,7 @@
 #include <QUndoStack>
 #include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "pyrograph/nodes/compile.h"
@@ -62,6 +63,11 @@ public:
     // or Inf, so saving it would write a file that does not open again.
     bool setParam(const QString& nodeId, const QString& param, const nodes::ParamValue& value,
                   int mergeId = 0, QString* reason = nullptr);
+    // Sets several parameters of one node as one undo step named `text` (a QUndoStack macro),
+    // leaving out those that already hold their value; one revalidation for all of them. Each is
+    // checked as setParam checks it. Returns how many changed (no undo step when none did).
+    int setParams(const QString& nodeId, const std::vector<std::pair<QString, nodes::ParamValue>>& values,
+                  const QString& text);
     // Sets the node's named parameters (every one when `params` is empty) back to their declared
     // defaults, as one undo step (a QUndoStack macro, "Reset …"). Parameters already at their
     // default, and names the node does not declare, are left out; returns how many changed.

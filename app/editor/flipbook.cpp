@@ -22,6 +22,20 @@ FlipbookJob FlipbookJob::fromOutput(const nodes::OutputSettings& o, const QStrin
     return job;
 }
 
+std::vector<std::pair<QString, nodes::ParamValue>> FlipbookJob::outputParams() const {
+    auto count = [](int v) { return nodes::ParamValue(static_cast<long long>(v)); };
+    return {{"flipbook_rows", count(layout.rows)},
+            {"flipbook_columns", count(layout.columns)},
+            {"flipbook_cell_size", count(layout.cell.width())},
+            {"flipbook_frames_per_cell", count(framesPerCell)},
+            {"flipbook_warmup", count(warmup)},
+            {"flipbook_loop", count(loop)},
+            {"flipbook_lighting", nodes::ParamValue(std::string(sixWay ? "six_way" : "previewed"))},
+            {"flipbook_transparent", nodes::ParamValue(transparent)},
+            {"flipbook_motion", nodes::ParamValue(motion)},
+            {"flipbook_motion_green", nodes::ParamValue(std::string(greenUp ? "up" : "down"))}};
+}
+
 QString FlipbookJob::problem() const {
     const QString p = path.trimmed();
     if (p.isEmpty()) return QObject::tr("Choose a file for the sprite sheet.");

@@ -6,6 +6,7 @@
 #include <QStringList>
 #include <QSize>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "pyrograph/nodes/scene.h"
@@ -29,6 +30,8 @@ struct FlipbookJob {
 
     // What the scene's Output node says, to `path`.
     static FlipbookJob fromOutput(const nodes::OutputSettings& output, const QString& path);
+    // The other way: the Output node's Flipbook parameters (their ids) that hold these settings.
+    std::vector<std::pair<QString, nodes::ParamValue>> outputParams() const;
     // Why it cannot be rendered (no file, a sheet side above kMaxSheetSide, a loop longer than the
     // sheet, counts out of range), or an empty string.
     QString problem() const;

@@ -866,31 +866,7 @@ void MainWindow::exportFlipbook() {
     }
     // The sheets are written: the choices become the Output node's flipbook parameters, as one
     // undo step (a cancelled or failed export changes nothing).
-    if (const nodes::Node* output = activeOutput()) {
-        const std::vector<std::pair<QString, nodes::ParamValue>> chosen{
-            {"flipbook_rows", nodes::ParamValue(static_cast<long long>(job.layout.rows))},
-            {"flipbook_columns", nodes::ParamValue(static_cast<long long>(job.layout.columns))},
-            {"flipbook_cell_size", nodes::ParamValue(static_cast<long long>(job.layout.cell.width()))},
-            {"flipbook_frames_per_cell", nodes::ParamValue(static_cast<long long>(job.framesPerCell))},
-            {"flipbook_warmup", nodes::ParamValue(static_cast<long long>(job.warmup))},
-            {"flipbook_loop", nodes::ParamValue(static_cast<long long>(job.loop))},
-            {"flipbook_lighting", nodes::ParamValue(std::string(job.sixWay ? "six_way" : "previewed"))},
-            {"flipbook_transparent", nodes::ParamValue(job.transparent)},
-            {"flipbook_motion", nodes::ParamValue(job.motion)},
-            {"flipbook_motion_green", nodes::ParamValue(std::string(job.greenUp ? "up" : "down"))}};
-        std::vector<std::pair<QString, nodes::ParamValue>> changed;
-        for (const auto& [id, value] : chosen) {
-            const auto it = output->params.find(id.toStdString());
-            if (it != output->params.end() && !(it->second == value)) changed.emplace_back(id, value);
-        }
-        if (!changed.empty()) {
-            const QString node = q(output->id);
-            const Document::ChangeBatch batch(doc_);  // one revalidation and one push for all of them
-            doc_->undoStack()->beginMacro(tr("Flipbook settings"));
-            for (const auto& [id, value] : changed) doc_->setParam(node, id, value);
-            doc_->undoStack()->endMacro();
-        }
-    }
+    if (const nodes::Node* output = activeOutput()) doc_->setParams(q(output->id), job.outputParams(), tr("Flipbook settings"));
     statusBar()->showMessage(result.summary, 12000);
 }
 
